@@ -1,0 +1,19 @@
+//! taskstudio's learning algorithms, as pure functions over plain Rust types.
+//!
+//! This crate does no I/O, no async, no HTTP and no SQL: everything an algorithm
+//! needs comes in as arguments (config structs with documented defaults, seeded
+//! RNGs) and everything it produces goes out as return values. The server,
+//! storage and dataset crates depend on it; it depends on nothing of ours.
+//!
+//! Today it holds the language-side types that the stored domain model shares
+//! with the learners: [`VerbFrame`], the parsed form of an utterance
+//! (`FOLD [PART: left sleeve] [POSITION: middle]`, the semantic-role frames of the
+//! AoG paper, §3), and [`Samples`], the timed numeric sequences every learner reads. The learners themselves (And-Or graphs, stochastic grammars,
+//! temporal AoGs, learned symbols, recurrent policies) arrive one module per
+//! method, as ARCHITECTURE.md lays out.
+
+pub mod samples;
+pub mod verb_frame;
+
+pub use samples::Samples;
+pub use verb_frame::{FrameArg, VerbFrame, VerbFrameError};

@@ -1,0 +1,440 @@
+//! What teachers and models say about a demonstration: utterances (with their
+//! verb frames), alignments of utterances to state spans, and label tiers.
+
+use crate::db::{limit_len, new_id, now, require_name, WriteTx};
+use crate::demonstrations::fetch_demonstration;
+use crate::error::check_revision;
+use crate::page::{split_cursor, Page, PageRequest};
+use crate::types::*;
+use crate::{Result, Store, StorageError};
+use sqlx::SqliteConnection;
+use taskstudio_learn::VerbFrame;
+
+const MAX_TEXT: usize = 10_000;
+
+#[derive(sqlx::FromRow)]
+struct UtteranceRow {
+    id: String,
+    demonstration_id: String,
+    start_ms: i64,
+    end_ms: i64,
+    text: String,
+    speaker: String,
+    source: UtteranceSource,
+    verb_frame: Option<String>,
+    revision: i64,
+    created_at: Timestamp,
+    updated_at: Timestamp,
+}
+
+impl From<UtteranceRow> for Utterance {
+    fn from(r: UtteranceRow) -> Self {
+        Utterance {
+            id: r.id,
+            demonstration_id: r.demonstration_id,
+            start_ms: r.start_ms,
+            end_ms: r.end_ms,
+            text: r.text,
+            speaker: r.speaker,
+            source: r.source,
+            verb_frame: r.verb_frame.and_then(|s| serde_json::from_str(&s).ok()),
+            revision: r.revision,
+            created_at: r.created_at,
+            updated_at: r.updated_at,
+        }
+    }
+}
+
+// Children of a deleted demonstration (or project) are not found either.
+const LIVE_DEMONSTRATION: &str = "JOIN demonstration d ON d.id = x.demonstration_id AND d.deleted_at IS NULL
+     JOIN project p ON p.id = d.project_id AND p.deleted_at IS NULL";
+
+fn check_span(start_field: &str, start: i64, end_field: &str, end: i64) -> Result<()> {
+    if start < 0 {
+        return Err(StorageError::invalid(start_field, "must not be negative"));
+    }
+    if end < start {
+        return Err(StorageError::invalid(end_field, format!("must not be before {start_field}")));
+    }
+    Ok(())
+}
+
+async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Result<Utterance> {
+    let row: Option<UtteranceRow> = sqlx::query_as(&format!(
+        "SELECT x.id, x.demonstration_id, x.start_ms, x.end_ms, x.text, x.speaker, x.source, x.verb_frame,
+                x.revision, x.created_at, x.updated_at
+         FROM utterance x {LIVE_DEMONSTRATION} WHERE x.id = ?"
+    ))
+    .bind(id)
+    .fetch_optional(conn)
+    .await?;
+    row.map(Utterance::from)
+        .ok_or_else(|| StorageError::not_found("utterance", id))
+}
+
+async fn fetch_alignment(conn: &mut SqliteConnection, id: &str) -> Result<Alignment> {
+    sqlx::query_as(&format!(
+        "SELECT x.id, x.demonstration_id, x.utterance_id, x.stream, x.start_index, x.end_index, x.source,
+                x.revision, x.created_at, x.updated_at
+         FROM alignment x {LIVE_DEMONSTRATION} WHERE x.id = ?"
+    ))
+    .bind(id)
+    .fetch_optional(conn)
+    .await?
+    .ok_or_else(|| StorageError::not_found("alignment", id))
+}
+
+async fn fetch_label(conn: &mut SqliteConnection, id: &str) -> Result<Label> {
+    sqlx::query_as(&format!(
+        "SELECT x.id, x.demonstration_id, x.tier, x.unit, x.start, x.end, x.value, x.source,
+                x.revision, x.created_at, x.updated_at
+         FROM label x {LIVE_DEMONSTRATION} WHERE x.id = ?"
+    ))
+    .bind(id)
+    .fetch_optional(conn)
+    .await?
+    .ok_or_else(|| StorageError::not_found("label", id))
+}
+
+fn frame_json(frame: &Option<VerbFrame>) -> Option<String> {
+    frame.as_ref().and_then(|f| serde_json::to_string(f).ok())
+}
+
+impl Store {
+    pub async fn utterance(&self, id: &str) -> Result<Utterance> {
+        fetch_utterance(&mut *self.read.acquire().await?, id).await
+    }
+
+    /// A demonstration's utterances ordered by start time.
+    pub async fn utterances(
+        &self,
+        demonstration_id: &str,
+        filter: &UtteranceFilter,
+        page: &PageRequest,
+    ) -> Result<Page<Utterance>> {
+        let mut conn = self.read.acquire().await?;
+        fetch_demonstration(&mut conn, demonstration_id).await?;
+        let size = page.size();
+        let (after_ms, after_id) = match &page.cursor {
+            Some(c) => {
+                let (ms, id) = split_cursor(c)?;
+                (Some(ms), Some(id.to_string()))
+            }
+            None => (None, None),
+        };
+        let rows: Vec<UtteranceRow> = sqlx::query_as(
+            "SELECT id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, revision, created_at, updated_at
+             FROM utterance WHERE demonstration_id = ?
+               AND (? IS NULL OR start_ms > ? OR (start_ms = ? AND id > ?))
+               AND (? IS NULL OR end_ms >= ?) AND (? IS NULL OR start_ms <= ?) AND (? IS NULL OR speaker = ?)
+             ORDER BY start_ms, id LIMIT ?",
+        )
+        .bind(demonstration_id)
+        .bind(after_ms)
+        .bind(after_ms)
+        .bind(after_ms)
+        .bind(&after_id)
+        .bind(filter.from_ms)
+        .bind(filter.from_ms)
+        .bind(filter.to_ms)
+        .bind(filter.to_ms)
+        .bind(&filter.speaker)
+        .bind(&filter.speaker)
+        .bind(size as i64 + 1)
+        .fetch_all(&mut *conn)
+        .await?;
+        let items = rows.into_iter().map(Utterance::from).collect();
+        Ok(Page::from_rows(items, size, |u: &Utterance| format!("{}:{}", u.start_ms, u.id)))
+    }
+
+    pub async fn alignment(&self, id: &str) -> Result<Alignment> {
+        fetch_alignment(&mut *self.read.acquire().await?, id).await
+    }
+
+    /// A demonstration's alignments ordered by their first state.
+    pub async fn alignments(&self, demonstration_id: &str, page: &PageRequest) -> Result<Page<Alignment>> {
+        let mut conn = self.read.acquire().await?;
+        fetch_demonstration(&mut conn, demonstration_id).await?;
+        let size = page.size();
+        let (after, after_id) = match &page.cursor {
+            Some(c) => {
+                let (n, id) = split_cursor(c)?;
+                (Some(n), Some(id.to_string()))
+            }
+            None => (None, None),
+        };
+        let rows: Vec<Alignment> = sqlx::query_as(
+            "SELECT id, demonstration_id, utterance_id, stream, start_index, end_index, source, revision, created_at, updated_at
+             FROM alignment WHERE demonstration_id = ?
+               AND (? IS NULL OR start_index > ? OR (start_index = ? AND id > ?))
+             ORDER BY start_index, id LIMIT ?",
+        )
+        .bind(demonstration_id)
+        .bind(after)
+        .bind(after)
+        .bind(after)
+        .bind(&after_id)
+        .bind(size as i64 + 1)
+        .fetch_all(&mut *conn)
+        .await?;
+        Ok(Page::from_rows(rows, size, |a| format!("{}:{}", a.start_index, a.id)))
+    }
+
+    pub async fn label(&self, id: &str) -> Result<Label> {
+        fetch_label(&mut *self.read.acquire().await?, id).await
+    }
+
+    /// A demonstration's labels ordered by tier, then start; `tier` filters.
+    pub async fn labels(&self, demonstration_id: &str, tier: Option<&str>, page: &PageRequest) -> Result<Page<Label>> {
+        let mut conn = self.read.acquire().await?;
+        fetch_demonstration(&mut conn, demonstration_id).await?;
+        let size = page.size();
+        // The cursor is "<start>:<id>" within one tier, prefixed by the tier.
+        let (after_tier, after_start, after_id) = match &page.cursor {
+            Some(c) => {
+                let (tier, rest) = c
+                    .split_once('\u{1f}')
+                    .ok_or_else(|| StorageError::invalid("cursor", "not a cursor this list handed out"))?;
+                let (n, id) = split_cursor(rest)?;
+                (Some(tier.to_string()), Some(n), Some(id.to_string()))
+            }
+            None => (None, None, None),
+        };
+        let rows: Vec<Label> = sqlx::query_as(
+            "SELECT id, demonstration_id, tier, unit, start, end, value, source, revision, created_at, updated_at
+             FROM label WHERE demonstration_id = ? AND (? IS NULL OR tier = ?)
+               AND (? IS NULL OR tier > ? OR (tier = ? AND (start > ? OR (start = ? AND id > ?))))
+             ORDER BY tier, start, id LIMIT ?",
+        )
+        .bind(demonstration_id)
+        .bind(tier)
+        .bind(tier)
+        .bind(&after_tier)
+        .bind(&after_tier)
+        .bind(&after_tier)
+        .bind(after_start)
+        .bind(after_start)
+        .bind(&after_id)
+        .bind(size as i64 + 1)
+        .fetch_all(&mut *conn)
+        .await?;
+        Ok(Page::from_rows(rows, size, |l| format!("{}\u{1f}{}:{}", l.tier, l.start, l.id)))
+    }
+}
+
+impl WriteTx {
+    pub async fn create_utterance(&mut self, demonstration_id: &str, new: NewUtterance) -> Result<Utterance> {
+        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id).await?.id;
+        check_span("start_ms", new.start_ms, "end_ms", new.end_ms)?;
+        limit_len("text", &new.text, MAX_TEXT)?;
+        limit_len("speaker", &new.speaker, 500)?;
+        let id = new_id();
+        let t = now();
+        sqlx::query(
+            "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, created_at, updated_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&id)
+        .bind(&demonstration_id)
+        .bind(new.start_ms)
+        .bind(new.end_ms)
+        .bind(&new.text)
+        .bind(new.speaker.trim())
+        .bind(new.source)
+        .bind(frame_json(&new.verb_frame))
+        .bind(t)
+        .bind(t)
+        .execute(&mut *self.tx)
+        .await?;
+        let u = fetch_utterance(&mut self.tx, &id).await?;
+        self.record_child(&demonstration_id, "utterance", &id, EventAction::Create, None, Some(&u)).await?;
+        Ok(u)
+    }
+
+    pub async fn update_utterance(&mut self, id: &str, expected_revision: i64, patch: UtterancePatch) -> Result<Utterance> {
+        let before = fetch_utterance(&mut self.tx, id).await?;
+        check_revision("utterance", id, expected_revision, before.revision)?;
+        let start_ms = patch.start_ms.unwrap_or(before.start_ms);
+        let end_ms = patch.end_ms.unwrap_or(before.end_ms);
+        check_span("start_ms", start_ms, "end_ms", end_ms)?;
+        let text = patch.text.unwrap_or_else(|| before.text.clone());
+        let speaker = patch.speaker.map(|s| s.trim().to_string()).unwrap_or_else(|| before.speaker.clone());
+        limit_len("text", &text, MAX_TEXT)?;
+        limit_len("speaker", &speaker, 500)?;
+        let frame = patch.verb_frame.unwrap_or_else(|| before.verb_frame.clone());
+        sqlx::query(
+            "UPDATE utterance SET start_ms = ?, end_ms = ?, text = ?, speaker = ?, verb_frame = ?,
+               revision = revision + 1, updated_at = ? WHERE id = ?",
+        )
+        .bind(start_ms)
+        .bind(end_ms)
+        .bind(&text)
+        .bind(&speaker)
+        .bind(frame_json(&frame))
+        .bind(now())
+        .bind(id)
+        .execute(&mut *self.tx)
+        .await?;
+        let after = fetch_utterance(&mut self.tx, id).await?;
+        self.record_child(&after.demonstration_id, "utterance", id, EventAction::Update, Some(&before), Some(&after))
+            .await?;
+        Ok(after)
+    }
+
+    /// Deletes an utterance and (by cascade) its alignments; the event keeps the row.
+    pub async fn delete_utterance(&mut self, id: &str, expected_revision: i64) -> Result<()> {
+        let before = fetch_utterance(&mut self.tx, id).await?;
+        check_revision("utterance", id, expected_revision, before.revision)?;
+        sqlx::query("DELETE FROM utterance WHERE id = ?").bind(id).execute(&mut *self.tx).await?;
+        self.record_child(&before.demonstration_id, "utterance", id, EventAction::Delete, Some(&before), None)
+            .await
+    }
+
+    /// Checks an alignment's indices against the stream's length, when the stream exists.
+    async fn check_alignment(&mut self, demonstration_id: &str, stream: &str, start: i64, end: i64) -> Result<()> {
+        check_span("start_index", start, "end_index", end)?;
+        let n: Option<(i64,)> = sqlx::query_as("SELECT n_samples FROM stream WHERE demonstration_id = ? AND name = ?")
+            .bind(demonstration_id)
+            .bind(stream)
+            .fetch_optional(&mut *self.tx)
+            .await?;
+        if let Some((n,)) = n
+            && end >= n
+        {
+            return Err(StorageError::invalid(
+                "end_index",
+                format!("stream {stream} has {n} samples, so indices run 0..={}", n - 1),
+            ));
+        }
+        Ok(())
+    }
+
+    pub async fn create_alignment(&mut self, demonstration_id: &str, new: NewAlignment) -> Result<Alignment> {
+        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id).await?.id;
+        let u = fetch_utterance(&mut self.tx, &new.utterance_id).await.map_err(|e| match e {
+            StorageError::NotFound { .. } => StorageError::invalid("utterance_id", "no such utterance"),
+            e => e,
+        })?;
+        if u.demonstration_id != demonstration_id {
+            return Err(StorageError::invalid("utterance_id", "the utterance belongs to another demonstration"));
+        }
+        let stream = require_name("stream", &new.stream)?;
+        self.check_alignment(&demonstration_id, &stream, new.start_index, new.end_index)
+            .await?;
+        let id = new_id();
+        let t = now();
+        sqlx::query(
+            "INSERT INTO alignment (id, demonstration_id, utterance_id, stream, start_index, end_index, source, created_at, updated_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&id)
+        .bind(&demonstration_id)
+        .bind(&new.utterance_id)
+        .bind(&stream)
+        .bind(new.start_index)
+        .bind(new.end_index)
+        .bind(require_name("source", &new.source)?)
+        .bind(t)
+        .bind(t)
+        .execute(&mut *self.tx)
+        .await?;
+        let a = fetch_alignment(&mut self.tx, &id).await?;
+        self.record_child(&demonstration_id, "alignment", &id, EventAction::Create, None, Some(&a)).await?;
+        Ok(a)
+    }
+
+    pub async fn update_alignment(&mut self, id: &str, expected_revision: i64, patch: AlignmentPatch) -> Result<Alignment> {
+        let before = fetch_alignment(&mut self.tx, id).await?;
+        check_revision("alignment", id, expected_revision, before.revision)?;
+        let start = patch.start_index.unwrap_or(before.start_index);
+        let end = patch.end_index.unwrap_or(before.end_index);
+        self.check_alignment(&before.demonstration_id, &before.stream, start, end)
+            .await?;
+        sqlx::query(
+            "UPDATE alignment SET start_index = ?, end_index = ?, revision = revision + 1, updated_at = ? WHERE id = ?",
+        )
+        .bind(start)
+        .bind(end)
+        .bind(now())
+        .bind(id)
+        .execute(&mut *self.tx)
+        .await?;
+        let after = fetch_alignment(&mut self.tx, id).await?;
+        self.record_child(&after.demonstration_id, "alignment", id, EventAction::Update, Some(&before), Some(&after))
+            .await?;
+        Ok(after)
+    }
+
+    pub async fn delete_alignment(&mut self, id: &str, expected_revision: i64) -> Result<()> {
+        let before = fetch_alignment(&mut self.tx, id).await?;
+        check_revision("alignment", id, expected_revision, before.revision)?;
+        sqlx::query("DELETE FROM alignment WHERE id = ?").bind(id).execute(&mut *self.tx).await?;
+        self.record_child(&before.demonstration_id, "alignment", id, EventAction::Delete, Some(&before), None)
+            .await
+    }
+
+    pub async fn create_label(&mut self, demonstration_id: &str, new: NewLabel) -> Result<Label> {
+        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id).await?.id;
+        let tier = require_name("tier", &new.tier)?;
+        check_span("start", new.start, "end", new.end)?;
+        limit_len("value", &new.value, MAX_TEXT)?;
+        let id = new_id();
+        let t = now();
+        sqlx::query(
+            "INSERT INTO label (id, demonstration_id, tier, unit, start, end, value, source, created_at, updated_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&id)
+        .bind(&demonstration_id)
+        .bind(&tier)
+        .bind(new.unit)
+        .bind(new.start)
+        .bind(new.end)
+        .bind(&new.value)
+        .bind(require_name("source", &new.source)?)
+        .bind(t)
+        .bind(t)
+        .execute(&mut *self.tx)
+        .await?;
+        let l = fetch_label(&mut self.tx, &id).await?;
+        self.record_child(&demonstration_id, "label", &id, EventAction::Create, None, Some(&l)).await?;
+        Ok(l)
+    }
+
+    pub async fn update_label(&mut self, id: &str, expected_revision: i64, patch: LabelPatch) -> Result<Label> {
+        let before = fetch_label(&mut self.tx, id).await?;
+        check_revision("label", id, expected_revision, before.revision)?;
+        let tier = match &patch.tier {
+            Some(t) => require_name("tier", t)?,
+            None => before.tier.clone(),
+        };
+        let start = patch.start.unwrap_or(before.start);
+        let end = patch.end.unwrap_or(before.end);
+        check_span("start", start, "end", end)?;
+        let value = patch.value.unwrap_or_else(|| before.value.clone());
+        limit_len("value", &value, MAX_TEXT)?;
+        sqlx::query(
+            "UPDATE label SET tier = ?, start = ?, end = ?, value = ?, revision = revision + 1, updated_at = ? WHERE id = ?",
+        )
+        .bind(&tier)
+        .bind(start)
+        .bind(end)
+        .bind(&value)
+        .bind(now())
+        .bind(id)
+        .execute(&mut *self.tx)
+        .await?;
+        let after = fetch_label(&mut self.tx, id).await?;
+        self.record_child(&after.demonstration_id, "label", id, EventAction::Update, Some(&before), Some(&after))
+            .await?;
+        Ok(after)
+    }
+
+    pub async fn delete_label(&mut self, id: &str, expected_revision: i64) -> Result<()> {
+        let before = fetch_label(&mut self.tx, id).await?;
+        check_revision("label", id, expected_revision, before.revision)?;
+        sqlx::query("DELETE FROM label WHERE id = ?").bind(id).execute(&mut *self.tx).await?;
+        self.record_child(&before.demonstration_id, "label", id, EventAction::Delete, Some(&before), None)
+            .await
+    }
+}

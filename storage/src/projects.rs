@@ -1,0 +1,113 @@
+//! Projects: one task domain each.
+
+use crate::db::{limit_len, new_id, now, require_name, WriteTx};
+use crate::error::check_revision;
+use crate::events::Scope;
+use crate::page::{Page, PageRequest};
+use crate::types::{EventAction, NewProject, Project, ProjectPatch};
+use crate::{Result, Store, StorageError};
+use sqlx::SqliteConnection;
+
+const SELECT_PROJECT: &str = "SELECT p.id, p.name, p.description, p.revision, p.created_at, p.updated_at,
+        (SELECT count(*) FROM demonstration d WHERE d.project_id = p.id AND d.deleted_at IS NULL) AS demonstration_count
+     FROM project p WHERE p.deleted_at IS NULL";
+
+pub(crate) async fn fetch_project(conn: &mut SqliteConnection, id: &str) -> Result<Project> {
+    sqlx::query_as(&format!("{SELECT_PROJECT} AND p.id = ?"))
+        .bind(id)
+        .fetch_optional(conn)
+        .await?
+        .ok_or_else(|| StorageError::not_found("project", id))
+}
+
+impl Store {
+    pub async fn project(&self, id: &str) -> Result<Project> {
+        fetch_project(&mut *self.read.acquire().await?, id).await
+    }
+
+    /// Projects in creation order; `q` filters by a case-insensitive substring of the name.
+    pub async fn projects(&self, q: Option<&str>, page: &PageRequest) -> Result<Page<Project>> {
+        let size = page.size();
+        let pattern = q.map(|q| format!("%{}%", q.to_lowercase()));
+        let rows: Vec<Project> = sqlx::query_as(&format!(
+            "{SELECT_PROJECT} AND (? IS NULL OR p.id > ?) AND (? IS NULL OR lower(p.name) LIKE ?) ORDER BY p.id LIMIT ?"
+        ))
+        .bind(&page.cursor)
+        .bind(&page.cursor)
+        .bind(&pattern)
+        .bind(&pattern)
+        .bind(size as i64 + 1)
+        .fetch_all(&self.read)
+        .await?;
+        Ok(Page::from_rows(rows, size, |p| p.id.clone()))
+    }
+}
+
+impl WriteTx {
+    pub async fn create_project(&mut self, new: NewProject) -> Result<Project> {
+        let name = require_name("name", &new.name)?;
+        limit_len("description", &new.description, 10_000)?;
+        let id = new_id();
+        let t = now();
+        sqlx::query("INSERT INTO project (id, name, description, created_at, updated_at) VALUES (?, ?, ?, ?, ?)")
+            .bind(&id)
+            .bind(&name)
+            .bind(&new.description)
+            .bind(t)
+            .bind(t)
+            .execute(&mut *self.tx)
+            .await?;
+        let project = fetch_project(&mut self.tx, &id).await?;
+        let scope = Scope {
+            project_id: Some(&id),
+            demonstration_id: None,
+        };
+        self.record(scope, "project", &id, EventAction::Create, None, Some(&project))
+            .await?;
+        Ok(project)
+    }
+
+    pub async fn update_project(&mut self, id: &str, expected_revision: i64, patch: ProjectPatch) -> Result<Project> {
+        let before = fetch_project(&mut self.tx, id).await?;
+        check_revision("project", id, expected_revision, before.revision)?;
+        let name = match &patch.name {
+            Some(n) => require_name("name", n)?,
+            None => before.name.clone(),
+        };
+        let description = patch.description.unwrap_or_else(|| before.description.clone());
+        limit_len("description", &description, 10_000)?;
+        sqlx::query("UPDATE project SET name = ?, description = ?, revision = revision + 1, updated_at = ? WHERE id = ?")
+            .bind(&name)
+            .bind(&description)
+            .bind(now())
+            .bind(id)
+            .execute(&mut *self.tx)
+            .await?;
+        let after = fetch_project(&mut self.tx, id).await?;
+        let scope = Scope {
+            project_id: Some(id),
+            demonstration_id: None,
+        };
+        self.record(scope, "project", id, EventAction::Update, Some(&before), Some(&after))
+            .await?;
+        Ok(after)
+    }
+
+    /// Soft delete: the project and its demonstrations disappear from every
+    /// read, but the rows stay, so the history keeps meaning something.
+    pub async fn delete_project(&mut self, id: &str, expected_revision: i64) -> Result<()> {
+        let before = fetch_project(&mut self.tx, id).await?;
+        check_revision("project", id, expected_revision, before.revision)?;
+        sqlx::query("UPDATE project SET deleted_at = ?, revision = revision + 1 WHERE id = ?")
+            .bind(now())
+            .bind(id)
+            .execute(&mut *self.tx)
+            .await?;
+        let scope = Scope {
+            project_id: Some(id),
+            demonstration_id: None,
+        };
+        self.record(scope, "project", id, EventAction::Delete, Some(&before), None)
+            .await
+    }
+}
