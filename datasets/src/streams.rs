@@ -37,11 +37,16 @@ impl FormatError {
     pub fn from_json(e: serde_path_to_error::Error<serde_json::Error>) -> Self {
         let path = e.path().to_string();
         let inner = e.into_inner();
+        let (line, column) = (inner.line() as u64, inner.column() as u64);
+        // serde_json ends its message with the position, which we report apart.
+        let text = inner.to_string();
+        let suffix = format!(" at line {line} column {column}");
+        let message = text.strip_suffix(&suffix).unwrap_or(&text).to_string();
         FormatError {
-            line: Some(inner.line() as u64),
-            column: Some(inner.column() as u64),
+            line: Some(line),
+            column: Some(column),
             field: (path != "." && !path.is_empty()).then_some(path),
-            message: inner.to_string(),
+            message,
         }
     }
 }

@@ -1,1 +1,5 @@
-fn main() {}
+//! The `taskstudio` binary: see [`taskstudio::cli`].
+
+fn main() -> std::process::ExitCode {
+    taskstudio::cli::main()
+}

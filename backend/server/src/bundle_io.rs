@@ -1,0 +1,308 @@
+//! Moving projects in and out as bundles (see `taskstudio_datasets::bundle`).
+//!
+//! Import checks the whole bundle first, copies its media into the blob store,
+//! then creates everything in one transaction: a bad bundle, or a crash half
+//! way, leaves nothing behind (media copied before a failed commit are
+//! unreferenced and swept later). Export writes what the studio holds now.
+
+use crate::error::ApiError;
+use crate::failpoint;
+use anyhow::Context;
+use std::collections::HashMap;
+use std::future::Future;
+use std::path::Path;
+use taskstudio_datasets::bundle::{
+    self, extension_for, AlignmentEntry, BundleWriter, DemonstrationEntry, LabelEntry, Manifest, MediaEntry,
+    ProjectEntry, StreamEntry, UtteranceEntry,
+};
+use taskstudio_datasets::streams::write_csv;
+use taskstudio_storage::*;
+
+/// What an import made.
+#[derive(Debug, Clone)]
+pub struct ImportReport {
+    pub project: Project,
+    pub demonstrations: usize,
+    pub utterances: usize,
+    pub media_files: usize,
+}
+
+/// Why an import failed: the bundle is bad, or the studio is.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    #[error("{0}")]
+    Bundle(#[from] bundle::BundleError),
+    #[error("{location}: {source}")]
+    Rejected { location: String, source: StorageError },
+    #[error(transparent)]
+    Storage(#[from] StorageError),
+    #[error(transparent)]
+    Other(#[from] anyhow::Error),
+}
+
+impl From<ImportError> for ApiError {
+    fn from(e: ImportError) -> Self {
+        match e {
+            ImportError::Bundle(b) => b.into(),
+            ImportError::Rejected { location, source } => ApiError::bad_request(format!("{location}: {source}")).with_field(location),
+            ImportError::Storage(s) => s.into(),
+            ImportError::Other(o) => o.into(),
+        }
+    }
+}
+
+fn parse_enum<T: serde::de::DeserializeOwned>(value: &str) -> Option<T> {
+    serde_json::from_value(serde_json::Value::String(value.to_string())).ok()
+}
+
+/// Imports a bundle directory or `.tar` as a new project.
+pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportReport, ImportError> {
+    let owned = path.to_path_buf();
+    let b = tokio::task::spawn_blocking(move || bundle::read(&owned))
+        .await
+        .context("bundle reader")??;
+    // Media first, outside the transaction: copying gigabytes must not hold the write lock.
+    let mut blobs: HashMap<String, BlobRef> = HashMap::new();
+    for (d, demo) in b.manifest.demonstrations.iter().enumerate() {
+        for (slot, media) in [("video", &demo.video), ("audio", &demo.audio)] {
+            let Some(media) = media else { continue };
+            let blob = store.blobs().put_file(&b.file(&media.path)).await?;
+            if let Some(expected) = &media.sha256
+                && *expected != blob.sha256
+            {
+                return Err(ImportError::Rejected {
+                    location: format!("demonstrations[{d}].{slot}.sha256"),
+                    source: StorageError::Invalid {
+                        field: "sha256".into(),
+                        message: format!("the file hashes to {}, the manifest says {expected}", blob.sha256),
+                    },
+                });
+            }
+            blobs.insert(media.path.clone(), blob);
+        }
+    }
+    let m = &b.manifest;
+    let mut tx = store.write(actor).await?;
+    let project = tx
+        .create_project(NewProject {
+            name: m.project.name.clone(),
+            description: m.project.description.clone(),
+        })
+        .await
+        .map_err(|e| rejected("project", e))?;
+    let mut utterance_count = 0;
+    for (d, demo) in m.demonstrations.iter().enumerate() {
+        let at = format!("demonstrations[{d}]");
+        let created = tx
+            .create_demonstration(
+                &project.id,
+                NewDemonstration {
+                    name: demo.name.clone(),
+                    teacher: demo.teacher.clone(),
+                    notes: demo.notes.clone(),
+                },
+            )
+            .await
+            .map_err(|e| rejected(&at, e))?;
+        for (kind, media) in [(MediaKind::Video, &demo.video), (MediaKind::Audio, &demo.audio)] {
+            if let Some(media) = media {
+                let blob = &blobs[&media.path];
+                tx.attach_media(&created.id, kind, blob, &media.media_type, None)
+                    .await
+                    .map_err(|e| rejected(&format!("{at}.{}", kind.as_str()), e))?;
+            }
+        }
+        for (s, (entry, parsed)) in demo.streams.iter().zip(&b.streams[d]).enumerate() {
+            tx.put_stream(&created.id, &entry.name, &entry.kind, parsed.schema.clone(), &parsed.samples, None)
+                .await
+                .map_err(|e| rejected(&format!("{at}.streams[{s}]"), e))?;
+        }
+        let mut utterance_ids = HashMap::new();
+        for (u, entry) in demo.utterances.iter().enumerate() {
+            let made = tx
+                .create_utterance(
+                    &created.id,
+                    NewUtterance {
+                        start_ms: entry.start_ms,
+                        end_ms: entry.end_ms,
+                        text: entry.text.clone(),
+                        speaker: entry.speaker.clone(),
+                        source: parse_enum(&entry.source).unwrap_or_default(),
+                        verb_frame: entry.verb_frame.clone(),
+                    },
+                )
+                .await
+                .map_err(|e| rejected(&format!("{at}.utterances[{u}]"), e))?;
+            utterance_ids.insert(entry.id.as_str(), made.id);
+        }
+        utterance_count += demo.utterances.len();
+        for (a, entry) in demo.alignments.iter().enumerate() {
+            tx.create_alignment(
+                &created.id,
+                NewAlignment {
+                    utterance_id: utterance_ids[entry.utterance_id.as_str()].clone(),
+                    stream: entry.stream.clone(),
+                    start_index: entry.start_index,
+                    end_index: entry.end_index,
+                    source: entry.source.clone(),
+                },
+            )
+            .await
+            .map_err(|e| rejected(&format!("{at}.alignments[{a}]"), e))?;
+        }
+        for (l, entry) in demo.labels.iter().enumerate() {
+            tx.create_label(
+                &created.id,
+                NewLabel {
+                    tier: entry.tier.clone(),
+                    unit: parse_enum(&entry.unit).unwrap_or_default(),
+                    start: entry.start,
+                    end: entry.end,
+                    value: entry.value.clone(),
+                    source: entry.source.clone(),
+                },
+            )
+            .await
+            .map_err(|e| rejected(&format!("{at}.labels[{l}]"), e))?;
+        }
+    }
+    failpoint::hit("import.before_commit").await;
+    tx.commit().await?;
+    Ok(ImportReport {
+        project: store.project(&project.id).await?,
+        demonstrations: m.demonstrations.len(),
+        utterances: utterance_count,
+        media_files: blobs.len(),
+    })
+}
+
+fn rejected(location: &str, source: StorageError) -> ImportError {
+    match source {
+        StorageError::Invalid { .. } | StorageError::NotFound { .. } => ImportError::Rejected {
+            location: location.to_string(),
+            source,
+        },
+        other => ImportError::Storage(other),
+    }
+}
+
+/// Reads every page of a list.
+async fn all<T, F, Fut>(mut fetch: F) -> Result<Vec<T>, StorageError>
+where
+    F: FnMut(PageRequest) -> Fut,
+    Fut: Future<Output = Result<Page<T>, StorageError>>,
+{
+    let mut out = Vec::new();
+    let mut cursor = None;
+    loop {
+        let page = fetch(PageRequest {
+            cursor: cursor.take(),
+            limit: Some(500),
+        })
+        .await?;
+        out.extend(page.items);
+        match page.next_cursor {
+            Some(c) => cursor = Some(c),
+            None => return Ok(out),
+        }
+    }
+}
+
+/// Exports a project to `out`: a directory, or a `.tar` when the name ends so.
+/// Returns the manifest written.
+pub async fn export(store: &Store, project_id: &str, out: &Path) -> anyhow::Result<Manifest> {
+    let as_tar = out.extension().is_some_and(|e| e == "tar");
+    let staging = if as_tar { Some(tempfile::tempdir()?) } else { None };
+    let root = staging.as_ref().map(|t| t.path().join("bundle")).unwrap_or_else(|| out.to_path_buf());
+    let writer = BundleWriter::create(&root).with_context(|| format!("cannot write {}", root.display()))?;
+    let project = store.project(project_id).await?;
+    let demonstrations = all(|p| async move { store.demonstrations(project_id, &DemonstrationFilter::default(), &p).await }).await?;
+    let mut entries = Vec::new();
+    for (d, demo) in demonstrations.iter().enumerate() {
+        let media_entry = |media: &Option<Media>| -> anyhow::Result<Option<MediaEntry>> {
+            let Some(media) = media else { return Ok(None) };
+            let path = format!("media/{}.{}", media.sha256, extension_for(&media.media_type));
+            writer.copy_file(&path, &store.blobs().path(&media.sha256)?)?;
+            Ok(Some(MediaEntry {
+                path,
+                media_type: media.media_type.clone(),
+                sha256: Some(media.sha256.clone()),
+            }))
+        };
+        let (video, audio) = (media_entry(&demo.video)?, media_entry(&demo.audio)?);
+        let mut streams = Vec::new();
+        for summary in &demo.streams {
+            let (summary, samples) = store.stream(&demo.id, &summary.name).await?;
+            let path = format!("streams/d{d}/{}.csv", summary.name);
+            writer.write_file(&path, write_csv(summary.schema.as_deref(), &samples).as_bytes())?;
+            streams.push(StreamEntry {
+                name: summary.name,
+                kind: summary.kind,
+                path,
+            });
+        }
+        let utterances = all(|p| async move { store.utterances(&demo.id, &UtteranceFilter::default(), &p).await }).await?;
+        let alignments = all(|p| async move { store.alignments(&demo.id, &p).await }).await?;
+        let labels = all(|p| async move { store.labels(&demo.id, None, &p).await }).await?;
+        let enum_text = |v: serde_json::Value| v.as_str().unwrap_or_default().to_string();
+        entries.push(DemonstrationEntry {
+            id: demo.id.clone(),
+            name: demo.name.clone(),
+            teacher: demo.teacher.clone(),
+            notes: demo.notes.clone(),
+            video,
+            audio,
+            streams,
+            utterances: utterances
+                .into_iter()
+                .map(|u| UtteranceEntry {
+                    id: u.id,
+                    start_ms: u.start_ms,
+                    end_ms: u.end_ms,
+                    text: u.text,
+                    speaker: u.speaker,
+                    source: enum_text(serde_json::to_value(u.source).unwrap_or_default()),
+                    verb_frame: u.verb_frame,
+                })
+                .collect(),
+            alignments: alignments
+                .into_iter()
+                .map(|a| AlignmentEntry {
+                    id: a.id,
+                    utterance_id: a.utterance_id,
+                    stream: a.stream,
+                    start_index: a.start_index,
+                    end_index: a.end_index,
+                    source: a.source,
+                })
+                .collect(),
+            labels: labels
+                .into_iter()
+                .map(|l| LabelEntry {
+                    id: l.id,
+                    tier: l.tier,
+                    unit: enum_text(serde_json::to_value(l.unit).unwrap_or_default()),
+                    start: l.start,
+                    end: l.end,
+                    value: l.value,
+                    source: l.source,
+                })
+                .collect(),
+        });
+    }
+    let manifest = Manifest {
+        format: bundle::FORMAT.into(),
+        version: bundle::VERSION,
+        project: ProjectEntry {
+            id: Some(project.id.clone()),
+            name: project.name.clone(),
+            description: project.description.clone(),
+        },
+        demonstrations: entries,
+    };
+    let root = writer.finish(&manifest)?;
+    if as_tar {
+        bundle::pack_tar(&root, out).with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    Ok(manifest)
+}

@@ -1,0 +1,183 @@
+//! The command line: `serve`, `import`, `export`, `migrate`. Every flag can
+//! also come from the environment (`TASKSTUDIO_ADDR`, `TASKSTUDIO_DATA_DIR`,
+//! `TASKSTUDIO_DATABASE_URL`, …).
+
+use crate::state::{AppState, ServerConfig};
+use crate::{app, bundle_io, sample};
+use anyhow::Context;
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Duration;
+use taskstudio_storage::Store;
+
+#[derive(Debug, Parser)]
+#[command(name = "taskstudio", version, about = "A teaching studio for robots")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Args)]
+struct StoreArgs {
+    /// Where the database and media live.
+    #[arg(long, env = "TASKSTUDIO_DATA_DIR", default_value = "./data", global = true)]
+    data_dir: PathBuf,
+    /// A database URL instead of <data-dir>/taskstudio.db (e.g. sqlite:///srv/ts.db).
+    #[arg(long, env = "TASKSTUDIO_DATABASE_URL", global = true)]
+    database_url: Option<String>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the studio: the API and the web UI.
+    Serve {
+        /// Address to listen on.
+        #[arg(long, env = "TASKSTUDIO_ADDR", default_value = "127.0.0.1:8080")]
+        addr: String,
+        /// The built web UI.
+        #[arg(long, env = "TASKSTUDIO_WEB_DIR", default_value = "web/dist")]
+        web_dir: PathBuf,
+        /// Largest media upload, in bytes.
+        #[arg(long, env = "TASKSTUDIO_MAX_UPLOAD_BYTES", default_value_t = 2 << 30)]
+        max_upload_bytes: u64,
+        /// Time limit for API requests other than media transfers, in seconds.
+        #[arg(long, env = "TASKSTUDIO_REQUEST_TIMEOUT_S", default_value_t = 30)]
+        request_timeout_s: u64,
+        /// Do not load the sample project on first start.
+        #[arg(long, env = "TASKSTUDIO_NO_SAMPLE")]
+        no_sample: bool,
+        #[command(flatten)]
+        store: StoreArgs,
+    },
+    /// Import a bundle (directory or .tar) as a new project.
+    Import {
+        path: PathBuf,
+        #[command(flatten)]
+        store: StoreArgs,
+    },
+    /// Export a project as a bundle (a directory, or a .tar if PATH ends so).
+    Export {
+        #[arg(long)]
+        project: String,
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        store: StoreArgs,
+    },
+    /// Apply pending database migrations and list them.
+    Migrate {
+        #[command(flatten)]
+        store: StoreArgs,
+    },
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| "info,tower_http=warn,sqlx=warn".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let runtime = match tokio::runtime::Runtime::new() {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: cannot start the runtime: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    match runtime.block_on(run(cli.command)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
+    Store::open(&store.data_dir, store.database_url.as_deref())
+        .await
+        .with_context(|| format!("cannot open the data directory {}", store.data_dir.display()))
+}
+
+async fn run(command: Command) -> anyhow::Result<()> {
+    match command {
+        Command::Serve {
+            addr,
+            web_dir,
+            max_upload_bytes,
+            request_timeout_s,
+            no_sample,
+            store,
+        } => {
+            let db = open(&store).await?;
+            let swept = db.blobs().sweep(&db.referenced_blobs().await?, Duration::from_secs(3600))?;
+            if swept.partial_files + swept.orphan_blobs > 0 {
+                tracing::info!(
+                    "removed {} unfinished upload(s) and {} unreferenced blob(s)",
+                    swept.partial_files,
+                    swept.orphan_blobs
+                );
+            }
+            if !no_sample {
+                sample::load_if_first_start(&db).await.context("loading the sample project")?;
+            }
+            if !web_dir.join("index.html").is_file() {
+                tracing::warn!("no UI at {} (build it with `make web`)", web_dir.display());
+            }
+            let config = ServerConfig {
+                max_upload_bytes,
+                request_timeout: Duration::from_secs(request_timeout_s),
+                web_dir: Some(web_dir),
+                ..ServerConfig::default()
+            };
+            let listener = tokio::net::TcpListener::bind(&addr)
+                .await
+                .with_context(|| format!("cannot listen on {addr}"))?;
+            tracing::info!("taskstudio listening on http://{}", listener.local_addr()?);
+            let state = AppState {
+                store: db.clone(),
+                config: Arc::new(config),
+            };
+            app::serve(listener, state).await?;
+            db.close().await;
+            Ok(())
+        }
+        Command::Import { path, store } => {
+            let db = open(&store).await?;
+            let report = bundle_io::import(&db, &path, "cli").await?;
+            println!(
+                "imported project {} {:?}: {} demonstrations, {} utterances, {} media files",
+                report.project.id, report.project.name, report.demonstrations, report.utterances, report.media_files
+            );
+            db.close().await;
+            Ok(())
+        }
+        Command::Export { project, out, store } => {
+            let db = open(&store).await?;
+            let manifest = bundle_io::export(&db, &project, &out).await?;
+            println!(
+                "exported {:?} ({} demonstrations) to {}",
+                manifest.project.name,
+                manifest.demonstrations.len(),
+                out.display()
+            );
+            db.close().await;
+            Ok(())
+        }
+        Command::Migrate { store } => {
+            let db = open(&store).await?;
+            let applied = db.applied_migrations().await?;
+            for (version, description) in Store::known_migrations() {
+                let state = if applied.contains(&version) { "applied" } else { "pending" };
+                println!("{version} {description}: {state}");
+            }
+            db.close().await;
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,23 @@
+//! The taskstudio server: the HTTP API (axum), the CLI, and the glue between
+//! storage, datasets and the learners.
+//!
+//! - [`app`]: the router (API under `/api/v1`, `/healthz`, the OpenAPI document,
+//!   the built UI) and graceful serving.
+//! - [`routes`]: one module per resource; handlers extract, call storage, map.
+//! - [`error`]: the one error type, rendered as `application/problem+json`.
+//! - [`extract`]: JSON, query, `If-Match` and actor extractors.
+//! - [`bundle_io`]: bundle import and export; [`sample`]: the first-start sample.
+//! - [`cli`]: `taskstudio serve | import | export | migrate`.
+
+pub mod app;
+pub mod bundle_io;
+pub mod cli;
+pub mod error;
+pub mod extract;
+pub mod failpoint;
+pub mod openapi;
+pub mod routes;
+pub mod sample;
+pub mod state;
+
+pub use state::{AppState, ServerConfig};

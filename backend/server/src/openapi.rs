@@ -1,0 +1,65 @@
+//! The OpenAPI 3.1 document, generated from the handlers' `#[utoipa::path]`
+//! attributes and the domain types' schemas; served at `/api/v1/openapi.json`
+//! and kept as a snapshot in `web/src/api/openapi.json`, from which the web
+//! client's types are generated.
+
+use serde::Serialize;
+use taskstudio_storage::{Alignment, Demonstration, Event, Label, Project, Utterance};
+use utoipa::{OpenApi, ToSchema};
+
+#[derive(Debug, OpenApi)]
+#[openapi(
+    info(
+        title = "taskstudio API",
+        description = "A teaching studio for robots: projects, demonstrations with media and numeric \
+            streams, utterances, alignments, labels and their history. Lists are cursor-paginated \
+            (`{items, next_cursor}`); versioned resources carry an ETag that PATCH and DELETE must \
+            send back as If-Match; errors are application/problem+json.",
+        license(name = "MIT")
+    ),
+    components(schemas(crate::error::Problem, StreamData)),
+    tags(
+        (name = "projects"), (name = "demonstrations"), (name = "media"), (name = "streams"),
+        (name = "utterances"), (name = "alignments"), (name = "labels"), (name = "history")
+    )
+)]
+pub struct ApiDoc;
+
+/// A stream's samples as JSON: `values[i]` holds the `dim` values at `t_ms[i]`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct StreamData {
+    pub name: String,
+    pub kind: String,
+    pub dim: i64,
+    pub schema: Option<Vec<String>>,
+    pub t_ms: Vec<i64>,
+    pub values: Vec<Vec<f32>>,
+}
+
+macro_rules! page_schema {
+    ($($page:ident of $item:ty),* $(,)?) => {$(
+        /// One page of a list; pass `next_cursor` as `cursor` for the next (null on the last page).
+        #[derive(Debug, ToSchema)]
+        #[allow(dead_code)] // a schema only: handlers return the generic storage Page
+        pub struct $page {
+            pub items: Vec<$item>,
+            pub next_cursor: Option<String>,
+        }
+    )*};
+}
+
+page_schema!(
+    ProjectPage of Project,
+    DemonstrationPage of Demonstration,
+    UtterancePage of Utterance,
+    AlignmentPage of Alignment,
+    LabelPage of Label,
+    EventPage of Event,
+);
+
+/// The document as pretty JSON, the form the snapshot is kept in.
+pub fn document_json(doc: &utoipa::openapi::OpenApi) -> String {
+    let mut s = doc.to_pretty_json().unwrap_or_default();
+    s.push('\n');
+    s
+}

@@ -1,0 +1,122 @@
+//! `/demonstrations/{id}/media/{video|audio}`: raw uploads streamed into the
+//! blob store under a size limit, and downloads that honour `Range` so the
+//! browser's video element can seek.
+
+use super::versioned;
+use crate::error::{ApiError, ApiResult, Problem};
+use crate::extract::{Actor, OptionalIfMatch};
+use crate::failpoint;
+use crate::state::AppState;
+use axum::body::Body;
+use axum::extract::{Path, Request, State};
+use axum::http::{header, HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
+use futures_util::StreamExt;
+use taskstudio_storage::{Demonstration, MediaKind};
+use tower::ServiceExt;
+use tower_http::services::ServeFile;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(put_media, get_media))
+}
+
+fn media_kind(kind: &str) -> ApiResult<MediaKind> {
+    match kind {
+        "video" => Ok(MediaKind::Video),
+        "audio" => Ok(MediaKind::Audio),
+        _ => Err(ApiError::not_found(format!("no media slot {kind:?}; use video or audio"))),
+    }
+}
+
+fn too_large(limit: u64) -> ApiError {
+    ApiError::new(
+        StatusCode::PAYLOAD_TOO_LARGE,
+        "too-large",
+        format!("uploads are limited to {limit} bytes (set --max-upload-bytes to change it)"),
+    )
+}
+
+/// Upload a demonstration's video or audio as the raw request body.
+#[utoipa::path(put, path = "/demonstrations/{id}/media/{kind}", tag = "media",
+    params(("id" = String, Path), ("kind" = String, Path, description = "video or audio"),
+        ("If-Match" = Option<String>, Header, description = "the demonstration's ETag, to refuse a stale replace")),
+    request_body(content = Vec<u8>, content_type = "video/webm", description = "the file, as is; its Content-Type is kept"),
+    responses((status = 200, body = Demonstration, headers(("ETag" = String))), (status = 404, body = Problem),
+        (status = 412, body = Problem), (status = 413, body = Problem), (status = 415, body = Problem)))]
+async fn put_media(
+    State(app): State<AppState>,
+    Path((id, kind)): Path<(String, String)>,
+    OptionalIfMatch(revision): OptionalIfMatch,
+    Actor(actor): Actor,
+    headers: HeaderMap,
+    body: Body,
+) -> ApiResult<Response> {
+    let kind = media_kind(&kind)?;
+    let media_type = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .map(|v| v.split(';').next().unwrap_or("").trim().to_ascii_lowercase())
+        .unwrap_or_default();
+    if !media_type.starts_with(&format!("{}/", kind.as_str())) {
+        return Err(ApiError::new(
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            "unsupported-media-type",
+            format!("a {} upload needs Content-Type {}/…, not {media_type:?}", kind.as_str(), kind.as_str()),
+        ));
+    }
+    app.store.demonstration(&id).await?;
+    let limit = app.config.max_upload_bytes;
+    let declared = headers
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<u64>().ok());
+    if declared.is_some_and(|n| n > limit) {
+        return Err(too_large(limit));
+    }
+    // Dropping the writer on any early return deletes the partial file.
+    let mut writer = app.store.blobs().begin().await?;
+    let mut stream = body.into_data_stream();
+    while let Some(chunk) = stream.next().await {
+        let chunk = chunk.map_err(|e| ApiError::bad_request(format!("the upload broke off: {e}")))?;
+        if writer.size() + chunk.len() as u64 > limit {
+            return Err(too_large(limit));
+        }
+        writer.write(&chunk).await?;
+        failpoint::hit("upload.after_chunk").await;
+    }
+    let blob = writer.finish().await?;
+    let mut tx = app.store.write(&actor).await?;
+    let d = tx.attach_media(&id, kind, &blob, &media_type, revision).await?;
+    tx.commit().await?;
+    Ok(versioned(StatusCode::OK, d.revision, d))
+}
+
+/// Download a demonstration's video or audio; `Range` requests get 206.
+#[utoipa::path(get, path = "/demonstrations/{id}/media/{kind}", tag = "media",
+    params(("id" = String, Path), ("kind" = String, Path, description = "video or audio"),
+        ("Range" = Option<String>, Header)),
+    responses((status = 200, description = "the file", content_type = "application/octet-stream"),
+        (status = 206, description = "part of the file"), (status = 404, body = Problem), (status = 416)))]
+async fn get_media(
+    State(app): State<AppState>,
+    Path((id, kind)): Path<(String, String)>,
+    request: Request,
+) -> ApiResult<Response> {
+    let media = app.store.media(&id, media_kind(&kind)?).await?;
+    let path = app.store.blobs().path(&media.sha256)?;
+    let mime: mime::Mime = media.media_type.parse().unwrap_or(mime::APPLICATION_OCTET_STREAM);
+    let response = ServeFile::new_with_mime(path, &mime)
+        .oneshot(request)
+        .await
+        .unwrap_or_else(|never| match never {});
+    let mut response = response.map(Body::new).into_response();
+    // Content never changes under a hash, but the slot can be replaced: revalidate.
+    let headers = response.headers_mut();
+    headers.insert(header::CACHE_CONTROL, header::HeaderValue::from_static("no-cache"));
+    if let Ok(etag) = format!("\"{}\"", media.sha256).parse() {
+        headers.insert(header::ETAG, etag);
+    }
+    Ok(response)
+}

@@ -1,0 +1,52 @@
+//! The HTTP API under `/api/v1`: one module per resource, each with its own
+//! `router()`, merged here together with the OpenAPI document they describe.
+//! Any other path under `/api/` is a JSON 404, never the UI's index page.
+
+mod annotations;
+mod demonstrations;
+mod events;
+mod media;
+mod projects;
+mod streams;
+
+use crate::error::ApiError;
+use crate::openapi::ApiDoc;
+use crate::state::AppState;
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::any;
+use axum::Json;
+use serde::Serialize;
+use tower_http::timeout::TimeoutLayer;
+use utoipa::OpenApi;
+use utoipa_axum::router::OpenApiRouter;
+
+/// The API routes and the OpenAPI document generated from them.
+pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenApi) {
+    let timed = OpenApiRouter::new()
+        .merge(projects::router())
+        .merge(demonstrations::router())
+        .merge(streams::router())
+        .merge(annotations::router())
+        .merge(events::router())
+        .layer(axum::extract::DefaultBodyLimit::max(state.config.max_body_bytes))
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::REQUEST_TIMEOUT,
+            state.config.request_timeout,
+        ));
+    // Media transfers stream for as long as they take and have their own size limit.
+    let v1 = OpenApiRouter::new().merge(timed).merge(media::router());
+    let (router, doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .nest("/api/v1", v1)
+        .split_for_parts();
+    (router.route("/api/{*rest}", any(api_not_found)), doc)
+}
+
+async fn api_not_found() -> ApiError {
+    ApiError::not_found("no such API path; GET /api/v1/openapi.json lists them")
+}
+
+/// A JSON response for a versioned resource, with its revision as the ETag.
+pub(crate) fn versioned<T: Serialize>(status: StatusCode, revision: i64, body: T) -> Response {
+    (status, [(header::ETAG, format!("\"{revision}\""))], Json(body)).into_response()
+}

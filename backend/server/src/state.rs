@@ -1,0 +1,36 @@
+//! The state every handler shares.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+use taskstudio_storage::Store;
+
+/// What the server was started with.
+#[derive(Debug, Clone)]
+pub struct ServerConfig {
+    /// Largest media upload accepted, in bytes (413 past it).
+    pub max_upload_bytes: u64,
+    /// Largest JSON or stream body, in bytes.
+    pub max_body_bytes: usize,
+    /// Time limit for every request except media transfers.
+    pub request_timeout: Duration,
+    /// The built UI (web/dist); `None` or missing serves a hint instead.
+    pub web_dir: Option<PathBuf>,
+}
+
+impl Default for ServerConfig {
+    fn default() -> Self {
+        ServerConfig {
+            max_upload_bytes: 2 << 30,
+            max_body_bytes: 64 << 20,
+            request_timeout: Duration::from_secs(30),
+            web_dir: None,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct AppState {
+    pub store: Store,
+    pub config: Arc<ServerConfig>,
+}

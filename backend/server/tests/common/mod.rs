@@ -1,0 +1,130 @@
+//! An in-process server on a free loopback port over a temporary data
+//! directory, and a small HTTP client for the tests.
+#![allow(dead_code)] // each test binary uses a different part
+
+use std::sync::Arc;
+use std::time::Duration;
+use taskstudio::{AppState, ServerConfig};
+use taskstudio_storage::Store;
+
+pub struct TestServer {
+    pub base: String,
+    pub state: AppState,
+    pub dir: tempfile::TempDir,
+    client: reqwest::Client,
+}
+
+pub struct Reply {
+    pub status: u16,
+    pub headers: reqwest::header::HeaderMap,
+    pub body: Vec<u8>,
+}
+
+impl Reply {
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::from_slice(&self.body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.text()))
+    }
+
+    pub fn text(&self) -> String {
+        String::from_utf8_lossy(&self.body).to_string()
+    }
+
+    pub fn header(&self, name: &str) -> Option<String> {
+        self.headers.get(name).and_then(|v| v.to_str().ok()).map(str::to_string)
+    }
+
+    pub fn etag(&self) -> String {
+        self.header("etag").expect("an ETag")
+    }
+}
+
+impl TestServer {
+    pub async fn start() -> TestServer {
+        Self::start_with(ServerConfig::default()).await
+    }
+
+    pub async fn start_with(config: ServerConfig) -> TestServer {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path(), None).await.unwrap();
+        let state = AppState {
+            store,
+            config: Arc::new(config),
+        };
+        let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+        let base = format!("http://{}", listener.local_addr().unwrap());
+        let app = taskstudio::app::router(state.clone());
+        tokio::spawn(async move { axum::serve(listener, app).await });
+        TestServer {
+            base,
+            state,
+            dir,
+            client: reqwest::Client::builder().timeout(Duration::from_secs(60)).build().unwrap(),
+        }
+    }
+
+    pub fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.base)
+    }
+
+    pub async fn send(&self, req: reqwest::RequestBuilder) -> Reply {
+        let r = req.send().await.unwrap();
+        Reply {
+            status: r.status().as_u16(),
+            headers: r.headers().clone(),
+            body: r.bytes().await.unwrap().to_vec(),
+        }
+    }
+
+    pub async fn get(&self, path: &str) -> Reply {
+        self.send(self.client.get(self.url(path))).await
+    }
+
+    pub async fn post(&self, path: &str, body: serde_json::Value) -> Reply {
+        self.send(self.client.post(self.url(path)).json(&body)).await
+    }
+
+    pub async fn post_raw(&self, path: &str, content_type: &str, body: &'static str) -> Reply {
+        self.send(self.client.post(self.url(path)).header("content-type", content_type).body(body))
+            .await
+    }
+
+    pub async fn patch(&self, path: &str, if_match: Option<&str>, body: serde_json::Value) -> Reply {
+        let mut req = self.client.patch(self.url(path)).json(&body);
+        if let Some(tag) = if_match {
+            req = req.header("if-match", tag);
+        }
+        self.send(req).await
+    }
+
+    pub async fn delete(&self, path: &str, if_match: Option<&str>) -> Reply {
+        let mut req = self.client.delete(self.url(path));
+        if let Some(tag) = if_match {
+            req = req.header("if-match", tag);
+        }
+        self.send(req).await
+    }
+
+    pub async fn put(&self, path: &str, content_type: &str, body: Vec<u8>) -> Reply {
+        self.send(self.client.put(self.url(path)).header("content-type", content_type).body(body))
+            .await
+    }
+
+    pub fn client(&self) -> &reqwest::Client {
+        &self.client
+    }
+
+    /// A project with one demonstration: (project id, demonstration id).
+    pub async fn project_with_demonstration(&self) -> (String, String) {
+        let p = self.post("/api/v1/projects", serde_json::json!({"name": "Folding"})).await;
+        assert_eq!(p.status, 201, "{}", p.text());
+        let pid = p.json()["id"].as_str().unwrap().to_string();
+        let d = self
+            .post(
+                &format!("/api/v1/projects/{pid}/demonstrations"),
+                serde_json::json!({"name": "demo 1", "teacher": "Ana"}),
+            )
+            .await;
+        assert_eq!(d.status, 201, "{}", d.text());
+        (pid, d.json()["id"].as_str().unwrap().to_string())
+    }
+}
