@@ -13,7 +13,7 @@
 //! every problem it finds with where it is, before anything is imported.
 //! Ids in a bundle only tie its parts together; an import gives new ids.
 
-use crate::streams::{parse_csv, FormatError, ParsedStream};
+use crate::streams::{FormatError, ParsedStream, parse_csv};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::fmt;
@@ -280,8 +280,10 @@ pub fn read(path: &Path) -> Result<Bundle, BundleError> {
 
 fn unpack_tar(path: &Path) -> Result<tempfile::TempDir, BundleError> {
     let loc = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| BundleError::one(&loc, format!("cannot open: {e}")))?;
-    let dir = tempfile::tempdir().map_err(|e| BundleError::one(&loc, format!("no temporary space: {e}")))?;
+    let file = std::fs::File::open(path)
+        .map_err(|e| BundleError::one(&loc, format!("cannot open: {e}")))?;
+    let dir = tempfile::tempdir()
+        .map_err(|e| BundleError::one(&loc, format!("no temporary space: {e}")))?;
     let mut archive = tar::Archive::new(file);
     let entries = archive
         .entries()
@@ -318,11 +320,14 @@ fn unpack_tar(path: &Path) -> Result<tempfile::TempDir, BundleError> {
                 location: format!("{loc}: {name}"),
                 line: None,
                 column: None,
-                message: "only plain files and directories are allowed (no links or devices)".into(),
+                message: "only plain files and directories are allowed (no links or devices)"
+                    .into(),
             });
             continue;
         };
-        result.map_err(|e| BundleError::one(format!("{loc}: {name}"), format!("cannot unpack: {e}")))?;
+        result.map_err(|e| {
+            BundleError::one(format!("{loc}: {name}"), format!("cannot unpack: {e}"))
+        })?;
     }
     if problems.is_empty() {
         Ok(dir)
@@ -375,10 +380,19 @@ impl Checker<'_> {
 
     fn check(&mut self, m: &Manifest) -> Vec<Vec<ParsedStream>> {
         if m.format != FORMAT {
-            self.problem("manifest.json format", format!("is {:?}, expected {FORMAT:?}", m.format));
+            self.problem(
+                "manifest.json format",
+                format!("is {:?}, expected {FORMAT:?}", m.format),
+            );
         }
         if m.version != VERSION {
-            self.problem("manifest.json version", format!("{} is not supported (this studio reads {VERSION})", m.version));
+            self.problem(
+                "manifest.json version",
+                format!(
+                    "{} is not supported (this studio reads {VERSION})",
+                    m.version
+                ),
+            );
         }
         if m.project.name.trim().is_empty() {
             self.problem("manifest.json project.name", "must not be empty");
@@ -393,11 +407,17 @@ impl Checker<'_> {
             if demo.name.trim().is_empty() {
                 self.problem(format!("{at}.name"), "must not be empty");
             }
-            for (slot, media, prefix) in [("video", &demo.video, "video/"), ("audio", &demo.audio, "audio/")] {
+            for (slot, media, prefix) in [
+                ("video", &demo.video, "video/"),
+                ("audio", &demo.audio, "audio/"),
+            ] {
                 if let Some(media) = media {
                     self.file(&format!("{at}.{slot}.path"), &media.path);
                     if !media.media_type.starts_with(prefix) {
-                        self.problem(format!("{at}.{slot}.media_type"), format!("{:?} is not {prefix}*", media.media_type));
+                        self.problem(
+                            format!("{at}.{slot}.media_type"),
+                            format!("{:?} is not {prefix}*", media.media_type),
+                        );
                     }
                 }
             }
@@ -406,12 +426,18 @@ impl Checker<'_> {
             for (s, stream) in demo.streams.iter().enumerate() {
                 let sat = format!("{at}.streams[{s}]");
                 if stream_lengths.contains_key(&stream.name) {
-                    self.problem(format!("{sat}.name"), format!("duplicate stream {:?}", stream.name));
+                    self.problem(
+                        format!("{sat}.name"),
+                        format!("duplicate stream {:?}", stream.name),
+                    );
                 }
                 let Some(file) = self.file(&format!("{sat}.path"), &stream.path) else {
                     continue;
                 };
-                match std::fs::read(&file).map_err(|e| FormatError::at_line(0, e.to_string())).and_then(|b| parse_csv(&b)) {
+                match std::fs::read(&file)
+                    .map_err(|e| FormatError::at_line(0, e.to_string()))
+                    .and_then(|b| parse_csv(&b))
+                {
                     Ok(p) => {
                         stream_lengths.insert(stream.name.clone(), p.samples.len() as i64);
                         parsed.push(p);
@@ -434,7 +460,10 @@ impl Checker<'_> {
                 utterance_ids.insert(utt.id.as_str());
                 self.span(&format!("{uat}.end_ms"), utt.start_ms, utt.end_ms);
                 if !UTTERANCE_SOURCES.contains(&utt.source.as_str()) {
-                    self.problem(format!("{uat}.source"), format!("{:?} is not one of {UTTERANCE_SOURCES:?}", utt.source));
+                    self.problem(
+                        format!("{uat}.source"),
+                        format!("{:?} is not one of {UTTERANCE_SOURCES:?}", utt.source),
+                    );
                 }
             }
             for (a, al) in demo.alignments.iter().enumerate() {
@@ -445,14 +474,20 @@ impl Checker<'_> {
                 if !utterance_ids.contains(al.utterance_id.as_str()) {
                     self.problem(
                         format!("{aat}.utterance_id"),
-                        format!("{:?} is not an utterance of this demonstration", al.utterance_id),
+                        format!(
+                            "{:?} is not an utterance of this demonstration",
+                            al.utterance_id
+                        ),
                     );
                 }
                 self.span(&format!("{aat}.end_index"), al.start_index, al.end_index);
                 if let Some(&n) = stream_lengths.get(&al.stream)
                     && al.end_index >= n
                 {
-                    self.problem(format!("{aat}.end_index"), format!("stream {:?} has only {n} samples", al.stream));
+                    self.problem(
+                        format!("{aat}.end_index"),
+                        format!("stream {:?} has only {n} samples", al.stream),
+                    );
                 }
             }
             for (l, label) in demo.labels.iter().enumerate() {
@@ -464,7 +499,10 @@ impl Checker<'_> {
                     self.problem(format!("{lat}.tier"), "must not be empty");
                 }
                 if label.unit != "ms" && label.unit != "state" {
-                    self.problem(format!("{lat}.unit"), format!("{:?} is neither \"ms\" nor \"state\"", label.unit));
+                    self.problem(
+                        format!("{lat}.unit"),
+                        format!("{:?} is neither \"ms\" nor \"state\"", label.unit),
+                    );
                 }
                 self.span(&format!("{lat}.end"), label.start, label.end);
             }
@@ -489,11 +527,14 @@ impl BundleWriter {
             ));
         }
         std::fs::create_dir_all(root)?;
-        Ok(BundleWriter { root: root.to_path_buf() })
+        Ok(BundleWriter {
+            root: root.to_path_buf(),
+        })
     }
 
     fn target(&self, relative: &str) -> std::io::Result<PathBuf> {
-        let rel = safe_relative_path(relative).map_err(|m| std::io::Error::new(std::io::ErrorKind::InvalidInput, m))?;
+        let rel = safe_relative_path(relative)
+            .map_err(|m| std::io::Error::new(std::io::ErrorKind::InvalidInput, m))?;
         let target = self.root.join(rel);
         if let Some(parent) = target.parent() {
             std::fs::create_dir_all(parent)?;
@@ -589,7 +630,13 @@ mod tests {
             "alignments": [{"id": "a1", "utterance_id": "u1", "start_index": 0, "end_index": 1}],
             "labels": [{"id": "l1", "tier": "primitive", "start": 0, "end": 900, "value": "fold"}]
         }]));
-        let dir = bundle_dir(&m, &[("media/v.webm", "x"), ("streams/d1/states.csv", "t_ms,a\n0,1\n10,2\n")]);
+        let dir = bundle_dir(
+            &m,
+            &[
+                ("media/v.webm", "x"),
+                ("streams/d1/states.csv", "t_ms,a\n0,1\n10,2\n"),
+            ],
+        );
         let b = read(dir.path()).unwrap();
         assert_eq!(b.streams[0][0].samples.len(), 2);
         assert_eq!(b.manifest.demonstrations[0].labels[0].unit, "ms");
@@ -622,7 +669,10 @@ mod tests {
 
     #[test]
     fn bad_json_names_line_and_column() {
-        let dir = bundle_dir("{\n \"format\": \"taskstudio-bundle\",\n \"version\": 1,\n \"project\": {\"name\": 3}}", &[]);
+        let dir = bundle_dir(
+            "{\n \"format\": \"taskstudio-bundle\",\n \"version\": 1,\n \"project\": {\"name\": 3}}",
+            &[],
+        );
         let e = read(dir.path()).unwrap_err();
         assert_eq!(e.problems[0].line, Some(4));
         assert!(e.problems[0].location.contains("project.name"), "{e}");
@@ -637,7 +687,9 @@ mod tests {
         let mut header = tar::Header::new_gnu();
         header.set_size(body.len() as u64);
         header.set_cksum();
-        builder.append_data(&mut header, MANIFEST, body.as_bytes()).unwrap();
+        builder
+            .append_data(&mut header, MANIFEST, body.as_bytes())
+            .unwrap();
         let mut header = tar::Header::new_gnu();
         header.set_size(1);
         // set_path refuses "..", so write the name bytes directly, as a hostile tool would.
@@ -655,7 +707,8 @@ mod tests {
     fn written_bundles_read_back_from_tar() {
         let dir = tempfile::tempdir().unwrap();
         let w = BundleWriter::create(&dir.path().join("b")).unwrap();
-        w.write_file("streams/d/states.csv", b"t_ms,a\n0,1\n").unwrap();
+        w.write_file("streams/d/states.csv", b"t_ms,a\n0,1\n")
+            .unwrap();
         let m: Manifest = serde_json::from_str(&manifest(serde_json::json!([{
             "id": "d", "name": "demo", "streams": [{"name": "states", "kind": "states", "path": "streams/d/states.csv"}]
         }])))

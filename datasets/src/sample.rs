@@ -8,8 +8,8 @@
 //! simulator of the AoG work replaces this with a faithful one.
 
 use crate::bundle::{
-    AlignmentEntry, BundleWriter, DemonstrationEntry, LabelEntry, Manifest, MediaEntry, ProjectEntry, StreamEntry,
-    UtteranceEntry, FORMAT, VERSION,
+    AlignmentEntry, BundleWriter, DemonstrationEntry, FORMAT, LabelEntry, Manifest, MediaEntry,
+    ProjectEntry, StreamEntry, UtteranceEntry, VERSION,
 };
 use crate::streams::write_csv;
 use crate::video::encode_webm;
@@ -52,7 +52,9 @@ const STEP_MS: i64 = 2500;
 type Canvas = Vec<u8>;
 
 fn fill_polygon(c: &mut Canvas, pts: &[(f32, f32)], rgb: [u8; 3]) {
-    let (min_y, max_y) = pts.iter().fold((f32::MAX, f32::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let (min_y, max_y) = pts
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
     for y in (min_y.max(0.0) as u32)..=(max_y.min(H as f32 - 1.0) as u32) {
         let yc = y as f32 + 0.5;
         let mut xs: Vec<f32> = Vec::new();
@@ -97,14 +99,25 @@ fn draw_shirt(f: Fold) -> Canvas {
         }
         _ => {
             fill_polygon(&mut c, &rect(x_mid, y0, x1, y_mid), CLOTH);
-            fill_polygon(&mut c, &rect(x_mid + 4.0, y0 + 20.0, x1 - 4.0, y_mid - 4.0), FOLDED);
+            fill_polygon(
+                &mut c,
+                &rect(x_mid + 4.0, y0 + 20.0, x1 - 4.0, y_mid - 4.0),
+                FOLDED,
+            );
         }
     }
     if f.halves == 0 {
         // A sleeve hangs outward; folded, it lies mirrored on the torso.
-        let left = [(x0, y0), (x0 - 40.0, y0 + 40.0), (x0 - 25.0, y0 + 55.0), (x0, y0 + 30.0)];
+        let left = [
+            (x0, y0),
+            (x0 - 40.0, y0 + 40.0),
+            (x0 - 25.0, y0 + 55.0),
+            (x0, y0 + 30.0),
+        ];
         let right: Vec<(f32, f32)> = left.iter().map(|&(x, y)| (x0 + x1 - x, y)).collect();
-        let mirror = |pts: &[(f32, f32)], axis: f32| -> Vec<(f32, f32)> { pts.iter().map(|&(x, y)| (2.0 * axis - x, y)).collect() };
+        let mirror = |pts: &[(f32, f32)], axis: f32| -> Vec<(f32, f32)> {
+            pts.iter().map(|&(x, y)| (2.0 * axis - x, y)).collect()
+        };
         if f.left_sleeve {
             fill_polygon(&mut c, &mirror(&left, x0), FOLDED);
         } else {
@@ -128,14 +141,19 @@ fn measure(c: &Canvas) -> [f32; 3] {
             let i = ((y * W + x) * 3) as usize;
             if c[i..i + 3] != BACKGROUND {
                 area += 1;
-                (min_x, max_x, min_y, max_y) = (min_x.min(x), max_x.max(x), min_y.min(y), max_y.max(y));
+                (min_x, max_x, min_y, max_y) =
+                    (min_x.min(x), max_x.max(x), min_y.min(y), max_y.max(y));
             }
         }
     }
     if area == 0 {
         return [0.0; 3];
     }
-    [(max_x - min_x + 1) as f32, (max_y - min_y + 1) as f32, area as f32]
+    [
+        (max_x - min_x + 1) as f32,
+        (max_y - min_y + 1) as f32,
+        area as f32,
+    ]
 }
 
 fn draw_hand(c: &mut Canvas, (hx, hy): (f32, f32)) {
@@ -156,8 +174,14 @@ fn scripts() -> Vec<Script> {
         right_sleeve: false,
         halves: 0,
     };
-    let right = Fold { right_sleeve: true, ..flat };
-    let left = Fold { left_sleeve: true, ..flat };
+    let right = Fold {
+        right_sleeve: true,
+        ..flat
+    };
+    let left = Fold {
+        left_sleeve: true,
+        ..flat
+    };
     let both = Fold {
         left_sleeve: true,
         right_sleeve: true,
@@ -165,7 +189,11 @@ fn scripts() -> Vec<Script> {
     };
     let half = Fold { halves: 1, ..both };
     let quarter = Fold { halves: 2, ..both };
-    let step = |to, hand_target, label| Step { to, hand_target, label };
+    let step = |to, hand_target, label| Step {
+        to,
+        hand_target,
+        label,
+    };
     vec![
         Script {
             id: "demo-ana",
@@ -179,9 +207,24 @@ fn scripts() -> Vec<Script> {
                 step(quarter, (120.0, 100.0), "fold in half again"),
             ],
             speech: vec![
-                ("fold the right sleeve to the middle", "FOLD [PART: right sleeve] [POSITION: middle]", 0, 1),
-                ("now the left sleeve", "FOLD [PART: left sleeve] [POSITION: middle]", 1, 2),
-                ("fold it in half", "FOLD [PART: bottom] [MANNER: in half]", 2, 3),
+                (
+                    "fold the right sleeve to the middle",
+                    "FOLD [PART: right sleeve] [POSITION: middle]",
+                    0,
+                    1,
+                ),
+                (
+                    "now the left sleeve",
+                    "FOLD [PART: left sleeve] [POSITION: middle]",
+                    1,
+                    2,
+                ),
+                (
+                    "fold it in half",
+                    "FOLD [PART: bottom] [MANNER: in half]",
+                    2,
+                    3,
+                ),
                 ("and in half again", "FOLD [MANNER: in half]", 3, 4),
             ],
             complex: vec![("fold the sleeves", 0, 2), ("fold in quarters", 2, 4)],
@@ -198,8 +241,18 @@ fn scripts() -> Vec<Script> {
                 step(quarter, (120.0, 100.0), "fold in half again"),
             ],
             speech: vec![
-                ("fold both sleeves in", "FOLD [PART: sleeves] [POSITION: middle]", 0, 2),
-                ("then fold the t-shirt in half twice", "FOLD [PART: t-shirt] [MANNER: in half twice]", 2, 4),
+                (
+                    "fold both sleeves in",
+                    "FOLD [PART: sleeves] [POSITION: middle]",
+                    0,
+                    2,
+                ),
+                (
+                    "then fold the t-shirt in half twice",
+                    "FOLD [PART: t-shirt] [MANNER: in half twice]",
+                    2,
+                    4,
+                ),
             ],
             complex: vec![("fold the sleeves", 0, 2), ("fold in quarters", 2, 4)],
         },
@@ -221,7 +274,13 @@ fn frames(script: &Script) -> impl Iterator<Item = Vec<u8>> + '_ {
             let phase = (t - k as i64 * STEP_MS) as f32 / STEP_MS as f32;
             let reach = (phase * std::f32::consts::PI).sin();
             let target = script.steps[k + 1].hand_target;
-            draw_hand(&mut c, (rest.0 + (target.0 - rest.0) * reach, rest.1 + (target.1 - rest.1) * reach));
+            draw_hand(
+                &mut c,
+                (
+                    rest.0 + (target.0 - rest.0) * reach,
+                    rest.1 + (target.1 - rest.1) * reach,
+                ),
+            );
         }
         c
     })
@@ -325,7 +384,9 @@ pub fn write_bundle(dir: &Path, ffmpeg: Option<&Path>) -> std::io::Result<Manife
         project: ProjectEntry {
             id: None,
             name: PROJECT_NAME.into(),
-            description: "Two demonstrations of folding a T-shirt, with speech aligned to the key states.".into(),
+            description:
+                "Two demonstrations of folding a T-shirt, with speech aligned to the key states."
+                    .into(),
         },
         demonstrations,
     };

@@ -78,10 +78,9 @@ pub struct ParsedStream {
 }
 
 fn parse_value(text: &str, line: u64, column: &str) -> Result<f32, FormatError> {
-    let v: f32 = text
-        .trim()
-        .parse()
-        .map_err(|_| FormatError::at_line(line, format!("column {column}: {text:?} is not a number")))?;
+    let v: f32 = text.trim().parse().map_err(|_| {
+        FormatError::at_line(line, format!("column {column}: {text:?} is not a number"))
+    })?;
     if !v.is_finite() {
         return Err(FormatError::at_line(
             line,
@@ -92,9 +91,12 @@ fn parse_value(text: &str, line: u64, column: &str) -> Result<f32, FormatError> 
 }
 
 fn parse_time(text: &str, line: u64) -> Result<i64, FormatError> {
-    text.trim()
-        .parse()
-        .map_err(|_| FormatError::at_line(line, format!("t_ms: {text:?} is not a whole number of milliseconds")))
+    text.trim().parse().map_err(|_| {
+        FormatError::at_line(
+            line,
+            format!("t_ms: {text:?} is not a whole number of milliseconds"),
+        )
+    })
 }
 
 /// Parses a CSV stream. The first column must be `t_ms`; the header names the
@@ -109,14 +111,25 @@ pub fn parse_csv(data: &[u8]) -> Result<ParsedStream, FormatError> {
     let mut records = reader.records();
     let header = match records.next() {
         Some(r) => r.map_err(|e| csv_error(&e))?,
-        None => return Err(FormatError::at_line(1, "empty file: expected a header row starting with t_ms")),
+        None => {
+            return Err(FormatError::at_line(
+                1,
+                "empty file: expected a header row starting with t_ms",
+            ));
+        }
     };
     if header.get(0).map(|h| h.eq_ignore_ascii_case("t_ms")) != Some(true) {
-        return Err(FormatError::at_line(1, "the first column of the header must be t_ms"));
+        return Err(FormatError::at_line(
+            1,
+            "the first column of the header must be t_ms",
+        ));
     }
     let schema: Vec<String> = header.iter().skip(1).map(str::to_string).collect();
     if schema.is_empty() {
-        return Err(FormatError::at_line(1, "the header names no value columns after t_ms"));
+        return Err(FormatError::at_line(
+            1,
+            "the header names no value columns after t_ms",
+        ));
     }
     let mut samples = Samples::new(schema.len());
     let mut row = Vec::with_capacity(schema.len());
@@ -130,14 +143,21 @@ pub fn parse_csv(data: &[u8]) -> Result<ParsedStream, FormatError> {
         if record.len() != schema.len() + 1 {
             return Err(FormatError::at_line(
                 line,
-                format!("{} fields, but the header has {}", record.len(), schema.len() + 1),
+                format!(
+                    "{} fields, but the header has {}",
+                    record.len(),
+                    schema.len() + 1
+                ),
             ));
         }
         let t = parse_time(&record[0], line)?;
         if let Some(prev) = last_t
             && t <= prev
         {
-            return Err(FormatError::at_line(line, format!("t_ms {t} does not come after {prev}")));
+            return Err(FormatError::at_line(
+                line,
+                format!("t_ms {t} does not come after {prev}"),
+            ));
         }
         last_t = Some(t);
         row.clear();
@@ -184,7 +204,11 @@ pub fn parse_json(data: &[u8]) -> Result<ParsedStream, FormatError> {
     if s.t_ms.len() != s.values.len() {
         return Err(FormatError::in_field(
             "values",
-            format!("{} rows, but t_ms has {} times", s.values.len(), s.t_ms.len()),
+            format!(
+                "{} rows, but t_ms has {} times",
+                s.values.len(),
+                s.t_ms.len()
+            ),
         ));
     }
     let dim = s
@@ -193,27 +217,42 @@ pub fn parse_json(data: &[u8]) -> Result<ParsedStream, FormatError> {
         .or(s.values.first().map(Vec::len))
         .ok_or_else(|| FormatError::in_field("values", "no samples"))?;
     if dim == 0 {
-        return Err(FormatError::in_field("values", "samples need at least one value"));
+        return Err(FormatError::in_field(
+            "values",
+            "samples need at least one value",
+        ));
     }
     if let Some(schema) = &s.schema
         && schema.len() != dim
     {
-        return Err(FormatError::in_field("schema", format!("names {} dimensions, not {dim}", schema.len())));
+        return Err(FormatError::in_field(
+            "schema",
+            format!("names {} dimensions, not {dim}", schema.len()),
+        ));
     }
     let mut samples = Samples::new(dim);
     let mut row = Vec::with_capacity(dim);
     for (i, (t, values)) in s.t_ms.iter().zip(&s.values).enumerate() {
         if values.len() != dim {
-            return Err(FormatError::in_field(format!("values[{i}]"), format!("{} values, expected {dim}", values.len())));
+            return Err(FormatError::in_field(
+                format!("values[{i}]"),
+                format!("{} values, expected {dim}", values.len()),
+            ));
         }
         if i > 0 && *t <= s.t_ms[i - 1] {
-            return Err(FormatError::in_field(format!("t_ms[{i}]"), "times must strictly increase"));
+            return Err(FormatError::in_field(
+                format!("t_ms[{i}]"),
+                "times must strictly increase",
+            ));
         }
         row.clear();
         for (j, v) in values.iter().enumerate() {
             let f = *v as f32;
             if !f.is_finite() {
-                return Err(FormatError::in_field(format!("values[{i}][{j}]"), "out of the range of f32"));
+                return Err(FormatError::in_field(
+                    format!("values[{i}][{j}]"),
+                    "out of the range of f32",
+                ));
             }
             row.push(f);
         }
@@ -264,7 +303,10 @@ mod tests {
     #[test]
     fn csv_round_trips() {
         let p = parse_csv(b"t_ms,width,\"a,b\"\n0,1.5,2\n40,0.1,-3e-7\n").unwrap();
-        assert_eq!(p.schema.as_deref(), Some(&["width".to_string(), "a,b".to_string()][..]));
+        assert_eq!(
+            p.schema.as_deref(),
+            Some(&["width".to_string(), "a,b".to_string()][..])
+        );
         assert_eq!(p.samples.row(1), &[0.1, -3e-7]);
         let again = parse_csv(write_csv(p.schema.as_deref(), &p.samples).as_bytes()).unwrap();
         assert_eq!(again, p);
@@ -300,7 +342,10 @@ mod tests {
         assert_eq!(e.line, Some(3));
         let e = parse_json(br#"{"t_ms": [0], "values": [[1e300]]}"#).unwrap_err();
         assert_eq!(e.field.as_deref(), Some("values[0][0]"));
-        let ok = parse_json(br#"{"kind": "states", "schema": ["a"], "t_ms": [0, 5], "values": [[1], [2]]}"#).unwrap();
+        let ok = parse_json(
+            br#"{"kind": "states", "schema": ["a"], "t_ms": [0, 5], "values": [[1], [2]]}"#,
+        )
+        .unwrap();
         assert_eq!(ok.samples.len(), 2);
         assert_eq!(ok.kind.as_deref(), Some("states"));
     }

@@ -29,8 +29,24 @@ pub fn encode_webm(
     let mut child = Command::new(ffmpeg)
         .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y"])
         .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
-        .args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string(), "-i", "-"])
-        .args(["-c:v", "libvpx-vp9", "-deadline", "realtime", "-cpu-used", "8", "-b:v", "300k"])
+        .args([
+            "-s",
+            &format!("{width}x{height}"),
+            "-r",
+            &fps.to_string(),
+            "-i",
+            "-",
+        ])
+        .args([
+            "-c:v",
+            "libvpx-vp9",
+            "-deadline",
+            "realtime",
+            "-cpu-used",
+            "8",
+            "-b:v",
+            "300k",
+        ])
         .args(["-g", &fps.to_string(), "-pix_fmt", "yuv420p"])
         .arg(out)
         .stdin(Stdio::piped())
@@ -46,7 +62,10 @@ pub fn encode_webm(
         s
     });
     let written = (|| -> std::io::Result<()> {
-        let mut stdin = child.stdin.take().ok_or_else(|| std::io::Error::other("no stdin"))?;
+        let mut stdin = child
+            .stdin
+            .take()
+            .ok_or_else(|| std::io::Error::other("no stdin"))?;
         for frame in frames {
             stdin.write_all(&frame)?;
         }
@@ -56,7 +75,10 @@ pub fn encode_webm(
     let log = drain.join().unwrap_or_default();
     written?;
     if !status.success() {
-        return Err(std::io::Error::other(format!("ffmpeg failed ({status}): {}", log.trim())));
+        return Err(std::io::Error::other(format!(
+            "ffmpeg failed ({status}): {}",
+            log.trim()
+        )));
     }
     Ok(())
 }

@@ -1,12 +1,12 @@
 //! What teachers and models say about a demonstration: utterances (with their
 //! verb frames), alignments of utterances to state spans, and label tiers.
 
-use crate::db::{limit_len, new_id, now, require_name, WriteTx};
+use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::demonstrations::fetch_demonstration;
 use crate::error::check_revision;
-use crate::page::{split_cursor, Page, PageRequest};
+use crate::page::{Page, PageRequest, split_cursor};
 use crate::types::*;
-use crate::{Result, Store, StorageError};
+use crate::{Result, StorageError, Store};
 use sqlx::SqliteConnection;
 use taskstudio_learn::VerbFrame;
 
@@ -46,7 +46,8 @@ impl From<UtteranceRow> for Utterance {
 }
 
 // Children of a deleted demonstration (or project) are not found either.
-const LIVE_DEMONSTRATION: &str = "JOIN demonstration d ON d.id = x.demonstration_id AND d.deleted_at IS NULL
+const LIVE_DEMONSTRATION: &str =
+    "JOIN demonstration d ON d.id = x.demonstration_id AND d.deleted_at IS NULL
      JOIN project p ON p.id = d.project_id AND p.deleted_at IS NULL";
 
 fn check_span(start_field: &str, start: i64, end_field: &str, end: i64) -> Result<()> {
@@ -54,7 +55,10 @@ fn check_span(start_field: &str, start: i64, end_field: &str, end: i64) -> Resul
         return Err(StorageError::invalid(start_field, "must not be negative"));
     }
     if end < start {
-        return Err(StorageError::invalid(end_field, format!("must not be before {start_field}")));
+        return Err(StorageError::invalid(
+            end_field,
+            format!("must not be before {start_field}"),
+        ));
     }
     Ok(())
 }
@@ -144,7 +148,9 @@ impl Store {
         .fetch_all(&mut *conn)
         .await?;
         let items = rows.into_iter().map(Utterance::from).collect();
-        Ok(Page::from_rows(items, size, |u: &Utterance| format!("{}:{}", u.start_ms, u.id)))
+        Ok(Page::from_rows(items, size, |u: &Utterance| {
+            format!("{}:{}", u.start_ms, u.id)
+        }))
     }
 
     pub async fn alignment(&self, id: &str) -> Result<Alignment> {
@@ -152,7 +158,11 @@ impl Store {
     }
 
     /// A demonstration's alignments ordered by their first state.
-    pub async fn alignments(&self, demonstration_id: &str, page: &PageRequest) -> Result<Page<Alignment>> {
+    pub async fn alignments(
+        &self,
+        demonstration_id: &str,
+        page: &PageRequest,
+    ) -> Result<Page<Alignment>> {
         let mut conn = self.read.acquire().await?;
         fetch_demonstration(&mut conn, demonstration_id).await?;
         let size = page.size();
@@ -177,7 +187,9 @@ impl Store {
         .bind(size as i64 + 1)
         .fetch_all(&mut *conn)
         .await?;
-        Ok(Page::from_rows(rows, size, |a| format!("{}:{}", a.start_index, a.id)))
+        Ok(Page::from_rows(rows, size, |a| {
+            format!("{}:{}", a.start_index, a.id)
+        }))
     }
 
     pub async fn label(&self, id: &str) -> Result<Label> {
@@ -185,16 +197,21 @@ impl Store {
     }
 
     /// A demonstration's labels ordered by tier, then start; `tier` filters.
-    pub async fn labels(&self, demonstration_id: &str, tier: Option<&str>, page: &PageRequest) -> Result<Page<Label>> {
+    pub async fn labels(
+        &self,
+        demonstration_id: &str,
+        tier: Option<&str>,
+        page: &PageRequest,
+    ) -> Result<Page<Label>> {
         let mut conn = self.read.acquire().await?;
         fetch_demonstration(&mut conn, demonstration_id).await?;
         let size = page.size();
         // The cursor is "<start>:<id>" within one tier, prefixed by the tier.
         let (after_tier, after_start, after_id) = match &page.cursor {
             Some(c) => {
-                let (tier, rest) = c
-                    .split_once('\u{1f}')
-                    .ok_or_else(|| StorageError::invalid("cursor", "not a cursor this list handed out"))?;
+                let (tier, rest) = c.split_once('\u{1f}').ok_or_else(|| {
+                    StorageError::invalid("cursor", "not a cursor this list handed out")
+                })?;
                 let (n, id) = split_cursor(rest)?;
                 (Some(tier.to_string()), Some(n), Some(id.to_string()))
             }
@@ -218,13 +235,21 @@ impl Store {
         .bind(size as i64 + 1)
         .fetch_all(&mut *conn)
         .await?;
-        Ok(Page::from_rows(rows, size, |l| format!("{}\u{1f}{}:{}", l.tier, l.start, l.id)))
+        Ok(Page::from_rows(rows, size, |l| {
+            format!("{}\u{1f}{}:{}", l.tier, l.start, l.id)
+        }))
     }
 }
 
 impl WriteTx {
-    pub async fn create_utterance(&mut self, demonstration_id: &str, new: NewUtterance) -> Result<Utterance> {
-        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id).await?.id;
+    pub async fn create_utterance(
+        &mut self,
+        demonstration_id: &str,
+        new: NewUtterance,
+    ) -> Result<Utterance> {
+        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id)
+            .await?
+            .id;
         check_span("start_ms", new.start_ms, "end_ms", new.end_ms)?;
         limit_len("text", &new.text, MAX_TEXT)?;
         limit_len("speaker", &new.speaker, 500)?;
@@ -247,21 +272,39 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let u = fetch_utterance(&mut self.tx, &id).await?;
-        self.record_child(&demonstration_id, "utterance", &id, EventAction::Create, None, Some(&u)).await?;
+        self.record_child(
+            &demonstration_id,
+            "utterance",
+            &id,
+            EventAction::Create,
+            None,
+            Some(&u),
+        )
+        .await?;
         Ok(u)
     }
 
-    pub async fn update_utterance(&mut self, id: &str, expected_revision: i64, patch: UtterancePatch) -> Result<Utterance> {
+    pub async fn update_utterance(
+        &mut self,
+        id: &str,
+        expected_revision: i64,
+        patch: UtterancePatch,
+    ) -> Result<Utterance> {
         let before = fetch_utterance(&mut self.tx, id).await?;
         check_revision("utterance", id, expected_revision, before.revision)?;
         let start_ms = patch.start_ms.unwrap_or(before.start_ms);
         let end_ms = patch.end_ms.unwrap_or(before.end_ms);
         check_span("start_ms", start_ms, "end_ms", end_ms)?;
         let text = patch.text.unwrap_or_else(|| before.text.clone());
-        let speaker = patch.speaker.map(|s| s.trim().to_string()).unwrap_or_else(|| before.speaker.clone());
+        let speaker = patch
+            .speaker
+            .map(|s| s.trim().to_string())
+            .unwrap_or_else(|| before.speaker.clone());
         limit_len("text", &text, MAX_TEXT)?;
         limit_len("speaker", &speaker, 500)?;
-        let frame = patch.verb_frame.unwrap_or_else(|| before.verb_frame.clone());
+        let frame = patch
+            .verb_frame
+            .unwrap_or_else(|| before.verb_frame.clone());
         sqlx::query(
             "UPDATE utterance SET start_ms = ?, end_ms = ?, text = ?, speaker = ?, verb_frame = ?,
                revision = revision + 1, updated_at = ? WHERE id = ?",
@@ -276,8 +319,15 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let after = fetch_utterance(&mut self.tx, id).await?;
-        self.record_child(&after.demonstration_id, "utterance", id, EventAction::Update, Some(&before), Some(&after))
-            .await?;
+        self.record_child(
+            &after.demonstration_id,
+            "utterance",
+            id,
+            EventAction::Update,
+            Some(&before),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 
@@ -285,38 +335,71 @@ impl WriteTx {
     pub async fn delete_utterance(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_utterance(&mut self.tx, id).await?;
         check_revision("utterance", id, expected_revision, before.revision)?;
-        sqlx::query("DELETE FROM utterance WHERE id = ?").bind(id).execute(&mut *self.tx).await?;
-        self.record_child(&before.demonstration_id, "utterance", id, EventAction::Delete, Some(&before), None)
-            .await
+        sqlx::query("DELETE FROM utterance WHERE id = ?")
+            .bind(id)
+            .execute(&mut *self.tx)
+            .await?;
+        self.record_child(
+            &before.demonstration_id,
+            "utterance",
+            id,
+            EventAction::Delete,
+            Some(&before),
+            None,
+        )
+        .await
     }
 
     /// Checks an alignment's indices against the stream's length, when the stream exists.
-    async fn check_alignment(&mut self, demonstration_id: &str, stream: &str, start: i64, end: i64) -> Result<()> {
+    async fn check_alignment(
+        &mut self,
+        demonstration_id: &str,
+        stream: &str,
+        start: i64,
+        end: i64,
+    ) -> Result<()> {
         check_span("start_index", start, "end_index", end)?;
-        let n: Option<(i64,)> = sqlx::query_as("SELECT n_samples FROM stream WHERE demonstration_id = ? AND name = ?")
-            .bind(demonstration_id)
-            .bind(stream)
-            .fetch_optional(&mut *self.tx)
-            .await?;
+        let n: Option<(i64,)> =
+            sqlx::query_as("SELECT n_samples FROM stream WHERE demonstration_id = ? AND name = ?")
+                .bind(demonstration_id)
+                .bind(stream)
+                .fetch_optional(&mut *self.tx)
+                .await?;
         if let Some((n,)) = n
             && end >= n
         {
             return Err(StorageError::invalid(
                 "end_index",
-                format!("stream {stream} has {n} samples, so indices run 0..={}", n - 1),
+                format!(
+                    "stream {stream} has {n} samples, so indices run 0..={}",
+                    n - 1
+                ),
             ));
         }
         Ok(())
     }
 
-    pub async fn create_alignment(&mut self, demonstration_id: &str, new: NewAlignment) -> Result<Alignment> {
-        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id).await?.id;
-        let u = fetch_utterance(&mut self.tx, &new.utterance_id).await.map_err(|e| match e {
-            StorageError::NotFound { .. } => StorageError::invalid("utterance_id", "no such utterance"),
-            e => e,
-        })?;
+    pub async fn create_alignment(
+        &mut self,
+        demonstration_id: &str,
+        new: NewAlignment,
+    ) -> Result<Alignment> {
+        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id)
+            .await?
+            .id;
+        let u = fetch_utterance(&mut self.tx, &new.utterance_id)
+            .await
+            .map_err(|e| match e {
+                StorageError::NotFound { .. } => {
+                    StorageError::invalid("utterance_id", "no such utterance")
+                }
+                e => e,
+            })?;
         if u.demonstration_id != demonstration_id {
-            return Err(StorageError::invalid("utterance_id", "the utterance belongs to another demonstration"));
+            return Err(StorageError::invalid(
+                "utterance_id",
+                "the utterance belongs to another demonstration",
+            ));
         }
         let stream = require_name("stream", &new.stream)?;
         self.check_alignment(&demonstration_id, &stream, new.start_index, new.end_index)
@@ -339,11 +422,24 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let a = fetch_alignment(&mut self.tx, &id).await?;
-        self.record_child(&demonstration_id, "alignment", &id, EventAction::Create, None, Some(&a)).await?;
+        self.record_child(
+            &demonstration_id,
+            "alignment",
+            &id,
+            EventAction::Create,
+            None,
+            Some(&a),
+        )
+        .await?;
         Ok(a)
     }
 
-    pub async fn update_alignment(&mut self, id: &str, expected_revision: i64, patch: AlignmentPatch) -> Result<Alignment> {
+    pub async fn update_alignment(
+        &mut self,
+        id: &str,
+        expected_revision: i64,
+        patch: AlignmentPatch,
+    ) -> Result<Alignment> {
         let before = fetch_alignment(&mut self.tx, id).await?;
         check_revision("alignment", id, expected_revision, before.revision)?;
         let start = patch.start_index.unwrap_or(before.start_index);
@@ -360,21 +456,40 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let after = fetch_alignment(&mut self.tx, id).await?;
-        self.record_child(&after.demonstration_id, "alignment", id, EventAction::Update, Some(&before), Some(&after))
-            .await?;
+        self.record_child(
+            &after.demonstration_id,
+            "alignment",
+            id,
+            EventAction::Update,
+            Some(&before),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 
     pub async fn delete_alignment(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_alignment(&mut self.tx, id).await?;
         check_revision("alignment", id, expected_revision, before.revision)?;
-        sqlx::query("DELETE FROM alignment WHERE id = ?").bind(id).execute(&mut *self.tx).await?;
-        self.record_child(&before.demonstration_id, "alignment", id, EventAction::Delete, Some(&before), None)
-            .await
+        sqlx::query("DELETE FROM alignment WHERE id = ?")
+            .bind(id)
+            .execute(&mut *self.tx)
+            .await?;
+        self.record_child(
+            &before.demonstration_id,
+            "alignment",
+            id,
+            EventAction::Delete,
+            Some(&before),
+            None,
+        )
+        .await
     }
 
     pub async fn create_label(&mut self, demonstration_id: &str, new: NewLabel) -> Result<Label> {
-        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id).await?.id;
+        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id)
+            .await?
+            .id;
         let tier = require_name("tier", &new.tier)?;
         check_span("start", new.start, "end", new.end)?;
         limit_len("value", &new.value, MAX_TEXT)?;
@@ -397,11 +512,24 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let l = fetch_label(&mut self.tx, &id).await?;
-        self.record_child(&demonstration_id, "label", &id, EventAction::Create, None, Some(&l)).await?;
+        self.record_child(
+            &demonstration_id,
+            "label",
+            &id,
+            EventAction::Create,
+            None,
+            Some(&l),
+        )
+        .await?;
         Ok(l)
     }
 
-    pub async fn update_label(&mut self, id: &str, expected_revision: i64, patch: LabelPatch) -> Result<Label> {
+    pub async fn update_label(
+        &mut self,
+        id: &str,
+        expected_revision: i64,
+        patch: LabelPatch,
+    ) -> Result<Label> {
         let before = fetch_label(&mut self.tx, id).await?;
         check_revision("label", id, expected_revision, before.revision)?;
         let tier = match &patch.tier {
@@ -425,16 +553,33 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let after = fetch_label(&mut self.tx, id).await?;
-        self.record_child(&after.demonstration_id, "label", id, EventAction::Update, Some(&before), Some(&after))
-            .await?;
+        self.record_child(
+            &after.demonstration_id,
+            "label",
+            id,
+            EventAction::Update,
+            Some(&before),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 
     pub async fn delete_label(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_label(&mut self.tx, id).await?;
         check_revision("label", id, expected_revision, before.revision)?;
-        sqlx::query("DELETE FROM label WHERE id = ?").bind(id).execute(&mut *self.tx).await?;
-        self.record_child(&before.demonstration_id, "label", id, EventAction::Delete, Some(&before), None)
-            .await
+        sqlx::query("DELETE FROM label WHERE id = ?")
+            .bind(id)
+            .execute(&mut *self.tx)
+            .await?;
+        self.record_child(
+            &before.demonstration_id,
+            "label",
+            id,
+            EventAction::Delete,
+            Some(&before),
+            None,
+        )
+        .await
     }
 }

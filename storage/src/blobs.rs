@@ -44,7 +44,9 @@ pub struct SweepReport {
 }
 
 fn is_sha256(s: &str) -> bool {
-    s.len() == 64 && s.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+    s.len() == 64
+        && s.bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
 impl BlobStore {
@@ -64,7 +66,10 @@ impl BlobStore {
     }
 
     pub async fn begin(&self) -> Result<BlobWriter> {
-        let tmp_path = self.root.join("tmp").join(format!("{}.part", uuid::Uuid::now_v7()));
+        let tmp_path = self
+            .root
+            .join("tmp")
+            .join(format!("{}.part", uuid::Uuid::now_v7()));
         let std_file = std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
@@ -147,7 +152,10 @@ impl BlobStore {
 
 impl BlobWriter {
     pub async fn write(&mut self, chunk: &[u8]) -> Result<()> {
-        let file = self.file.as_mut().ok_or_else(|| StorageError::invalid("blob", "writer already finished"))?;
+        let file = self
+            .file
+            .as_mut()
+            .ok_or_else(|| StorageError::invalid("blob", "writer already finished"))?;
         file.write_all(chunk).await?;
         self.hasher.update(chunk);
         self.size += chunk.len() as u64;
@@ -162,7 +170,10 @@ impl BlobWriter {
     /// Flushes, hashes and moves the file into place (dropping it if the same
     /// content is already stored).
     pub async fn finish(mut self) -> Result<BlobRef> {
-        let mut file = self.file.take().ok_or_else(|| StorageError::invalid("blob", "writer already finished"))?;
+        let mut file = self
+            .file
+            .take()
+            .ok_or_else(|| StorageError::invalid("blob", "writer already finished"))?;
         file.flush().await?;
         file.sync_all().await?;
         drop(file);
@@ -206,12 +217,18 @@ mod tests {
         w.write(b"hello ").await.unwrap();
         w.write(b"world").await.unwrap();
         let a = w.finish().await.unwrap();
-        assert_eq!(a.sha256, "b94d27b9934d3e08a52e52d7da7dabfac484efe37a5380ee9088f7ace2efcde9");
+        assert_eq!(
+            a.sha256,
+            "b94d27b9934d3e08a52e52d7da7dabfac484efe37a5380ee9088f7ace2efcde9"
+        );
         assert_eq!(a.size_bytes, 11);
         let mut w = store.begin().await.unwrap();
         w.write(b"hello world").await.unwrap();
         assert_eq!(w.finish().await.unwrap(), a);
-        assert_eq!(std::fs::read(store.path(&a.sha256).unwrap()).unwrap(), b"hello world");
+        assert_eq!(
+            std::fs::read(store.path(&a.sha256).unwrap()).unwrap(),
+            b"hello world"
+        );
         assert!(store.partial_files().unwrap().is_empty());
     }
 
@@ -242,10 +259,20 @@ mod tests {
         let orphan = w.finish().await.unwrap();
         let referenced: HashSet<String> = [kept.sha256.clone()].into();
         let report = store.sweep(&referenced, Duration::ZERO).unwrap();
-        assert_eq!(report, SweepReport { partial_files: 1, orphan_blobs: 1 });
+        assert_eq!(
+            report,
+            SweepReport {
+                partial_files: 1,
+                orphan_blobs: 1
+            }
+        );
         assert!(store.path(&kept.sha256).unwrap().exists());
         assert!(!store.path(&orphan.sha256).unwrap().exists());
-        assert_eq!(store.partial_files().unwrap().len(), 1, "the live writer's file stays");
+        assert_eq!(
+            store.partial_files().unwrap().len(),
+            1,
+            "the live writer's file stays"
+        );
         live.write(b"!").await.unwrap();
         live.finish().await.unwrap();
     }

@@ -62,9 +62,10 @@ impl Store {
 
     /// The versions of the migrations applied to this database, oldest first.
     pub async fn applied_migrations(&self) -> Result<Vec<i64>> {
-        let rows: Vec<(i64,)> = sqlx::query_as("SELECT version FROM _sqlx_migrations WHERE success ORDER BY version")
-            .fetch_all(&self.read)
-            .await?;
+        let rows: Vec<(i64,)> =
+            sqlx::query_as("SELECT version FROM _sqlx_migrations WHERE success ORDER BY version")
+                .fetch_all(&self.read)
+                .await?;
         Ok(rows.into_iter().map(|(v,)| v).collect())
     }
 
@@ -91,19 +92,26 @@ impl Store {
 
     /// `PRAGMA integrity_check`: `Ok(())` when SQLite reports "ok".
     pub async fn integrity_check(&self) -> Result<()> {
-        let rows: Vec<(String,)> = sqlx::query_as("PRAGMA integrity_check").fetch_all(&self.read).await?;
+        let rows: Vec<(String,)> = sqlx::query_as("PRAGMA integrity_check")
+            .fetch_all(&self.read)
+            .await?;
         match rows.as_slice() {
             [(ok,)] if ok == "ok" => Ok(()),
             _ => Err(StorageError::invalid(
                 "database",
-                rows.into_iter().map(|(r,)| r).collect::<Vec<_>>().join("; "),
+                rows.into_iter()
+                    .map(|(r,)| r)
+                    .collect::<Vec<_>>()
+                    .join("; "),
             )),
         }
     }
 
     /// Every blob hash a row refers to (for the blob store's sweep).
     pub async fn referenced_blobs(&self) -> Result<std::collections::HashSet<String>> {
-        let rows: Vec<(String,)> = sqlx::query_as("SELECT sha256 FROM blob").fetch_all(&self.read).await?;
+        let rows: Vec<(String,)> = sqlx::query_as("SELECT sha256 FROM blob")
+            .fetch_all(&self.read)
+            .await?;
         Ok(rows.into_iter().map(|(s,)| s).collect())
     }
 
@@ -148,7 +156,10 @@ pub(crate) fn require_name(field: &str, value: &str) -> Result<String> {
 
 pub(crate) fn limit_len(field: &str, value: &str, max: usize) -> Result<()> {
     if value.chars().count() > max {
-        return Err(StorageError::invalid(field, format!("is longer than {max} characters")));
+        return Err(StorageError::invalid(
+            field,
+            format!("is longer than {max} characters"),
+        ));
     }
     Ok(())
 }

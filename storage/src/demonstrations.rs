@@ -2,17 +2,18 @@
 //! streams and utterances that the API shows with them.
 
 use crate::blobs::BlobRef;
-use crate::db::{limit_len, new_id, now, require_name, WriteTx};
+use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::error::check_revision;
 use crate::events::Scope;
 use crate::page::{Page, PageRequest};
 use crate::projects::fetch_project;
 use crate::streams::summaries_for;
 use crate::types::*;
-use crate::{Result, Store, StorageError};
+use crate::{Result, StorageError, Store};
 use sqlx::SqliteConnection;
 
-const SELECT_DEMONSTRATION: &str = "SELECT d.id, d.project_id, d.name, d.teacher, d.notes, d.revision,
+const SELECT_DEMONSTRATION: &str =
+    "SELECT d.id, d.project_id, d.name, d.teacher, d.notes, d.revision,
         d.created_at, d.updated_at,
         d.video_sha256, d.video_type, vb.size_bytes AS video_size,
         d.audio_sha256, d.audio_type, ab.size_bytes AS audio_size,
@@ -42,7 +43,13 @@ struct DemonstrationRow {
     utterance_count: i64,
 }
 
-fn media(id: &str, kind: MediaKind, sha: Option<String>, media_type: Option<String>, size: Option<i64>) -> Option<Media> {
+fn media(
+    id: &str,
+    kind: MediaKind,
+    sha: Option<String>,
+    media_type: Option<String>,
+    size: Option<i64>,
+) -> Option<Media> {
     Some(Media {
         sha256: sha?,
         size_bytes: size.unwrap_or(0),
@@ -54,8 +61,20 @@ fn media(id: &str, kind: MediaKind, sha: Option<String>, media_type: Option<Stri
 impl DemonstrationRow {
     fn into_demonstration(self, streams: Vec<StreamSummary>) -> Demonstration {
         Demonstration {
-            video: media(&self.id, MediaKind::Video, self.video_sha256, self.video_type, self.video_size),
-            audio: media(&self.id, MediaKind::Audio, self.audio_sha256, self.audio_type, self.audio_size),
+            video: media(
+                &self.id,
+                MediaKind::Video,
+                self.video_sha256,
+                self.video_type,
+                self.video_size,
+            ),
+            audio: media(
+                &self.id,
+                MediaKind::Audio,
+                self.audio_sha256,
+                self.audio_type,
+                self.audio_size,
+            ),
             id: self.id,
             project_id: self.project_id,
             name: self.name,
@@ -70,7 +89,10 @@ impl DemonstrationRow {
     }
 }
 
-pub(crate) async fn fetch_demonstration(conn: &mut SqliteConnection, id: &str) -> Result<Demonstration> {
+pub(crate) async fn fetch_demonstration(
+    conn: &mut SqliteConnection,
+    id: &str,
+) -> Result<Demonstration> {
     let row: DemonstrationRow = sqlx::query_as(&format!("{SELECT_DEMONSTRATION} AND d.id = ?"))
         .bind(id)
         .fetch_optional(&mut *conn)
@@ -127,7 +149,9 @@ impl Store {
                 r.into_demonstration(s)
             })
             .collect();
-        Ok(Page::from_rows(items, size, |d: &Demonstration| d.id.clone()))
+        Ok(Page::from_rows(items, size, |d: &Demonstration| {
+            d.id.clone()
+        }))
     }
 
     /// The stored file of a demonstration's media slot: (blob, media type).
@@ -137,12 +161,18 @@ impl Store {
             MediaKind::Video => d.video,
             MediaKind::Audio => d.audio,
         }
-        .ok_or_else(|| StorageError::not_found("media", &format!("{demonstration_id}/{}", kind.as_str())))
+        .ok_or_else(|| {
+            StorageError::not_found("media", &format!("{demonstration_id}/{}", kind.as_str()))
+        })
     }
 }
 
 impl WriteTx {
-    pub async fn create_demonstration(&mut self, project_id: &str, new: NewDemonstration) -> Result<Demonstration> {
+    pub async fn create_demonstration(
+        &mut self,
+        project_id: &str,
+        new: NewDemonstration,
+    ) -> Result<Demonstration> {
         fetch_project(&mut self.tx, project_id).await?;
         let name = require_name("name", &new.name)?;
         limit_len("teacher", &new.teacher, 500)?;
@@ -163,8 +193,15 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let d = fetch_demonstration(&mut self.tx, &id).await?;
-        self.record(scope(&d), "demonstration", &id, EventAction::Create, None, Some(&d))
-            .await?;
+        self.record(
+            scope(&d),
+            "demonstration",
+            &id,
+            EventAction::Create,
+            None,
+            Some(&d),
+        )
+        .await?;
         Ok(d)
     }
 
@@ -184,7 +221,10 @@ impl WriteTx {
             Some(n) => require_name("name", n)?,
             None => before.name.clone(),
         };
-        let teacher = patch.teacher.map(|t| t.trim().to_string()).unwrap_or_else(|| before.teacher.clone());
+        let teacher = patch
+            .teacher
+            .map(|t| t.trim().to_string())
+            .unwrap_or_else(|| before.teacher.clone());
         let notes = patch.notes.unwrap_or_else(|| before.notes.clone());
         limit_len("teacher", &teacher, 500)?;
         limit_len("notes", &notes, 10_000)?;
@@ -199,8 +239,15 @@ impl WriteTx {
         .execute(&mut *self.tx)
         .await?;
         let after = fetch_demonstration(&mut self.tx, id).await?;
-        self.record(scope(&after), "demonstration", id, EventAction::Update, Some(&before), Some(&after))
-            .await?;
+        self.record(
+            scope(&after),
+            "demonstration",
+            id,
+            EventAction::Update,
+            Some(&before),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 
@@ -208,13 +255,22 @@ impl WriteTx {
     pub async fn delete_demonstration(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_demonstration(&mut self.tx, id).await?;
         check_revision("demonstration", id, expected_revision, before.revision)?;
-        sqlx::query("UPDATE demonstration SET deleted_at = ?, revision = revision + 1 WHERE id = ?")
-            .bind(now())
-            .bind(id)
-            .execute(&mut *self.tx)
-            .await?;
-        self.record(scope(&before), "demonstration", id, EventAction::Delete, Some(&before), None)
-            .await
+        sqlx::query(
+            "UPDATE demonstration SET deleted_at = ?, revision = revision + 1 WHERE id = ?",
+        )
+        .bind(now())
+        .bind(id)
+        .execute(&mut *self.tx)
+        .await?;
+        self.record(
+            scope(&before),
+            "demonstration",
+            id,
+            EventAction::Delete,
+            Some(&before),
+            None,
+        )
+        .await
     }
 
     /// Points a media slot at a stored blob (recording the blob row if new) and
@@ -238,8 +294,12 @@ impl WriteTx {
             .execute(&mut *self.tx)
             .await?;
         let sql = match kind {
-            MediaKind::Video => "UPDATE demonstration SET video_sha256 = ?, video_type = ?, revision = revision + 1, updated_at = ? WHERE id = ?",
-            MediaKind::Audio => "UPDATE demonstration SET audio_sha256 = ?, audio_type = ?, revision = revision + 1, updated_at = ? WHERE id = ?",
+            MediaKind::Video => {
+                "UPDATE demonstration SET video_sha256 = ?, video_type = ?, revision = revision + 1, updated_at = ? WHERE id = ?"
+            }
+            MediaKind::Audio => {
+                "UPDATE demonstration SET audio_sha256 = ?, audio_type = ?, revision = revision + 1, updated_at = ? WHERE id = ?"
+            }
         };
         sqlx::query(sql)
             .bind(&blob.sha256)
@@ -249,23 +309,36 @@ impl WriteTx {
             .execute(&mut *self.tx)
             .await?;
         let after = fetch_demonstration(&mut self.tx, id).await?;
-        self.record(scope(&after), "demonstration", id, EventAction::Update, Some(&before), Some(&after))
-            .await?;
+        self.record(
+            scope(&after),
+            "demonstration",
+            id,
+            EventAction::Update,
+            Some(&before),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 
     /// Bumps a demonstration's revision after a change to one of its parts
     /// (streams), checking `expected_revision` when given.
-    pub(crate) async fn touch_demonstration(&mut self, id: &str, expected_revision: Option<i64>) -> Result<Demonstration> {
+    pub(crate) async fn touch_demonstration(
+        &mut self,
+        id: &str,
+        expected_revision: Option<i64>,
+    ) -> Result<Demonstration> {
         let d = fetch_demonstration(&mut self.tx, id).await?;
         if let Some(expected) = expected_revision {
             check_revision("demonstration", id, expected, d.revision)?;
         }
-        sqlx::query("UPDATE demonstration SET revision = revision + 1, updated_at = ? WHERE id = ?")
-            .bind(now())
-            .bind(id)
-            .execute(&mut *self.tx)
-            .await?;
+        sqlx::query(
+            "UPDATE demonstration SET revision = revision + 1, updated_at = ? WHERE id = ?",
+        )
+        .bind(now())
+        .bind(id)
+        .execute(&mut *self.tx)
+        .await?;
         Ok(d)
     }
 }

@@ -1,10 +1,10 @@
 //! The event history: one row per change, written inside the change's own
 //! transaction, holding the entity as it was before and after.
 
-use crate::db::{now, WriteTx};
+use crate::db::{WriteTx, now};
 use crate::page::{Page, PageRequest};
 use crate::types::{Event, EventAction, Timestamp};
-use crate::{Result, Store, StorageError};
+use crate::{Result, StorageError, Store};
 use serde::Serialize;
 
 /// Where an event belongs, so histories can be read per project or demonstration.
@@ -72,15 +72,17 @@ impl WriteTx {
         before: Option<&T>,
         after: Option<&T>,
     ) -> Result<()> {
-        let (project_id,): (String,) = sqlx::query_as("SELECT project_id FROM demonstration WHERE id = ?")
-            .bind(demonstration_id)
-            .fetch_one(&mut *self.tx)
-            .await?;
+        let (project_id,): (String,) =
+            sqlx::query_as("SELECT project_id FROM demonstration WHERE id = ?")
+                .bind(demonstration_id)
+                .fetch_one(&mut *self.tx)
+                .await?;
         let scope = Scope {
             project_id: Some(&project_id),
             demonstration_id: Some(demonstration_id),
         };
-        self.record(scope, entity, entity_id, action, before, after).await
+        self.record(scope, entity, entity_id, action, before, after)
+            .await
     }
 }
 
@@ -95,10 +97,9 @@ impl Store {
     ) -> Result<Page<Event>> {
         let size = page.size();
         let after: Option<i64> = match &page.cursor {
-            Some(c) => Some(
-                c.parse()
-                    .map_err(|_| StorageError::invalid("cursor", "not a cursor this list handed out"))?,
-            ),
+            Some(c) => Some(c.parse().map_err(|_| {
+                StorageError::invalid("cursor", "not a cursor this list handed out")
+            })?),
             None => None,
         };
         let sql = if newest_first {
@@ -136,7 +137,9 @@ impl Store {
 
     /// How many events the whole database holds (for tests and diagnostics).
     pub async fn event_count(&self) -> Result<i64> {
-        let (n,): (i64,) = sqlx::query_as("SELECT count(*) FROM event").fetch_one(&self.read).await?;
+        let (n,): (i64,) = sqlx::query_as("SELECT count(*) FROM event")
+            .fetch_one(&self.read)
+            .await?;
         Ok(n)
     }
 }

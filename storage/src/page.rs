@@ -15,7 +15,9 @@ pub const MAX_PAGE_SIZE: u32 = 500;
 impl PageRequest {
     /// The page size to use, clamped to 1..=MAX_PAGE_SIZE.
     pub fn size(&self) -> u32 {
-        self.limit.unwrap_or(DEFAULT_PAGE_SIZE).clamp(1, MAX_PAGE_SIZE)
+        self.limit
+            .unwrap_or(DEFAULT_PAGE_SIZE)
+            .clamp(1, MAX_PAGE_SIZE)
     }
 }
 
@@ -32,7 +34,11 @@ impl<T> Page<T> {
     pub(crate) fn from_rows(mut rows: Vec<T>, size: u32, cursor_of: impl Fn(&T) -> String) -> Self {
         let more = rows.len() > size as usize;
         rows.truncate(size as usize);
-        let next_cursor = if more { rows.last().map(cursor_of) } else { None };
+        let next_cursor = if more {
+            rows.last().map(cursor_of)
+        } else {
+            None
+        };
         Page {
             items: rows,
             next_cursor,

@@ -1,11 +1,11 @@
 //! Projects: one task domain each.
 
-use crate::db::{limit_len, new_id, now, require_name, WriteTx};
+use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::error::check_revision;
 use crate::events::Scope;
 use crate::page::{Page, PageRequest};
 use crate::types::{EventAction, NewProject, Project, ProjectPatch};
-use crate::{Result, Store, StorageError};
+use crate::{Result, StorageError, Store};
 use sqlx::SqliteConnection;
 
 const SELECT_PROJECT: &str = "SELECT p.id, p.name, p.description, p.revision, p.created_at, p.updated_at,
@@ -62,19 +62,33 @@ impl WriteTx {
             project_id: Some(&id),
             demonstration_id: None,
         };
-        self.record(scope, "project", &id, EventAction::Create, None, Some(&project))
-            .await?;
+        self.record(
+            scope,
+            "project",
+            &id,
+            EventAction::Create,
+            None,
+            Some(&project),
+        )
+        .await?;
         Ok(project)
     }
 
-    pub async fn update_project(&mut self, id: &str, expected_revision: i64, patch: ProjectPatch) -> Result<Project> {
+    pub async fn update_project(
+        &mut self,
+        id: &str,
+        expected_revision: i64,
+        patch: ProjectPatch,
+    ) -> Result<Project> {
         let before = fetch_project(&mut self.tx, id).await?;
         check_revision("project", id, expected_revision, before.revision)?;
         let name = match &patch.name {
             Some(n) => require_name("name", n)?,
             None => before.name.clone(),
         };
-        let description = patch.description.unwrap_or_else(|| before.description.clone());
+        let description = patch
+            .description
+            .unwrap_or_else(|| before.description.clone());
         limit_len("description", &description, 10_000)?;
         sqlx::query("UPDATE project SET name = ?, description = ?, revision = revision + 1, updated_at = ? WHERE id = ?")
             .bind(&name)
@@ -88,8 +102,15 @@ impl WriteTx {
             project_id: Some(id),
             demonstration_id: None,
         };
-        self.record(scope, "project", id, EventAction::Update, Some(&before), Some(&after))
-            .await?;
+        self.record(
+            scope,
+            "project",
+            id,
+            EventAction::Update,
+            Some(&before),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 
@@ -107,7 +128,14 @@ impl WriteTx {
             project_id: Some(id),
             demonstration_id: None,
         };
-        self.record(scope, "project", id, EventAction::Delete, Some(&before), None)
-            .await
+        self.record(
+            scope,
+            "project",
+            id,
+            EventAction::Delete,
+            Some(&before),
+            None,
+        )
+        .await
     }
 }

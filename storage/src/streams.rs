@@ -2,11 +2,11 @@
 //! packed little-endian arrays per stream (i64 times, f32 values), not as a row
 //! per number.
 
-use crate::db::{now, WriteTx};
+use crate::db::{WriteTx, now};
 use crate::demonstrations::fetch_demonstration;
 use crate::events::Scope;
 use crate::types::{EventAction, StreamSummary};
-use crate::{Result, Store, StorageError};
+use crate::{Result, StorageError, Store};
 use sqlx::{QueryBuilder, Sqlite, SqliteConnection};
 use std::collections::HashMap;
 use taskstudio_learn::Samples;
@@ -21,6 +21,14 @@ struct SummaryRow {
     schema: Option<String>,
     start_ms: Option<i64>,
     end_ms: Option<i64>,
+}
+
+#[derive(sqlx::FromRow)]
+struct StreamRow {
+    #[sqlx(flatten)]
+    summary: SummaryRow,
+    t_ms: Vec<u8>,
+    samples: Vec<u8>,
 }
 
 impl From<SummaryRow> for StreamSummary {
@@ -56,14 +64,20 @@ pub(crate) async fn summaries_for(
     q.push(") ORDER BY demonstration_id, name");
     let rows: Vec<SummaryRow> = q.build_query_as().fetch_all(conn).await?;
     for r in rows {
-        out.entry(r.demonstration_id.clone()).or_default().push(r.into());
+        out.entry(r.demonstration_id.clone())
+            .or_default()
+            .push(r.into());
     }
     Ok(out)
 }
 
 fn pack(samples: &Samples) -> (Vec<u8>, Vec<u8>) {
     let t: Vec<u8> = samples.t_ms.iter().flat_map(|t| t.to_le_bytes()).collect();
-    let v: Vec<u8> = samples.values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let v: Vec<u8> = samples
+        .values
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
     (t, v)
 }
 
@@ -84,21 +98,39 @@ fn unpack(dim: usize, t: &[u8], v: &[u8]) -> Samples {
 /// Checks what the storage layer relies on: consistent widths, finite values,
 /// strictly increasing times.
 fn validate(name: &str, schema: Option<&[String]>, samples: &Samples) -> Result<()> {
-    if name.is_empty() || name.len() > 100 || !name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c)) {
-        return Err(StorageError::invalid("name", "a stream name is 1-100 of A-Z a-z 0-9 _ - ."));
+    if name.is_empty()
+        || name.len() > 100
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
+    {
+        return Err(StorageError::invalid(
+            "name",
+            "a stream name is 1-100 of A-Z a-z 0-9 _ - .",
+        ));
     }
     if samples.dim == 0 {
-        return Err(StorageError::invalid("dim", "a stream needs at least one dimension"));
+        return Err(StorageError::invalid(
+            "dim",
+            "a stream needs at least one dimension",
+        ));
     }
     if samples.values.len() != samples.t_ms.len() * samples.dim {
-        return Err(StorageError::invalid("values", "every sample needs dim values"));
+        return Err(StorageError::invalid(
+            "values",
+            "every sample needs dim values",
+        ));
     }
     if let Some(s) = schema
         && s.len() != samples.dim
     {
         return Err(StorageError::invalid(
             "schema",
-            format!("names {} dimensions, the samples have {}", s.len(), samples.dim),
+            format!(
+                "names {} dimensions, the samples have {}",
+                s.len(),
+                samples.dim
+            ),
         ));
     }
     if let Some(i) = samples.values.iter().position(|v| !v.is_finite()) {
@@ -118,30 +150,26 @@ fn validate(name: &str, schema: Option<&[String]>, samples: &Samples) -> Result<
 
 impl Store {
     /// A stream's summary and samples.
-    pub async fn stream(&self, demonstration_id: &str, name: &str) -> Result<(StreamSummary, Samples)> {
+    pub async fn stream(
+        &self,
+        demonstration_id: &str,
+        name: &str,
+    ) -> Result<(StreamSummary, Samples)> {
         let mut conn = self.read.acquire().await?;
         fetch_demonstration(&mut conn, demonstration_id).await?;
-        let row: Option<(String, String, i64, i64, Option<String>, Option<i64>, Option<i64>, Vec<u8>, Vec<u8>)> =
-            sqlx::query_as(
-                "SELECT name, kind, dim, n_samples, schema, start_ms, end_ms, t_ms, samples
-                 FROM stream WHERE demonstration_id = ? AND name = ?",
-            )
-            .bind(demonstration_id)
-            .bind(name)
-            .fetch_optional(&mut *conn)
-            .await?;
-        let (name, kind, dim, n_samples, schema, start_ms, end_ms, t, v) =
-            row.ok_or_else(|| StorageError::not_found("stream", &format!("{demonstration_id}/{name}")))?;
-        let summary = StreamSummary {
-            name,
-            kind,
-            dim,
-            n_samples,
-            schema: schema.and_then(|s| serde_json::from_str(&s).ok()),
-            start_ms,
-            end_ms,
-        };
-        Ok((summary, unpack(dim as usize, &t, &v)))
+        let row: Option<StreamRow> = sqlx::query_as(
+            "SELECT demonstration_id, name, kind, dim, n_samples, schema, start_ms, end_ms, t_ms, samples
+             FROM stream WHERE demonstration_id = ? AND name = ?",
+        )
+        .bind(demonstration_id)
+        .bind(name)
+        .fetch_optional(&mut *conn)
+        .await?;
+        let row = row.ok_or_else(|| {
+            StorageError::not_found("stream", &format!("{demonstration_id}/{name}"))
+        })?;
+        let samples = unpack(row.summary.dim as usize, &row.t_ms, &row.samples);
+        Ok((row.summary.into(), samples))
     }
 }
 
@@ -157,11 +185,19 @@ impl WriteTx {
         expected_revision: Option<i64>,
     ) -> Result<StreamSummary> {
         validate(name, schema.as_deref(), samples)?;
-        let kind = if kind.trim().is_empty() { name } else { kind.trim() };
-        let d = self.touch_demonstration(demonstration_id, expected_revision).await?;
+        let kind = if kind.trim().is_empty() {
+            name
+        } else {
+            kind.trim()
+        };
+        let d = self
+            .touch_demonstration(demonstration_id, expected_revision)
+            .await?;
         let before = d.streams.iter().find(|s| s.name == name).cloned();
         let (t, v) = pack(samples);
-        let schema_json = schema.as_ref().map(|s| serde_json::to_string(s).unwrap_or_default());
+        let schema_json = schema
+            .as_ref()
+            .map(|s| serde_json::to_string(s).unwrap_or_default());
         sqlx::query(
             "INSERT INTO stream (demonstration_id, name, kind, dim, n_samples, schema, t_ms, samples, start_ms, end_ms, updated_at)
              VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)
@@ -196,10 +232,21 @@ impl WriteTx {
             project_id: Some(&d.project_id),
             demonstration_id: Some(demonstration_id),
         };
-        let action = if before.is_some() { EventAction::Update } else { EventAction::Create };
+        let action = if before.is_some() {
+            EventAction::Update
+        } else {
+            EventAction::Create
+        };
         let entity_id = format!("{demonstration_id}/{name}");
-        self.record(scope, "stream", &entity_id, action, before.as_ref(), Some(&after))
-            .await?;
+        self.record(
+            scope,
+            "stream",
+            &entity_id,
+            action,
+            before.as_ref(),
+            Some(&after),
+        )
+        .await?;
         Ok(after)
     }
 }
@@ -224,11 +271,16 @@ mod tests {
         s.push(0, &[1.0]);
         s.push(10, &[f32::NAN]);
         let e = validate("states", None, &s).unwrap_err();
-        assert!(matches!(e, StorageError::Invalid { ref field, .. } if field == "values[1]"), "{e}");
+        assert!(
+            matches!(e, StorageError::Invalid { ref field, .. } if field == "values[1]"),
+            "{e}"
+        );
         let mut s = Samples::new(1);
         s.push(10, &[1.0]);
         s.push(10, &[2.0]);
-        assert!(matches!(validate("states", None, &s), Err(StorageError::Invalid { ref field, .. }) if field == "t_ms[1]"));
+        assert!(
+            matches!(validate("states", None, &s), Err(StorageError::Invalid { ref field, .. }) if field == "t_ms[1]")
+        );
         assert!(validate("bad name", None, &Samples::new(1)).is_err());
         assert!(validate("states", Some(&["a".into(), "b".into()]), &Samples::new(1)).is_err());
     }

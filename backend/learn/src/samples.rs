@@ -44,7 +44,10 @@ impl Samples {
 
     /// Iterates over `(t_ms, values)` pairs.
     pub fn iter(&self) -> impl Iterator<Item = (i64, &[f32])> {
-        self.t_ms.iter().copied().zip(self.values.chunks_exact(self.dim.max(1)))
+        self.t_ms
+            .iter()
+            .copied()
+            .zip(self.values.chunks_exact(self.dim.max(1)))
     }
 }
 

@@ -56,7 +56,8 @@ impl VerbFrame {
         };
         skip_ws(&mut i);
         let start = i;
-        while i < chars.len() && (chars[i].is_alphanumeric() || chars[i] == '_' || chars[i] == '-') {
+        while i < chars.len() && (chars[i].is_alphanumeric() || chars[i] == '_' || chars[i] == '-')
+        {
             i += 1;
         }
         if i == start {

@@ -24,8 +24,14 @@ pub fn router(state: AppState) -> Router {
             get(move || async move { ([(header::CONTENT_TYPE, "application/json")], doc_json) }),
         )
         .merge(api);
-    app = match state.config.web_dir.as_ref().filter(|d| d.join("index.html").is_file()) {
-        Some(dir) => app.fallback_service(ServeDir::new(dir).fallback(ServeFile::new(dir.join("index.html")))),
+    app = match state
+        .config
+        .web_dir
+        .as_ref()
+        .filter(|d| d.join("index.html").is_file())
+    {
+        Some(dir) => app
+            .fallback_service(ServeDir::new(dir).fallback(ServeFile::new(dir.join("index.html")))),
         None => app.fallback(ui_missing),
     };
     app.layer(TraceLayer::new_for_http()).with_state(state)
@@ -43,16 +49,20 @@ async fn healthz() -> impl IntoResponse {
 async fn ui_missing() -> impl IntoResponse {
     (
         axum::http::StatusCode::NOT_FOUND,
-        Html("<!doctype html><title>taskstudio</title><p>The web UI is not built. Run <code>make run</code>, \
+        Html(
+            "<!doctype html><title>taskstudio</title><p>The web UI is not built. Run <code>make run</code>, \
               or pass <code>--web-dir</code> pointing at <code>web/dist</code>. The API is at \
-              <a href=\"/api/v1/openapi.json\">/api/v1/openapi.json</a>.</p>"),
+              <a href=\"/api/v1/openapi.json\">/api/v1/openapi.json</a>.</p>",
+        ),
     )
 }
 
 /// Serves until ctrl-c or SIGTERM, then finishes the requests in flight.
 pub async fn serve(listener: tokio::net::TcpListener, state: AppState) -> std::io::Result<()> {
     let app = router(state).into_make_service_with_connect_info::<SocketAddr>();
-    axum::serve(listener, app).with_graceful_shutdown(shutdown_signal()).await
+    axum::serve(listener, app)
+        .with_graceful_shutdown(shutdown_signal())
+        .await
 }
 
 async fn shutdown_signal() {

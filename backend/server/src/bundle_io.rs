@@ -12,8 +12,8 @@ use std::collections::HashMap;
 use std::future::Future;
 use std::path::Path;
 use taskstudio_datasets::bundle::{
-    self, extension_for, AlignmentEntry, BundleWriter, DemonstrationEntry, LabelEntry, Manifest, MediaEntry,
-    ProjectEntry, StreamEntry, UtteranceEntry,
+    self, AlignmentEntry, BundleWriter, DemonstrationEntry, LabelEntry, Manifest, MediaEntry,
+    ProjectEntry, StreamEntry, UtteranceEntry, extension_for,
 };
 use taskstudio_datasets::streams::write_csv;
 use taskstudio_storage::*;
@@ -33,7 +33,10 @@ pub enum ImportError {
     #[error("{0}")]
     Bundle(#[from] bundle::BundleError),
     #[error("{location}: {source}")]
-    Rejected { location: String, source: StorageError },
+    Rejected {
+        location: String,
+        source: StorageError,
+    },
     #[error(transparent)]
     Storage(#[from] StorageError),
     #[error(transparent)]
@@ -44,7 +47,9 @@ impl From<ImportError> for ApiError {
     fn from(e: ImportError) -> Self {
         match e {
             ImportError::Bundle(b) => b.into(),
-            ImportError::Rejected { location, source } => ApiError::bad_request(format!("{location}: {source}")).with_field(location),
+            ImportError::Rejected { location, source } => {
+                ApiError::bad_request(format!("{location}: {source}")).with_field(location)
+            }
             ImportError::Storage(s) => s.into(),
             ImportError::Other(o) => o.into(),
         }
@@ -74,7 +79,10 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
                     location: format!("demonstrations[{d}].{slot}.sha256"),
                     source: StorageError::Invalid {
                         field: "sha256".into(),
-                        message: format!("the file hashes to {}, the manifest says {expected}", blob.sha256),
+                        message: format!(
+                            "the file hashes to {}, the manifest says {expected}",
+                            blob.sha256
+                        ),
                     },
                 });
             }
@@ -104,7 +112,10 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
             )
             .await
             .map_err(|e| rejected(&at, e))?;
-        for (kind, media) in [(MediaKind::Video, &demo.video), (MediaKind::Audio, &demo.audio)] {
+        for (kind, media) in [
+            (MediaKind::Video, &demo.video),
+            (MediaKind::Audio, &demo.audio),
+        ] {
             if let Some(media) = media {
                 let blob = &blobs[&media.path];
                 tx.attach_media(&created.id, kind, blob, &media.media_type, None)
@@ -113,9 +124,16 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
             }
         }
         for (s, (entry, parsed)) in demo.streams.iter().zip(&b.streams[d]).enumerate() {
-            tx.put_stream(&created.id, &entry.name, &entry.kind, parsed.schema.clone(), &parsed.samples, None)
-                .await
-                .map_err(|e| rejected(&format!("{at}.streams[{s}]"), e))?;
+            tx.put_stream(
+                &created.id,
+                &entry.name,
+                &entry.kind,
+                parsed.schema.clone(),
+                &parsed.samples,
+                None,
+            )
+            .await
+            .map_err(|e| rejected(&format!("{at}.streams[{s}]"), e))?;
         }
         let mut utterance_ids = HashMap::new();
         for (u, entry) in demo.utterances.iter().enumerate() {
@@ -212,16 +230,33 @@ where
 /// Returns the manifest written.
 pub async fn export(store: &Store, project_id: &str, out: &Path) -> anyhow::Result<Manifest> {
     let as_tar = out.extension().is_some_and(|e| e == "tar");
-    let staging = if as_tar { Some(tempfile::tempdir()?) } else { None };
-    let root = staging.as_ref().map(|t| t.path().join("bundle")).unwrap_or_else(|| out.to_path_buf());
-    let writer = BundleWriter::create(&root).with_context(|| format!("cannot write {}", root.display()))?;
+    let staging = if as_tar {
+        Some(tempfile::tempdir()?)
+    } else {
+        None
+    };
+    let root = staging
+        .as_ref()
+        .map(|t| t.path().join("bundle"))
+        .unwrap_or_else(|| out.to_path_buf());
+    let writer =
+        BundleWriter::create(&root).with_context(|| format!("cannot write {}", root.display()))?;
     let project = store.project(project_id).await?;
-    let demonstrations = all(|p| async move { store.demonstrations(project_id, &DemonstrationFilter::default(), &p).await }).await?;
+    let demonstrations = all(|p| async move {
+        store
+            .demonstrations(project_id, &DemonstrationFilter::default(), &p)
+            .await
+    })
+    .await?;
     let mut entries = Vec::new();
     for (d, demo) in demonstrations.iter().enumerate() {
         let media_entry = |media: &Option<Media>| -> anyhow::Result<Option<MediaEntry>> {
             let Some(media) = media else { return Ok(None) };
-            let path = format!("media/{}.{}", media.sha256, extension_for(&media.media_type));
+            let path = format!(
+                "media/{}.{}",
+                media.sha256,
+                extension_for(&media.media_type)
+            );
             writer.copy_file(&path, &store.blobs().path(&media.sha256)?)?;
             Ok(Some(MediaEntry {
                 path,
@@ -234,14 +269,22 @@ pub async fn export(store: &Store, project_id: &str, out: &Path) -> anyhow::Resu
         for summary in &demo.streams {
             let (summary, samples) = store.stream(&demo.id, &summary.name).await?;
             let path = format!("streams/d{d}/{}.csv", summary.name);
-            writer.write_file(&path, write_csv(summary.schema.as_deref(), &samples).as_bytes())?;
+            writer.write_file(
+                &path,
+                write_csv(summary.schema.as_deref(), &samples).as_bytes(),
+            )?;
             streams.push(StreamEntry {
                 name: summary.name,
                 kind: summary.kind,
                 path,
             });
         }
-        let utterances = all(|p| async move { store.utterances(&demo.id, &UtteranceFilter::default(), &p).await }).await?;
+        let utterances = all(|p| async move {
+            store
+                .utterances(&demo.id, &UtteranceFilter::default(), &p)
+                .await
+        })
+        .await?;
         let alignments = all(|p| async move { store.alignments(&demo.id, &p).await }).await?;
         let labels = all(|p| async move { store.labels(&demo.id, None, &p).await }).await?;
         let enum_text = |v: serde_json::Value| v.as_str().unwrap_or_default().to_string();

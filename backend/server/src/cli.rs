@@ -22,7 +22,12 @@ struct Cli {
 #[derive(Debug, Args)]
 struct StoreArgs {
     /// Where the database and media live.
-    #[arg(long, env = "TASKSTUDIO_DATA_DIR", default_value = "./data", global = true)]
+    #[arg(
+        long,
+        env = "TASKSTUDIO_DATA_DIR",
+        default_value = "./data",
+        global = true
+    )]
     data_dir: PathBuf,
     /// A database URL instead of <data-dir>/taskstudio.db (e.g. sqlite:///srv/ts.db).
     #[arg(long, env = "TASKSTUDIO_DATABASE_URL", global = true)]
@@ -101,7 +106,12 @@ pub fn main() -> ExitCode {
 async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
     Store::open(&store.data_dir, store.database_url.as_deref())
         .await
-        .with_context(|| format!("cannot open the data directory {}", store.data_dir.display()))
+        .with_context(|| {
+            format!(
+                "cannot open the data directory {}",
+                store.data_dir.display()
+            )
+        })
 }
 
 async fn run(command: Command) -> anyhow::Result<()> {
@@ -115,7 +125,9 @@ async fn run(command: Command) -> anyhow::Result<()> {
             store,
         } => {
             let db = open(&store).await?;
-            let swept = db.blobs().sweep(&db.referenced_blobs().await?, Duration::from_secs(3600))?;
+            let swept = db
+                .blobs()
+                .sweep(&db.referenced_blobs().await?, Duration::from_secs(3600))?;
             if swept.partial_files + swept.orphan_blobs > 0 {
                 tracing::info!(
                     "removed {} unfinished upload(s) and {} unreferenced blob(s)",
@@ -124,7 +136,9 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 );
             }
             if !no_sample {
-                sample::load_if_first_start(&db).await.context("loading the sample project")?;
+                sample::load_if_first_start(&db)
+                    .await
+                    .context("loading the sample project")?;
             }
             if !web_dir.join("index.html").is_file() {
                 tracing::warn!("no UI at {} (build it with `make web`)", web_dir.display());
@@ -152,12 +166,20 @@ async fn run(command: Command) -> anyhow::Result<()> {
             let report = bundle_io::import(&db, &path, "cli").await?;
             println!(
                 "imported project {} {:?}: {} demonstrations, {} utterances, {} media files",
-                report.project.id, report.project.name, report.demonstrations, report.utterances, report.media_files
+                report.project.id,
+                report.project.name,
+                report.demonstrations,
+                report.utterances,
+                report.media_files
             );
             db.close().await;
             Ok(())
         }
-        Command::Export { project, out, store } => {
+        Command::Export {
+            project,
+            out,
+            store,
+        } => {
             let db = open(&store).await?;
             let manifest = bundle_io::export(&db, &project, &out).await?;
             println!(
@@ -173,7 +195,11 @@ async fn run(command: Command) -> anyhow::Result<()> {
             let db = open(&store).await?;
             let applied = db.applied_migrations().await?;
             for (version, description) in Store::known_migrations() {
-                let state = if applied.contains(&version) { "applied" } else { "pending" };
+                let state = if applied.contains(&version) {
+                    "applied"
+                } else {
+                    "pending"
+                };
                 println!("{version} {description}: {state}");
             }
             db.close().await;

@@ -4,11 +4,11 @@
 //! `current_revision` a stale writer should reload. Internal errors are logged,
 //! never sent.
 
-use axum::http::{header, StatusCode};
+use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
-use taskstudio_datasets::bundle::BundleError;
 use taskstudio_datasets::FormatError;
+use taskstudio_datasets::bundle::BundleError;
 use taskstudio_storage::StorageError;
 use utoipa::ToSchema;
 
@@ -35,7 +35,8 @@ pub struct Problem {
 #[derive(Debug)]
 pub struct ApiError {
     status: StatusCode,
-    problem: Problem,
+    // Boxed so that `Result<T, ApiError>` stays small on the happy path.
+    problem: Box<Problem>,
 }
 
 pub type ApiResult<T> = Result<T, ApiError>;
@@ -44,7 +45,7 @@ impl ApiError {
     pub fn new(status: StatusCode, slug: &str, detail: impl Into<String>) -> Self {
         ApiError {
             status,
-            problem: Problem {
+            problem: Box::new(Problem {
                 kind: format!("/problems/{slug}"),
                 title: status.canonical_reason().unwrap_or("Error").to_string(),
                 status: status.as_u16(),
@@ -53,7 +54,7 @@ impl ApiError {
                 line: None,
                 column: None,
                 current_revision: None,
-            },
+            }),
         }
     }
 
@@ -87,7 +88,12 @@ impl ApiError {
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let body = serde_json::to_vec(&self.problem).unwrap_or_default();
-        (self.status, [(header::CONTENT_TYPE, "application/problem+json")], body).into_response()
+        (
+            self.status,
+            [(header::CONTENT_TYPE, "application/problem+json")],
+            body,
+        )
+            .into_response()
     }
 }
 
@@ -104,9 +110,15 @@ impl From<StorageError> for ApiError {
                 err.problem.current_revision = Some(current);
                 err
             }
-            StorageError::Invalid { ref field, ref message } => {
-                ApiError::new(StatusCode::BAD_REQUEST, "invalid", format!("{field}: {message}")).with_field(field.clone())
-            }
+            StorageError::Invalid {
+                ref field,
+                ref message,
+            } => ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "invalid",
+                format!("{field}: {message}"),
+            )
+            .with_field(field.clone()),
             e => ApiError::internal(e),
         }
     }

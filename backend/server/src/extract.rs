@@ -4,9 +4,9 @@
 use crate::error::ApiError;
 use axum::extract::{FromRequest, FromRequestParts, Query, Request};
 use axum::http::request::Parts;
-use axum::http::{header, StatusCode};
-use serde::de::DeserializeOwned;
+use axum::http::{StatusCode, header};
 use serde::Deserialize;
+use serde::de::DeserializeOwned;
 use taskstudio_storage::PageRequest;
 use utoipa::IntoParams;
 
@@ -24,7 +24,8 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for ApiJson<T> {
             .and_then(|v| v.to_str().ok())
             .map(|v| {
                 let v = v.trim().to_ascii_lowercase();
-                v.starts_with("application/json") || (v.starts_with("application/") && v.contains("+json"))
+                v.starts_with("application/json")
+                    || (v.starts_with("application/") && v.contains("+json"))
             })
             .unwrap_or(false);
         if !is_json {
@@ -34,9 +35,9 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for ApiJson<T> {
                 "send the body as JSON with Content-Type: application/json",
             ));
         }
-        let bytes = axum::body::Bytes::from_request(req, state).await.map_err(|e| {
-            ApiError::new(e.status(), "body", e.body_text())
-        })?;
+        let bytes = axum::body::Bytes::from_request(req, state)
+            .await
+            .map_err(|e| ApiError::new(e.status(), "body", e.body_text()))?;
         let de = &mut serde_json::Deserializer::from_slice(&bytes);
         serde_path_to_error::deserialize(de)
             .map(ApiJson)
@@ -93,7 +94,8 @@ fn if_match(parts: &Parts) -> Result<Option<i64>, ApiError> {
             .and_then(parse_revision)
             .map(Some)
             .ok_or_else(|| {
-                ApiError::bad_request("If-Match must be the ETag you were given, e.g. \"3\"").with_field("If-Match")
+                ApiError::bad_request("If-Match must be the ETag you were given, e.g. \"3\"")
+                    .with_field("If-Match")
             }),
     }
 }
@@ -146,7 +148,9 @@ impl<S: Send + Sync> FromRequestParts<S> for Actor {
             .filter(|v| !v.is_empty())
             .unwrap_or("anonymous");
         if name.len() > 200 {
-            return Err(ApiError::bad_request("X-Actor is longer than 200 bytes").with_field("X-Actor"));
+            return Err(
+                ApiError::bad_request("X-Actor is longer than 200 bytes").with_field("X-Actor")
+            );
         }
         Ok(Actor(name.to_string()))
     }

@@ -15,11 +15,15 @@ pub async fn load_if_first_start(store: &Store) -> anyhow::Result<Option<String>
     let root = dir.path().join("sample");
     let ffmpeg = taskstudio_datasets::video::find_ffmpeg();
     if ffmpeg.is_none() {
-        tracing::warn!("ffmpeg not found: the sample demonstrations will have no video (make run installs it)");
+        tracing::warn!(
+            "ffmpeg not found: the sample demonstrations will have no video (make run installs it)"
+        );
     }
     let written = root.clone();
-    tokio::task::spawn_blocking(move || taskstudio_datasets::sample::write_bundle(&written, ffmpeg.as_deref()))
-        .await??;
+    tokio::task::spawn_blocking(move || {
+        taskstudio_datasets::sample::write_bundle(&written, ffmpeg.as_deref())
+    })
+    .await??;
     let report = bundle_io::import(store, &root, "sample").await?;
     tracing::info!(
         "loaded the sample project {:?} ({} demonstrations)",

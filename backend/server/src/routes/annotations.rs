@@ -6,10 +6,10 @@ use crate::error::{ApiResult, Problem};
 use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::{AlignmentPage, LabelPage, UtterancePage};
 use crate::state::AppState;
+use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::response::Response;
-use axum::Json;
 use serde::Deserialize;
 use taskstudio_storage::*;
 use utoipa::IntoParams;
@@ -51,7 +51,11 @@ async fn list_utterances(
         to_ms: q.to_ms,
         speaker: q.speaker,
     };
-    Ok(Json(app.store.utterances(&id, &filter, &paging.request()).await?))
+    Ok(Json(
+        app.store
+            .utterances(&id, &filter, &paging.request())
+            .await?,
+    ))
 }
 
 /// Add an utterance.
@@ -181,7 +185,11 @@ async fn list_labels(
     ApiQuery(paging): ApiQuery<Paging>,
     ApiQuery(q): ApiQuery<LabelQuery>,
 ) -> ApiResult<Json<Page<Label>>> {
-    Ok(Json(app.store.labels(&id, q.tier.as_deref(), &paging.request()).await?))
+    Ok(Json(
+        app.store
+            .labels(&id, q.tier.as_deref(), &paging.request())
+            .await?,
+    ))
 }
 
 /// Add a label to a tier.

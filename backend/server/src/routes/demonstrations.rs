@@ -5,12 +5,14 @@ use crate::error::{ApiResult, Problem};
 use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::DemonstrationPage;
 use crate::state::AppState;
+use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::response::Response;
-use axum::Json;
 use serde::Deserialize;
-use taskstudio_storage::{Demonstration, DemonstrationFilter, DemonstrationPatch, NewDemonstration, Page};
+use taskstudio_storage::{
+    Demonstration, DemonstrationFilter, DemonstrationPatch, NewDemonstration, Page,
+};
 use utoipa::IntoParams;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -18,7 +20,11 @@ use utoipa_axum::routes;
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(list_demonstrations, create_demonstration))
-        .routes(routes!(get_demonstration, update_demonstration, delete_demonstration))
+        .routes(routes!(
+            get_demonstration,
+            update_demonstration,
+            delete_demonstration
+        ))
 }
 
 #[derive(Debug, Deserialize, IntoParams)]
@@ -44,7 +50,11 @@ async fn list_demonstrations(
         teacher: query.teacher,
         q: query.q,
     };
-    Ok(Json(app.store.demonstrations(&project_id, &filter, &paging.request()).await?))
+    Ok(Json(
+        app.store
+            .demonstrations(&project_id, &filter, &paging.request())
+            .await?,
+    ))
 }
 
 /// Add a demonstration to a project (media and streams are uploaded after).
@@ -66,7 +76,10 @@ async fn create_demonstration(
 /// One demonstration, with its media and stream summaries.
 #[utoipa::path(get, path = "/demonstrations/{id}", tag = "demonstrations", params(("id" = String, Path)),
     responses((status = 200, body = Demonstration, headers(("ETag" = String))), (status = 404, body = Problem)))]
-async fn get_demonstration(State(app): State<AppState>, Path(id): Path<String>) -> ApiResult<Response> {
+async fn get_demonstration(
+    State(app): State<AppState>,
+    Path(id): Path<String>,
+) -> ApiResult<Response> {
     let d = app.store.demonstration(&id).await?;
     Ok(versioned(StatusCode::OK, d.revision, d))
 }

@@ -4,8 +4,8 @@ use crate::error::{ApiResult, Problem};
 use crate::extract::{ApiQuery, Paging};
 use crate::openapi::EventPage;
 use crate::state::AppState;
-use axum::extract::{Path, State};
 use axum::Json;
+use axum::extract::{Path, State};
 use serde::Deserialize;
 use taskstudio_storage::{Event, Page};
 use utoipa::{IntoParams, ToSchema};
@@ -44,5 +44,9 @@ async fn list_events(
 ) -> ApiResult<Json<Page<Event>>> {
     app.store.demonstration(&id).await?;
     let newest_first = matches!(query.order, Order::Desc);
-    Ok(Json(app.store.demonstration_events(&id, newest_first, &paging.request()).await?))
+    Ok(Json(
+        app.store
+            .demonstration_events(&id, newest_first, &paging.request())
+            .await?,
+    ))
 }

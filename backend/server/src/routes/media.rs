@@ -5,11 +5,10 @@
 use super::versioned;
 use crate::error::{ApiError, ApiResult, Problem};
 use crate::extract::{Actor, OptionalIfMatch};
-use crate::failpoint;
 use crate::state::AppState;
 use axum::body::Body;
 use axum::extract::{Path, Request, State};
-use axum::http::{header, HeaderMap, StatusCode};
+use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use futures_util::StreamExt;
 use taskstudio_storage::{Demonstration, MediaKind};
@@ -26,7 +25,9 @@ fn media_kind(kind: &str) -> ApiResult<MediaKind> {
     match kind {
         "video" => Ok(MediaKind::Video),
         "audio" => Ok(MediaKind::Audio),
-        _ => Err(ApiError::not_found(format!("no media slot {kind:?}; use video or audio"))),
+        _ => Err(ApiError::not_found(format!(
+            "no media slot {kind:?}; use video or audio"
+        ))),
     }
 }
 
@@ -57,13 +58,23 @@ async fn put_media(
     let media_type = headers
         .get(header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
-        .map(|v| v.split(';').next().unwrap_or("").trim().to_ascii_lowercase())
+        .map(|v| {
+            v.split(';')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_ascii_lowercase()
+        })
         .unwrap_or_default();
     if !media_type.starts_with(&format!("{}/", kind.as_str())) {
         return Err(ApiError::new(
             StatusCode::UNSUPPORTED_MEDIA_TYPE,
             "unsupported-media-type",
-            format!("a {} upload needs Content-Type {}/…, not {media_type:?}", kind.as_str(), kind.as_str()),
+            format!(
+                "a {} upload needs Content-Type {}/…, not {media_type:?}",
+                kind.as_str(),
+                kind.as_str()
+            ),
         ));
     }
     app.store.demonstration(&id).await?;
@@ -79,16 +90,18 @@ async fn put_media(
     let mut writer = app.store.blobs().begin().await?;
     let mut stream = body.into_data_stream();
     while let Some(chunk) = stream.next().await {
-        let chunk = chunk.map_err(|e| ApiError::bad_request(format!("the upload broke off: {e}")))?;
+        let chunk =
+            chunk.map_err(|e| ApiError::bad_request(format!("the upload broke off: {e}")))?;
         if writer.size() + chunk.len() as u64 > limit {
             return Err(too_large(limit));
         }
         writer.write(&chunk).await?;
-        failpoint::hit("upload.after_chunk").await;
     }
     let blob = writer.finish().await?;
     let mut tx = app.store.write(&actor).await?;
-    let d = tx.attach_media(&id, kind, &blob, &media_type, revision).await?;
+    let d = tx
+        .attach_media(&id, kind, &blob, &media_type, revision)
+        .await?;
     tx.commit().await?;
     Ok(versioned(StatusCode::OK, d.revision, d))
 }
@@ -106,7 +119,10 @@ async fn get_media(
 ) -> ApiResult<Response> {
     let media = app.store.media(&id, media_kind(&kind)?).await?;
     let path = app.store.blobs().path(&media.sha256)?;
-    let mime: mime::Mime = media.media_type.parse().unwrap_or(mime::APPLICATION_OCTET_STREAM);
+    let mime: mime::Mime = media
+        .media_type
+        .parse()
+        .unwrap_or(mime::APPLICATION_OCTET_STREAM);
     let response = ServeFile::new_with_mime(path, &mime)
         .oneshot(request)
         .await
@@ -114,7 +130,10 @@ async fn get_media(
     let mut response = response.map(Body::new).into_response();
     // Content never changes under a hash, but the slot can be replaced: revalidate.
     let headers = response.headers_mut();
-    headers.insert(header::CACHE_CONTROL, header::HeaderValue::from_static("no-cache"));
+    headers.insert(
+        header::CACHE_CONTROL,
+        header::HeaderValue::from_static("no-cache"),
+    );
     if let Ok(etag) = format!("\"{}\"", media.sha256).parse() {
         headers.insert(header::ETAG, etag);
     }

@@ -12,10 +12,10 @@ mod streams;
 use crate::error::ApiError;
 use crate::openapi::ApiDoc;
 use crate::state::AppState;
-use axum::http::{header, StatusCode};
+use axum::Json;
+use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::any;
-use axum::Json;
 use serde::Serialize;
 use tower_http::timeout::TimeoutLayer;
 use utoipa::OpenApi;
@@ -29,7 +29,9 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(streams::router())
         .merge(annotations::router())
         .merge(events::router())
-        .layer(axum::extract::DefaultBodyLimit::max(state.config.max_body_bytes))
+        .layer(axum::extract::DefaultBodyLimit::max(
+            state.config.max_body_bytes,
+        ))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::REQUEST_TIMEOUT,
             state.config.request_timeout,
@@ -48,5 +50,10 @@ async fn api_not_found() -> ApiError {
 
 /// A JSON response for a versioned resource, with its revision as the ETag.
 pub(crate) fn versioned<T: Serialize>(status: StatusCode, revision: i64, body: T) -> Response {
-    (status, [(header::ETAG, format!("\"{revision}\""))], Json(body)).into_response()
+    (
+        status,
+        [(header::ETAG, format!("\"{revision}\""))],
+        Json(body),
+    )
+        .into_response()
 }

@@ -5,10 +5,10 @@ use crate::error::{ApiResult, Problem};
 use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::ProjectPage;
 use crate::state::AppState;
+use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::response::Response;
-use axum::Json;
 use serde::Deserialize;
 use taskstudio_storage::{NewProject, Page, Project, ProjectPatch};
 use utoipa::IntoParams;
@@ -36,7 +36,11 @@ async fn list_projects(
     ApiQuery(paging): ApiQuery<Paging>,
     ApiQuery(query): ApiQuery<ProjectQuery>,
 ) -> ApiResult<Json<Page<Project>>> {
-    Ok(Json(app.store.projects(query.q.as_deref(), &paging.request()).await?))
+    Ok(Json(
+        app.store
+            .projects(query.q.as_deref(), &paging.request())
+            .await?,
+    ))
 }
 
 /// Create a project.

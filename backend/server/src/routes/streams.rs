@@ -5,11 +5,11 @@ use crate::error::{ApiError, ApiResult, Problem};
 use crate::extract::{Actor, ApiQuery, OptionalIfMatch};
 use crate::openapi::StreamData;
 use crate::state::AppState;
+use axum::Json;
 use axum::body::Bytes;
 use axum::extract::{Path, State};
-use axum::http::{header, HeaderMap, StatusCode};
+use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use axum::Json;
 use serde::Deserialize;
 use taskstudio_datasets::streams::{parse_csv, parse_json, write_csv};
 use taskstudio_storage::StreamSummary;
@@ -102,6 +102,9 @@ async fn get_stream(
             values: samples.iter().map(|(_, row)| row.to_vec()).collect(),
         })
         .into_response()),
-        Some(other) => Err(ApiError::bad_request(format!("format {other:?}: use json or csv")).with_field("format")),
+        Some(other) => Err(
+            ApiError::bad_request(format!("format {other:?}: use json or csv"))
+                .with_field("format"),
+        ),
     }
 }

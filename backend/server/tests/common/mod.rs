@@ -22,7 +22,8 @@ pub struct Reply {
 
 impl Reply {
     pub fn json(&self) -> serde_json::Value {
-        serde_json::from_slice(&self.body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.text()))
+        serde_json::from_slice(&self.body)
+            .unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.text()))
     }
 
     pub fn text(&self) -> String {
@@ -30,7 +31,10 @@ impl Reply {
     }
 
     pub fn header(&self, name: &str) -> Option<String> {
-        self.headers.get(name).and_then(|v| v.to_str().ok()).map(str::to_string)
+        self.headers
+            .get(name)
+            .and_then(|v| v.to_str().ok())
+            .map(str::to_string)
     }
 
     pub fn etag(&self) -> String {
@@ -58,7 +62,10 @@ impl TestServer {
             base,
             state,
             dir,
-            client: reqwest::Client::builder().timeout(Duration::from_secs(60)).build().unwrap(),
+            client: reqwest::Client::builder()
+                .timeout(Duration::from_secs(60))
+                .build()
+                .unwrap(),
         }
     }
 
@@ -80,15 +87,26 @@ impl TestServer {
     }
 
     pub async fn post(&self, path: &str, body: serde_json::Value) -> Reply {
-        self.send(self.client.post(self.url(path)).json(&body)).await
-    }
-
-    pub async fn post_raw(&self, path: &str, content_type: &str, body: &'static str) -> Reply {
-        self.send(self.client.post(self.url(path)).header("content-type", content_type).body(body))
+        self.send(self.client.post(self.url(path)).json(&body))
             .await
     }
 
-    pub async fn patch(&self, path: &str, if_match: Option<&str>, body: serde_json::Value) -> Reply {
+    pub async fn post_raw(&self, path: &str, content_type: &str, body: &'static str) -> Reply {
+        self.send(
+            self.client
+                .post(self.url(path))
+                .header("content-type", content_type)
+                .body(body),
+        )
+        .await
+    }
+
+    pub async fn patch(
+        &self,
+        path: &str,
+        if_match: Option<&str>,
+        body: serde_json::Value,
+    ) -> Reply {
         let mut req = self.client.patch(self.url(path)).json(&body);
         if let Some(tag) = if_match {
             req = req.header("if-match", tag);
@@ -105,8 +123,13 @@ impl TestServer {
     }
 
     pub async fn put(&self, path: &str, content_type: &str, body: Vec<u8>) -> Reply {
-        self.send(self.client.put(self.url(path)).header("content-type", content_type).body(body))
-            .await
+        self.send(
+            self.client
+                .put(self.url(path))
+                .header("content-type", content_type)
+                .body(body),
+        )
+        .await
     }
 
     pub fn client(&self) -> &reqwest::Client {
@@ -115,7 +138,9 @@ impl TestServer {
 
     /// A project with one demonstration: (project id, demonstration id).
     pub async fn project_with_demonstration(&self) -> (String, String) {
-        let p = self.post("/api/v1/projects", serde_json::json!({"name": "Folding"})).await;
+        let p = self
+            .post("/api/v1/projects", serde_json::json!({"name": "Folding"}))
+            .await;
         assert_eq!(p.status, 201, "{}", p.text());
         let pid = p.json()["id"].as_str().unwrap().to_string();
         let d = self

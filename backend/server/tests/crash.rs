@@ -1,0 +1,261 @@
+//! `kill -9` of the real binary during an upload and during a bundle import:
+//! after a restart the database passes `PRAGMA integrity_check`, nothing of
+//! the interrupted work is visible, and earlier data is intact.
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+use taskstudio_storage::Store;
+
+const BIN: &str = env!("CARGO_BIN_EXE_taskstudio");
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+struct Server {
+    child: Child,
+    base: String,
+}
+
+impl Server {
+    async fn start(data: &Path) -> Server {
+        let port = free_port();
+        let child = Command::new(BIN)
+            .args([
+                "serve",
+                "--no-sample",
+                "--addr",
+                &format!("127.0.0.1:{port}"),
+                "--data-dir",
+            ])
+            .arg(data)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let base = format!("http://127.0.0.1:{port}");
+        let deadline = Instant::now() + Duration::from_secs(30);
+        loop {
+            if let Ok(r) = reqwest::get(format!("{base}/healthz")).await
+                && r.status() == 200
+            {
+                break;
+            }
+            assert!(Instant::now() < deadline, "the server did not start");
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+        Server { child, base }
+    }
+
+    fn kill9(mut self) {
+        self.child.kill().unwrap(); // SIGKILL
+        self.child.wait().unwrap();
+    }
+
+    fn stop(mut self) {
+        Command::new("kill")
+            .arg(self.child.id().to_string())
+            .status()
+            .unwrap(); // SIGTERM
+        self.child.wait().unwrap();
+    }
+}
+
+async fn json(r: reqwest::Response) -> serde_json::Value {
+    r.json().await.unwrap()
+}
+
+async fn check_database(data: &Path) -> Store {
+    let store = Store::open(data, None).await.unwrap();
+    store.integrity_check().await.unwrap();
+    store
+}
+
+#[tokio::test]
+async fn kill_9_during_an_upload_loses_only_the_upload() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    let http = reqwest::Client::new();
+    let server = Server::start(&data).await;
+    let project = json(
+        http.post(format!("{}/api/v1/projects", server.base))
+            .json(&serde_json::json!({"name": "P"}))
+            .send()
+            .await
+            .unwrap(),
+    )
+    .await;
+    let mut demos = Vec::new();
+    for name in ["earlier", "interrupted"] {
+        let d = http
+            .post(format!(
+                "{}/api/v1/projects/{}/demonstrations",
+                server.base,
+                project["id"].as_str().unwrap()
+            ))
+            .json(&serde_json::json!({"name": name}))
+            .send()
+            .await
+            .unwrap();
+        demos.push(json(d).await["id"].as_str().unwrap().to_string());
+    }
+    let earlier_video = vec![42u8; 100_000];
+    let r = http
+        .put(format!(
+            "{}/api/v1/demonstrations/{}/media/video",
+            server.base, demos[0]
+        ))
+        .header("content-type", "video/mp4")
+        .body(earlier_video.clone())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+
+    // Send half of a declared 8 MB body, then kill the server while it waits for the rest.
+    let (tx, rx) = tokio::sync::mpsc::channel::<Result<Vec<u8>, std::io::Error>>(4);
+    let body = reqwest::Body::wrap_stream(futures_util::stream::unfold(rx, |mut rx| async move {
+        rx.recv().await.map(|item| (item, rx))
+    }));
+    let upload = tokio::spawn(
+        http.put(format!(
+            "{}/api/v1/demonstrations/{}/media/video",
+            server.base, demos[1]
+        ))
+        .header("content-type", "video/mp4")
+        .header("content-length", (8u64 << 20).to_string())
+        .body(body)
+        .send(),
+    );
+    for _ in 0..4 {
+        tx.send(Ok(vec![1u8; 1 << 20])).await.unwrap();
+    }
+    let tmp = data.join("blobs/tmp");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while std::fs::read_dir(&tmp)
+        .unwrap()
+        .filter_map(Result::ok)
+        .all(|e| e.metadata().unwrap().len() == 0)
+    {
+        assert!(
+            Instant::now() < deadline,
+            "the upload never reached the disk"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    server.kill9();
+    drop(tx);
+    let _ = upload.await;
+    assert_eq!(
+        std::fs::read_dir(&tmp).unwrap().count(),
+        1,
+        "the partial file is there until the restart"
+    );
+
+    let server = Server::start(&data).await;
+    let interrupted = json(
+        http.get(format!(
+            "{}/api/v1/demonstrations/{}",
+            server.base, demos[1]
+        ))
+        .send()
+        .await
+        .unwrap(),
+    )
+    .await;
+    assert!(interrupted["video"].is_null(), "{interrupted}");
+    let missing = http
+        .get(format!(
+            "{}/api/v1/demonstrations/{}/media/video",
+            server.base, demos[1]
+        ))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(missing.status(), 404);
+    let kept = http
+        .get(format!(
+            "{}/api/v1/demonstrations/{}/media/video",
+            server.base, demos[0]
+        ))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(kept.bytes().await.unwrap().to_vec(), earlier_video);
+    server.stop();
+
+    let store = check_database(&data).await;
+    assert!(
+        store.blobs().partial_files().unwrap().is_empty(),
+        "the restart swept the partial upload"
+    );
+    assert_eq!(store.referenced_blobs().await.unwrap().len(), 1);
+}
+
+#[tokio::test]
+async fn kill_9_during_an_import_imports_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    let bundle = dir.path().join("bundle");
+    taskstudio_datasets::sample::write_bundle(&bundle, None).unwrap();
+    let import = |failpoint: Option<&str>| {
+        let mut cmd = Command::new(BIN);
+        cmd.args(["import", "--data-dir"])
+            .arg(&data)
+            .arg(&bundle)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped());
+        if let Some(f) = failpoint {
+            cmd.env("TASKSTUDIO_FAILPOINT", f);
+        }
+        cmd.spawn().unwrap()
+    };
+    let earlier = import(None).wait_with_output().unwrap();
+    assert!(
+        earlier.status.success(),
+        "{}",
+        String::from_utf8_lossy(&earlier.stderr)
+    );
+    assert!(String::from_utf8_lossy(&earlier.stdout).contains("2 demonstrations"));
+    let before = {
+        let store = check_database(&data).await;
+        let n = store.event_count().await.unwrap();
+        store.close().await;
+        n
+    };
+
+    // Stop the second import after it has written everything but before it commits.
+    let mut child = import(Some("import.before_commit"));
+    let stderr = child.stderr.take().unwrap();
+    let mut lines = BufReader::new(stderr).lines();
+    let reached = lines.any(|l| {
+        l.map(|l| l.contains("failpoint import.before_commit reached"))
+            .unwrap_or(false)
+    });
+    assert!(reached, "the import never reached its commit");
+    child.kill().unwrap();
+    child.wait().unwrap();
+
+    let store = check_database(&data).await;
+    let projects = store
+        .projects(None, &Default::default())
+        .await
+        .unwrap()
+        .items;
+    assert_eq!(projects.len(), 1, "only the earlier import is there");
+    assert_eq!(projects[0].demonstration_count, 2);
+    assert_eq!(store.event_count().await.unwrap(), before);
+    let demos = store
+        .demonstrations(&projects[0].id, &Default::default(), &Default::default())
+        .await
+        .unwrap()
+        .items;
+    let (_, states) = store.stream(&demos[0].id, "states").await.unwrap();
+    assert_eq!(states.len(), 5);
+}
