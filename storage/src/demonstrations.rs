@@ -6,11 +6,11 @@ use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::error::check_revision;
 use crate::events::Scope;
 use crate::page::{Page, PageRequest};
-use crate::projects::fetch_project;
+use crate::projects::{fetch_project, require_project};
 use crate::streams::summaries_for;
 use crate::types::*;
 use crate::{Result, StorageError, Store};
-use sqlx::SqliteConnection;
+use sqlx::{QueryBuilder, Sqlite, SqliteConnection};
 
 const SELECT_DEMONSTRATION: &str =
     "SELECT d.id, d.project_id, d.name, d.teacher, d.notes, d.revision,
@@ -122,24 +122,24 @@ impl Store {
         page: &PageRequest,
     ) -> Result<Page<Demonstration>> {
         let mut conn = self.read.acquire().await?;
-        fetch_project(&mut conn, project_id).await?;
+        require_project(&mut conn, project_id).await?;
         let size = page.size();
-        let pattern = filter.q.as_ref().map(|q| format!("%{}%", q.to_lowercase()));
-        let rows: Vec<DemonstrationRow> = sqlx::query_as(&format!(
-            "{SELECT_DEMONSTRATION} AND d.project_id = ? AND (? IS NULL OR d.id > ?)
-             AND (? IS NULL OR d.teacher = ?) AND (? IS NULL OR lower(d.name) LIKE ?)
-             ORDER BY d.id LIMIT ?"
-        ))
-        .bind(project_id)
-        .bind(&page.cursor)
-        .bind(&page.cursor)
-        .bind(&filter.teacher)
-        .bind(&filter.teacher)
-        .bind(&pattern)
-        .bind(&pattern)
-        .bind(size as i64 + 1)
-        .fetch_all(&mut *conn)
-        .await?;
+        // Only the filters in use go into the SQL, so a cursor is an index seek
+        // on (project_id, id) rather than a scan from the first row.
+        let mut q: QueryBuilder<Sqlite> = QueryBuilder::new(SELECT_DEMONSTRATION);
+        q.push(" AND d.project_id = ").push_bind(project_id);
+        if let Some(cursor) = &page.cursor {
+            q.push(" AND d.id > ").push_bind(cursor.clone());
+        }
+        if let Some(teacher) = &filter.teacher {
+            q.push(" AND d.teacher = ").push_bind(teacher.clone());
+        }
+        if let Some(text) = &filter.q {
+            q.push(" AND lower(d.name) LIKE ")
+                .push_bind(format!("%{}%", text.to_lowercase()));
+        }
+        q.push(" ORDER BY d.id LIMIT ").push_bind(size as i64 + 1);
+        let rows: Vec<DemonstrationRow> = q.build_query_as().fetch_all(&mut *conn).await?;
         let ids: Vec<String> = rows.iter().map(|r| r.id.clone()).collect();
         let mut streams = summaries_for(&mut conn, &ids).await?;
         let items = rows

@@ -6,7 +6,7 @@ use crate::events::Scope;
 use crate::page::{Page, PageRequest};
 use crate::types::{EventAction, NewProject, Project, ProjectPatch};
 use crate::{Result, StorageError, Store};
-use sqlx::SqliteConnection;
+use sqlx::{QueryBuilder, Sqlite, SqliteConnection};
 
 const SELECT_PROJECT: &str = "SELECT p.id, p.name, p.description, p.revision, p.created_at, p.updated_at,
         (SELECT count(*) FROM demonstration d WHERE d.project_id = p.id AND d.deleted_at IS NULL) AS demonstration_count
@@ -20,6 +20,18 @@ pub(crate) async fn fetch_project(conn: &mut SqliteConnection, id: &str) -> Resu
         .ok_or_else(|| StorageError::not_found("project", id))
 }
 
+/// Fails with NotFound unless the project exists (cheaper than fetching it).
+pub(crate) async fn require_project(conn: &mut SqliteConnection, id: &str) -> Result<()> {
+    let found: Option<(i64,)> =
+        sqlx::query_as("SELECT 1 FROM project WHERE id = ? AND deleted_at IS NULL")
+            .bind(id)
+            .fetch_optional(conn)
+            .await?;
+    found
+        .map(|_| ())
+        .ok_or_else(|| StorageError::not_found("project", id))
+}
+
 impl Store {
     pub async fn project(&self, id: &str) -> Result<Project> {
         fetch_project(&mut *self.read.acquire().await?, id).await
@@ -28,17 +40,19 @@ impl Store {
     /// Projects in creation order; `q` filters by a case-insensitive substring of the name.
     pub async fn projects(&self, q: Option<&str>, page: &PageRequest) -> Result<Page<Project>> {
         let size = page.size();
-        let pattern = q.map(|q| format!("%{}%", q.to_lowercase()));
-        let rows: Vec<Project> = sqlx::query_as(&format!(
-            "{SELECT_PROJECT} AND (? IS NULL OR p.id > ?) AND (? IS NULL OR lower(p.name) LIKE ?) ORDER BY p.id LIMIT ?"
-        ))
-        .bind(&page.cursor)
-        .bind(&page.cursor)
-        .bind(&pattern)
-        .bind(&pattern)
-        .bind(size as i64 + 1)
-        .fetch_all(&self.read)
-        .await?;
+        let mut query: QueryBuilder<Sqlite> = QueryBuilder::new(SELECT_PROJECT);
+        if let Some(cursor) = &page.cursor {
+            query.push(" AND p.id > ").push_bind(cursor.clone());
+        }
+        if let Some(text) = q {
+            query
+                .push(" AND lower(p.name) LIKE ")
+                .push_bind(format!("%{}%", text.to_lowercase()));
+        }
+        query
+            .push(" ORDER BY p.id LIMIT ")
+            .push_bind(size as i64 + 1);
+        let rows: Vec<Project> = query.build_query_as().fetch_all(&self.read).await?;
         Ok(Page::from_rows(rows, size, |p| p.id.clone()))
     }
 }

@@ -34,7 +34,24 @@ pub fn router(state: AppState) -> Router {
             .fallback_service(ServeDir::new(dir).fallback(ServeFile::new(dir.join("index.html")))),
         None => app.fallback(ui_missing),
     };
-    app.layer(TraceLayer::new_for_http()).with_state(state)
+    app.layer(axum::middleware::from_fn(server_timing))
+        .layer(TraceLayer::new_for_http())
+        .with_state(state)
+}
+
+/// Adds `Server-Timing: app;dur=<ms>`: the time the server spent before the
+/// response headers left (for a streamed download, before the body).
+async fn server_timing(
+    request: axum::extract::Request,
+    next: axum::middleware::Next,
+) -> axum::response::Response {
+    let started = std::time::Instant::now();
+    let mut response = next.run(request).await;
+    let ms = started.elapsed().as_secs_f64() * 1000.0;
+    if let Ok(v) = format!("app;dur={ms:.3}").parse() {
+        response.headers_mut().insert("server-timing", v);
+    }
+    response
 }
 
 /// The OpenAPI document, for the snapshot test and tools.

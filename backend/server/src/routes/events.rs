@@ -29,6 +29,7 @@ enum Order {
 struct EventQuery {
     /// `asc` (oldest first, the default) or `desc`.
     #[serde(default)]
+    #[param(inline)]
     order: Order,
 }
 

@@ -1,0 +1,77 @@
+# taskstudio: the two commands of the README, and the ones they are made of.
+#   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
+#   make test   install what is missing, run every test (cargo, web unit, browser end-to-end)
+#   make bench  load figures for the API (release build)
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+CARGO_TARGET_DIR ?= $(CURDIR)/target
+export CARGO_TARGET_DIR
+ADDR ?= 127.0.0.1:8080
+DATA_DIR ?= ./data
+
+# Debian packages each command needs, as command=package pairs.
+RUN_TOOLS := ffmpeg=ffmpeg
+TEST_TOOLS := ffmpeg=ffmpeg /usr/bin/chromium=chromium
+
+.PHONY: help run test bench lint web web-deps e2e-deps openapi run-deps test-deps clean
+
+help:
+	@sed -n 's/^#   //p' Makefile
+
+# Installs the Debian packages whose commands are missing (as root, via apt-get).
+define apt_install
+	@missing=""; for pair in $(1); do tool=$${pair%%=*}; pkg=$${pair#*=}; \
+	  command -v "$$tool" >/dev/null 2>&1 || [ -x "$$tool" ] || missing="$$missing $$pkg"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+endef
+
+run-deps:
+	$(call apt_install,$(RUN_TOOLS))
+
+test-deps:
+	$(call apt_install,$(TEST_TOOLS))
+
+web/node_modules/.installed: web/package.json web/package-lock.json
+	cd web && npm ci --no-audit --no-fund
+	@touch $@
+
+e2e/node_modules/.installed: e2e/package.json e2e/package-lock.json
+	cd e2e && npm ci --no-audit --no-fund
+	@touch $@
+
+web-deps: web/node_modules/.installed
+e2e-deps: e2e/node_modules/.installed
+
+web: web-deps
+	cd web && npm run build
+
+run: run-deps web
+	cargo build --release -p taskstudio
+	$(CARGO_TARGET_DIR)/release/taskstudio serve --addr $(ADDR) --data-dir $(DATA_DIR) --web-dir web/dist
+
+lint: web-deps
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	cd web && npm run lint && npm run typecheck
+
+test: test-deps web-deps e2e-deps lint
+	cargo test --workspace
+	cd web && npm test
+	$(MAKE) web
+	cargo build -p taskstudio
+	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist npm test
+
+bench:
+	cargo bench -p taskstudio --bench api_load
+
+# Regenerates the OpenAPI snapshot the web client's types come from.
+openapi:
+	UPDATE_OPENAPI=1 cargo test -p taskstudio --test openapi
+
+clean:
+	cargo clean
+	rm -rf web/dist web/node_modules e2e/node_modules

@@ -1,0 +1,101 @@
+// Starts a real taskstudio server for one test file, on a free port with a fresh data directory.
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const e2eDir = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+
+export const serverBin = path.resolve(e2eDir, process.env.TASKSTUDIO_BIN ?? '../target/debug/taskstudio');
+export const webDir = path.resolve(e2eDir, process.env.TASKSTUDIO_WEB_DIR ?? '../web/dist');
+
+export function freePort() {
+  return new Promise((resolve, reject) => {
+    const srv = net.createServer();
+    srv.unref();
+    srv.on('error', reject);
+    srv.listen(0, '127.0.0.1', () => {
+      const { port } = srv.address();
+      srv.close(() => resolve(port));
+    });
+  });
+}
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+/**
+ * Spawns `taskstudio serve` and waits until GET /healthz answers 200 (up to 60 s).
+ * Returns { baseUrl, dataDir, logs(), stop() }; stop() sends SIGTERM and waits for the exit.
+ */
+export async function startServer({ timeoutMs = 60_000 } = {}) {
+  if (!fs.existsSync(serverBin)) {
+    throw new Error(`no server binary at ${serverBin} (build it with cargo, or set TASKSTUDIO_BIN)`);
+  }
+  if (!fs.existsSync(path.join(webDir, 'index.html'))) {
+    throw new Error(`no built UI at ${webDir} (run npm run build in web/, or set TASKSTUDIO_WEB_DIR)`);
+  }
+  const port = await freePort();
+  const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-e2e-'));
+  const args = ['serve', '--addr', `127.0.0.1:${port}`, '--data-dir', dataDir, '--web-dir', webDir];
+  const child = spawn(serverBin, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
+  let output = '';
+  const keep = (chunk) => {
+    output += chunk.toString();
+    if (output.length > 200_000) output = output.slice(-100_000);
+  };
+  child.stdout.on('data', keep);
+  child.stderr.on('data', keep);
+  let exited = null;
+  const exit = new Promise((resolve) => {
+    child.on('exit', (code, signal) => {
+      exited = { code, signal };
+      resolve(exited);
+    });
+  });
+  const baseUrl = `http://127.0.0.1:${port}`;
+  const server = {
+    baseUrl,
+    dataDir,
+    logs: () => output,
+    async stop() {
+      if (!exited) {
+        child.kill('SIGTERM');
+        const timer = setTimeout(() => child.kill('SIGKILL'), 10_000);
+        await exit;
+        clearTimeout(timer);
+      }
+      fs.rmSync(dataDir, { recursive: true, force: true });
+    },
+  };
+  const deadline = Date.now() + timeoutMs;
+  let last = 'no answer yet';
+  while (Date.now() < deadline) {
+    if (exited) {
+      throw new Error(`${serverBin} ${args.join(' ')} exited (${JSON.stringify(exited)}) before /healthz answered:\n${output}`);
+    }
+    try {
+      const res = await fetch(`${baseUrl}/healthz`);
+      if (res.status === 200) return server;
+      last = `HTTP ${res.status}`;
+    } catch (e) {
+      last = e.message;
+    }
+    await sleep(250);
+  }
+  await server.stop();
+  throw new Error(`/healthz did not answer 200 within ${timeoutMs} ms (last: ${last}):\n${output}`);
+}
+
+/** JSON request against the server's API; throws with the body on a non-2xx answer. */
+export async function apiJson(server, method, urlPath, body, headers = {}) {
+  const res = await fetch(server.baseUrl + urlPath, {
+    method,
+    headers: { Accept: 'application/json', ...(body !== undefined ? { 'Content-Type': 'application/json' } : {}), ...headers },
+    body: body !== undefined ? JSON.stringify(body) : undefined,
+  });
+  const text = await res.text();
+  if (!res.ok) throw new Error(`${method} ${urlPath} → ${res.status}: ${text}`);
+  return text ? JSON.parse(text) : null;
+}

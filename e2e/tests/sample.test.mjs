@@ -1,0 +1,38 @@
+// A fresh data directory: the server loads its sample project on first start and the UI lists it.
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { launchBrowser } from '../lib/browser.mjs';
+import { withDiagnostics } from '../lib/harness.mjs';
+import { apiJson, startServer } from '../lib/server.mjs';
+
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('the project list shows the sample project', { timeout: 60_000 }, () =>
+  withDiagnostics(server, browser, async () => {
+    const projects = await apiJson(server, 'GET', '/api/v1/projects');
+    const sample = projects.items.find((p) => /Sample/.test(p.name));
+    assert.ok(sample, `no project named like "Sample" in ${JSON.stringify(projects.items.map((p) => p.name))}`);
+
+    const page = await browser.ctx.newPage();
+    await page.goto(`${server.baseUrl}/`);
+    const item = page.getByTestId('project-item').filter({ hasText: /Sample/ });
+    await item.waitFor();
+    assert.match(await item.getByRole('link').textContent(), /Sample/);
+    assert.match(await item.getByTestId('project-demonstration-count').textContent(), new RegExp(`^${sample.demonstration_count} demonstration`));
+
+    // The server answers index.html for a UI path (browser history routing).
+    await page.goto(`${server.baseUrl}/projects/${encodeURIComponent(sample.id)}`);
+    await page.getByTestId('project-title').filter({ hasText: sample.name }).waitFor();
+    await page.close();
+  }));

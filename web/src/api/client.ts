@@ -1,0 +1,303 @@
+// The one typed client of the taskstudio HTTP API. Every request the UI makes
+// goes through here; the types come from `schema.d.ts`, which `npm run gen:api`
+// generates from `openapi.json` (the document the backend serves).
+import type { components, paths } from './schema';
+
+type Schemas = components['schemas'];
+export type Project = Schemas['Project'];
+export type NewProject = Schemas['NewProject'];
+export type ProjectPatch = Schemas['ProjectPatch'];
+export type ProjectPage = Schemas['ProjectPage'];
+export type Demonstration = Schemas['Demonstration'];
+export type NewDemonstration = Schemas['NewDemonstration'];
+export type DemonstrationPatch = Schemas['DemonstrationPatch'];
+export type DemonstrationPage = Schemas['DemonstrationPage'];
+export type Media = Schemas['Media'];
+export type StreamSummary = Schemas['StreamSummary'];
+export type StreamData = Schemas['StreamData'];
+export type Utterance = Schemas['Utterance'];
+export type NewUtterance = Schemas['NewUtterance'];
+export type UtterancePatch = Schemas['UtterancePatch'];
+export type UtterancePage = Schemas['UtterancePage'];
+export type UtteranceSource = Utterance['source'];
+export type Event = Schemas['Event'];
+export type EventPage = Schemas['EventPage'];
+export type Problem = Schemas['Problem'];
+
+type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
+/**
+ * A request body: fields that may be null may also be left out (serde reads a missing
+ * `Option` as `None`), whether or not the generated document lists them as required.
+ */
+export type Body<T> = Omit<T, NullableKeys<T>> & Partial<Pick<T, NullableKeys<T>>>;
+
+export type MediaKind = 'video' | 'audio';
+export type HttpMethod = 'get' | 'put' | 'post' | 'patch' | 'delete';
+
+type PathsWith<M extends HttpMethod> = {
+  [P in keyof paths]: paths[P] extends Record<M, object> ? P : never;
+}[keyof paths];
+
+export interface Route<M extends HttpMethod = HttpMethod, P extends string = string> {
+  method: M;
+  path: P;
+}
+
+/** A route whose (method, path) must exist in the generated `paths` type. */
+function route<M extends HttpMethod, P extends PathsWith<M>>(method: M, path: P): Route<M, P> {
+  return { method, path };
+}
+
+/** Every (method, path) this client calls. A unit test checks them against openapi.json. */
+export const routes = {
+  listProjects: route('get', '/api/v1/projects'),
+  createProject: route('post', '/api/v1/projects'),
+  getProject: route('get', '/api/v1/projects/{id}'),
+  listDemonstrations: route('get', '/api/v1/projects/{id}/demonstrations'),
+  createDemonstration: route('post', '/api/v1/projects/{id}/demonstrations'),
+  getDemonstration: route('get', '/api/v1/demonstrations/{id}'),
+  getMedia: route('get', '/api/v1/demonstrations/{id}/media/{kind}'),
+  putMedia: route('put', '/api/v1/demonstrations/{id}/media/{kind}'),
+  putStream: route('put', '/api/v1/demonstrations/{id}/streams/{name}'),
+  listUtterances: route('get', '/api/v1/demonstrations/{id}/utterances'),
+  createUtterance: route('post', '/api/v1/demonstrations/{id}/utterances'),
+  updateUtterance: route('patch', '/api/v1/utterances/{id}'),
+  deleteUtterance: route('delete', '/api/v1/utterances/{id}'),
+  listEvents: route('get', '/api/v1/demonstrations/{id}/events'),
+} as const;
+
+export type Query = Record<string, string | number | null | undefined>;
+
+/** Fills `{name}` placeholders and appends the non-empty query parameters. */
+export function buildUrl(path: string, params: Record<string, string> = {}, query: Query = {}): string {
+  const filled = path.replace(/\{(\w+)\}/g, (_, name: string) => {
+    const value = params[name];
+    if (value === undefined) throw new Error(`missing path parameter ${name} for ${path}`);
+    return encodeURIComponent(value);
+  });
+  const search = new URLSearchParams();
+  for (const [k, v] of Object.entries(query)) {
+    if (v !== undefined && v !== null && v !== '') search.set(k, String(v));
+  }
+  const qs = search.toString();
+  return qs ? `${filled}?${qs}` : filled;
+}
+
+/** The ETag of a versioned resource: its revision, quoted. */
+export function etagOf(item: { revision: number }): string {
+  return `"${item.revision}"`;
+}
+
+/** A non-2xx answer (or a network failure, status 0) with the server's problem document when it sent one. */
+export class ApiError extends Error {
+  readonly status: number;
+  readonly problem: Problem | null;
+
+  constructor(status: number, problem: Problem | null, fallback: string) {
+    super(problem?.detail ?? fallback);
+    this.name = 'ApiError';
+    this.status = status;
+    this.problem = problem;
+  }
+
+  get isConflict(): boolean {
+    return this.status === 412;
+  }
+
+  get currentRevision(): number | null {
+    return this.problem?.current_revision ?? null;
+  }
+}
+
+function parseProblem(text: string): Problem | null {
+  try {
+    const value: unknown = JSON.parse(text);
+    if (value && typeof value === 'object' && 'detail' in value && typeof value.detail === 'string') {
+      return value as Problem;
+    }
+  } catch {
+    // not JSON
+  }
+  return null;
+}
+
+function errorFromText(status: number, statusText: string, text: string): ApiError {
+  const problem = parseProblem(text);
+  const fallback = `${status} ${statusText}`.trim() + (text && !problem ? `: ${text.slice(0, 200)}` : '');
+  return new ApiError(status, problem, fallback);
+}
+
+interface RequestOptions {
+  params?: Record<string, string>;
+  query?: Query;
+  /** A JSON body (serialised here) or a raw body sent as is with `contentType`. */
+  json?: unknown;
+  body?: Blob | string;
+  contentType?: string;
+  ifMatch?: string;
+}
+
+export interface ClientOptions {
+  baseUrl?: string;
+  /** Sent as `X-Actor`, recorded in the history. */
+  actor?: string | null;
+  fetch?: typeof fetch;
+}
+
+export type UploadProgress = (loaded: number, total: number) => void;
+
+export class ApiClient {
+  private readonly baseUrl: string;
+  private readonly fetchFn: typeof fetch;
+  actor: string | null;
+
+  constructor(options: ClientOptions = {}) {
+    this.baseUrl = options.baseUrl ?? '';
+    this.actor = options.actor ?? null;
+    this.fetchFn = options.fetch ?? ((input, init) => fetch(input, init));
+  }
+
+  url(r: Route, params: Record<string, string> = {}, query: Query = {}): string {
+    return this.baseUrl + buildUrl(r.path, params, query);
+  }
+
+  private headers(opts: RequestOptions): Headers {
+    const h = new Headers({ Accept: 'application/json, application/problem+json' });
+    if (opts.json !== undefined) h.set('Content-Type', 'application/json');
+    else if (opts.contentType) h.set('Content-Type', opts.contentType);
+    if (opts.ifMatch) h.set('If-Match', opts.ifMatch);
+    if (this.actor) h.set('X-Actor', this.actor);
+    return h;
+  }
+
+  private async request<T>(r: Route, opts: RequestOptions = {}): Promise<T> {
+    let response: Response;
+    try {
+      response = await this.fetchFn(this.url(r, opts.params, opts.query), {
+        method: r.method.toUpperCase(),
+        headers: this.headers(opts),
+        body: opts.json !== undefined ? JSON.stringify(opts.json) : opts.body,
+      });
+    } catch (e) {
+      throw new ApiError(0, null, `network error: ${e instanceof Error ? e.message : String(e)}`);
+    }
+    const text = await response.text();
+    if (!response.ok) throw errorFromText(response.status, response.statusText, text);
+    if (response.status === 204 || text === '') return undefined as T;
+    return JSON.parse(text) as T;
+  }
+
+  // Projects
+  listProjects(query: { q?: string; cursor?: string | null; limit?: number } = {}): Promise<ProjectPage> {
+    return this.request(routes.listProjects, { query });
+  }
+  createProject(body: Body<NewProject>): Promise<Project> {
+    return this.request(routes.createProject, { json: body });
+  }
+  getProject(id: string): Promise<Project> {
+    return this.request(routes.getProject, { params: { id } });
+  }
+
+  // Demonstrations
+  listDemonstrations(
+    projectId: string,
+    query: { teacher?: string; q?: string; cursor?: string | null; limit?: number } = {},
+  ): Promise<DemonstrationPage> {
+    return this.request(routes.listDemonstrations, { params: { id: projectId }, query });
+  }
+  createDemonstration(projectId: string, body: Body<NewDemonstration>): Promise<Demonstration> {
+    return this.request(routes.createDemonstration, { params: { id: projectId }, json: body });
+  }
+  getDemonstration(id: string): Promise<Demonstration> {
+    return this.request(routes.getDemonstration, { params: { id } });
+  }
+
+  /** The URL of a demonstration's media file (for `<video src>`; the server honours Range). */
+  mediaUrl(demonstrationId: string, kind: MediaKind): string {
+    return this.url(routes.getMedia, { id: demonstrationId, kind });
+  }
+
+  /** Uploads a media file as the raw body, reporting progress (XMLHttpRequest: fetch has no upload progress). */
+  uploadMedia(demonstrationId: string, kind: MediaKind, file: Blob, onProgress?: UploadProgress): Promise<Demonstration> {
+    const url = this.url(routes.putMedia, { id: demonstrationId, kind });
+    return new Promise((resolve, reject) => {
+      const xhr = new XMLHttpRequest();
+      xhr.open('PUT', url);
+      xhr.setRequestHeader('Content-Type', file.type || 'application/octet-stream');
+      xhr.setRequestHeader('Accept', 'application/json, application/problem+json');
+      if (this.actor) xhr.setRequestHeader('X-Actor', this.actor);
+      xhr.upload.onprogress = (e) => {
+        onProgress?.(e.loaded, e.lengthComputable ? e.total : file.size);
+      };
+      xhr.onload = () => {
+        if (xhr.status >= 200 && xhr.status < 300) {
+          onProgress?.(file.size, file.size);
+          try {
+            resolve(JSON.parse(xhr.responseText) as Demonstration);
+          } catch {
+            reject(new ApiError(xhr.status, null, 'the server answered the upload with something that is not JSON'));
+          }
+        } else {
+          reject(errorFromText(xhr.status, xhr.statusText, xhr.responseText));
+        }
+      };
+      xhr.onerror = () => {
+        reject(new ApiError(0, null, 'network error during upload'));
+      };
+      xhr.onabort = () => {
+        reject(new ApiError(0, null, 'upload aborted'));
+      };
+      xhr.send(file);
+    });
+  }
+
+  /** Stores a stream from a CSV file (`t_ms,<dims…>` header, one row per sample). */
+  putStreamCsv(demonstrationId: string, name: string, kind: string, csv: Blob | string): Promise<StreamSummary> {
+    return this.request(routes.putStream, {
+      params: { id: demonstrationId, name },
+      query: { kind },
+      body: csv,
+      contentType: 'text/csv',
+    });
+  }
+
+  // Utterances
+  listUtterances(
+    demonstrationId: string,
+    query: { from_ms?: number; to_ms?: number; speaker?: string; cursor?: string | null; limit?: number } = {},
+  ): Promise<UtterancePage> {
+    return this.request(routes.listUtterances, { params: { id: demonstrationId }, query });
+  }
+  /** All utterances of a demonstration, following the cursor to the end. */
+  async listAllUtterances(demonstrationId: string): Promise<Utterance[]> {
+    const all: Utterance[] = [];
+    let cursor: string | null = null;
+    do {
+      const page: UtterancePage = await this.listUtterances(demonstrationId, { cursor, limit: 500 });
+      all.push(...page.items);
+      cursor = page.next_cursor ?? null;
+    } while (cursor);
+    return all;
+  }
+  createUtterance(demonstrationId: string, body: Body<NewUtterance>): Promise<Utterance> {
+    return this.request(routes.createUtterance, { params: { id: demonstrationId }, json: body });
+  }
+  /** PATCH with `If-Match`; a stale revision rejects with an ApiError whose `isConflict` is true. */
+  updateUtterance(id: string, ifMatch: string, patch: Body<UtterancePatch>): Promise<Utterance> {
+    return this.request(routes.updateUtterance, { params: { id }, json: patch, ifMatch });
+  }
+  deleteUtterance(id: string, ifMatch: string): Promise<void> {
+    return this.request(routes.deleteUtterance, { params: { id }, ifMatch });
+  }
+
+  // History
+  listEvents(
+    demonstrationId: string,
+    query: { order?: 'asc' | 'desc'; cursor?: string | null; limit?: number } = {},
+  ): Promise<EventPage> {
+    return this.request(routes.listEvents, { params: { id: demonstrationId }, query });
+  }
+}
+
+/** The client the UI uses (same origin as the page). */
+export const api = new ApiClient();

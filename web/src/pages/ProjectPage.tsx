@@ -1,0 +1,49 @@
+import { useCallback, useEffect, useState } from 'react';
+import { Link } from 'react-router-dom';
+import { api, type Project } from '../api/client';
+import { DemonstrationList } from '../components/DemonstrationList';
+import { ErrorMessage } from '../components/ErrorMessage';
+import { LoadMore } from '../components/LoadMore';
+import { UploadForm } from '../components/UploadForm';
+import { usePaged } from '../hooks/usePaged';
+
+export function ProjectPage({ projectId }: { projectId: string }) {
+  const [project, setProject] = useState<Project | null>(null);
+  const [projectError, setProjectError] = useState<unknown>(null);
+
+  useEffect(() => {
+    let cancelled = false;
+    api.getProject(projectId).then(
+      (p) => {
+        if (!cancelled) setProject(p);
+      },
+      (e: unknown) => {
+        if (!cancelled) setProjectError(e);
+      },
+    );
+    return () => {
+      cancelled = true;
+    };
+  }, [projectId]);
+
+  const fetchPage = useCallback((cursor: string | null) => api.listDemonstrations(projectId, { cursor }), [projectId]);
+  const { items, nextCursor, loading, error, loadMore, prepend } = usePaged(fetchPage);
+
+  return (
+    <div className="page">
+      <nav className="breadcrumbs" aria-label="Breadcrumbs">
+        <Link to="/">Projects</Link> › <span>{project?.name ?? projectId}</span>
+      </nav>
+      <h1 data-testid="project-title">{project?.name ?? 'Project'}</h1>
+      {project?.description ? <p className="description">{project.description}</p> : null}
+      <ErrorMessage error={projectError} context="Loading the project" />
+      <section aria-labelledby="demonstrations-heading">
+        <h2 id="demonstrations-heading">Demonstrations</h2>
+        <ErrorMessage error={error} context="Loading the demonstrations" />
+        {items === null ? loading ? <p className="muted">Loading…</p> : null : <DemonstrationList demonstrations={items} />}
+        <LoadMore nextCursor={nextCursor} loading={loading} onLoadMore={loadMore} />
+      </section>
+      <UploadForm projectId={projectId} onUploaded={prepend} />
+    </div>
+  );
+}

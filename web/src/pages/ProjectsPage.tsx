@@ -1,0 +1,21 @@
+import { useCallback } from 'react';
+import { api } from '../api/client';
+import { ErrorMessage } from '../components/ErrorMessage';
+import { LoadMore } from '../components/LoadMore';
+import { ProjectForm } from '../components/ProjectForm';
+import { ProjectList } from '../components/ProjectList';
+import { usePaged } from '../hooks/usePaged';
+
+export function ProjectsPage() {
+  const fetchPage = useCallback((cursor: string | null) => api.listProjects({ cursor }), []);
+  const { items, nextCursor, loading, error, loadMore, prepend } = usePaged(fetchPage);
+  return (
+    <div className="page">
+      <h1>Projects</h1>
+      <ErrorMessage error={error} context="Loading the projects" />
+      {items === null ? loading ? <p className="muted">Loading…</p> : null : <ProjectList projects={items} />}
+      <LoadMore nextCursor={nextCursor} loading={loading} onLoadMore={loadMore} />
+      <ProjectForm onCreated={prepend} />
+    </div>
+  );
+}

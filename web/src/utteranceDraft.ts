@@ -1,0 +1,48 @@
+import type { Body, NewUtterance, Utterance } from './api/client';
+
+/** What the inline utterance form edits: strings, as the inputs hold them. */
+export interface UtteranceDraft {
+  start_ms: string;
+  end_ms: string;
+  text: string;
+  speaker: string;
+}
+
+export function draftOf(u: Pick<Utterance, 'start_ms' | 'end_ms' | 'text' | 'speaker'>): UtteranceDraft {
+  return { start_ms: String(u.start_ms), end_ms: String(u.end_ms), text: u.text, speaker: u.speaker };
+}
+
+export function newDraftAt(ms: number): UtteranceDraft {
+  const start = Math.max(0, Math.round(ms));
+  return { start_ms: String(start), end_ms: String(start + 1000), text: '', speaker: '' };
+}
+
+export type DraftResult =
+  | { ok: true; value: { start_ms: number; end_ms: number; text: string; speaker: string } }
+  | { ok: false; field: keyof UtteranceDraft; message: string };
+
+export function validateDraft(d: UtteranceDraft): DraftResult {
+  const ms = (field: 'start_ms' | 'end_ms', label: string): number | DraftResult => {
+    const v = d[field].trim();
+    if (!/^\d+$/.test(v)) return { ok: false, field, message: `${label} must be a whole number of milliseconds` };
+    return Number(v);
+  };
+  const start = ms('start_ms', 'Start');
+  if (typeof start !== 'number') return start;
+  const end = ms('end_ms', 'End');
+  if (typeof end !== 'number') return end;
+  if (end < start) return { ok: false, field: 'end_ms', message: 'End must not be before start' };
+  const text = d.text.trim();
+  if (text === '') return { ok: false, field: 'text', message: 'Text must not be empty' };
+  return { ok: true, value: { start_ms: start, end_ms: end, text, speaker: d.speaker.trim() } };
+}
+
+export function newUtteranceOf(v: { start_ms: number; end_ms: number; text: string; speaker: string }): Body<NewUtterance> {
+  const body: Body<NewUtterance> = { start_ms: v.start_ms, end_ms: v.end_ms, text: v.text, source: 'typed' };
+  if (v.speaker) body.speaker = v.speaker;
+  return body;
+}
+
+export function byStart(a: Utterance, b: Utterance): number {
+  return a.start_ms - b.start_ms || a.end_ms - b.end_ms || a.id.localeCompare(b.id);
+}
