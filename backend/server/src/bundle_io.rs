@@ -30,12 +30,12 @@ pub struct ImportReport {
 /// Why an import failed: the bundle is bad, or the studio is.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
-    #[error("{0}")]
+    #[error(transparent)]
     Bundle(#[from] bundle::BundleError),
-    #[error("{location}: {source}")]
+    #[error("{location}: {problem}")]
     Rejected {
         location: String,
-        source: StorageError,
+        problem: StorageError,
     },
     #[error(transparent)]
     Storage(#[from] StorageError),
@@ -47,8 +47,8 @@ impl From<ImportError> for ApiError {
     fn from(e: ImportError) -> Self {
         match e {
             ImportError::Bundle(b) => b.into(),
-            ImportError::Rejected { location, source } => {
-                ApiError::bad_request(format!("{location}: {source}")).with_field(location)
+            ImportError::Rejected { location, problem } => {
+                ApiError::bad_request(format!("{location}: {problem}")).with_field(location)
             }
             ImportError::Storage(s) => s.into(),
             ImportError::Other(o) => o.into(),
@@ -77,7 +77,7 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
             {
                 return Err(ImportError::Rejected {
                     location: format!("demonstrations[{d}].{slot}.sha256"),
-                    source: StorageError::Invalid {
+                    problem: StorageError::Invalid {
                         field: "sha256".into(),
                         message: format!(
                             "the file hashes to {}, the manifest says {expected}",
@@ -194,11 +194,11 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
     })
 }
 
-fn rejected(location: &str, source: StorageError) -> ImportError {
-    match source {
+fn rejected(location: &str, problem: StorageError) -> ImportError {
+    match problem {
         StorageError::Invalid { .. } | StorageError::NotFound { .. } => ImportError::Rejected {
             location: location.to_string(),
-            source,
+            problem,
         },
         other => ImportError::Storage(other),
     }
