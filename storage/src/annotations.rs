@@ -242,6 +242,30 @@ impl Store {
 }
 
 impl WriteTx {
+    /// Deletes one row of a demonstration's part table (`utterance`, `alignment`,
+    /// `label`); the event keeps the row as it was.
+    async fn delete_part<T: serde::Serialize>(
+        &mut self,
+        table: &'static str,
+        id: &str,
+        demonstration_id: &str,
+        before: &T,
+    ) -> Result<()> {
+        sqlx::query(&format!("DELETE FROM {table} WHERE id = ?"))
+            .bind(id)
+            .execute(&mut *self.tx)
+            .await?;
+        self.record_child(
+            demonstration_id,
+            table,
+            id,
+            EventAction::Delete,
+            Some(before),
+            None,
+        )
+        .await
+    }
+
     pub async fn create_utterance(
         &mut self,
         demonstration_id: &str,
@@ -335,19 +359,8 @@ impl WriteTx {
     pub async fn delete_utterance(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_utterance(&mut self.tx, id).await?;
         check_revision("utterance", id, expected_revision, before.revision)?;
-        sqlx::query("DELETE FROM utterance WHERE id = ?")
-            .bind(id)
-            .execute(&mut *self.tx)
-            .await?;
-        self.record_child(
-            &before.demonstration_id,
-            "utterance",
-            id,
-            EventAction::Delete,
-            Some(&before),
-            None,
-        )
-        .await
+        self.delete_part("utterance", id, &before.demonstration_id, &before)
+            .await
     }
 
     /// Checks an alignment's indices against the stream's length, when the stream exists.
@@ -471,19 +484,8 @@ impl WriteTx {
     pub async fn delete_alignment(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_alignment(&mut self.tx, id).await?;
         check_revision("alignment", id, expected_revision, before.revision)?;
-        sqlx::query("DELETE FROM alignment WHERE id = ?")
-            .bind(id)
-            .execute(&mut *self.tx)
-            .await?;
-        self.record_child(
-            &before.demonstration_id,
-            "alignment",
-            id,
-            EventAction::Delete,
-            Some(&before),
-            None,
-        )
-        .await
+        self.delete_part("alignment", id, &before.demonstration_id, &before)
+            .await
     }
 
     pub async fn create_label(&mut self, demonstration_id: &str, new: NewLabel) -> Result<Label> {
@@ -568,18 +570,7 @@ impl WriteTx {
     pub async fn delete_label(&mut self, id: &str, expected_revision: i64) -> Result<()> {
         let before = fetch_label(&mut self.tx, id).await?;
         check_revision("label", id, expected_revision, before.revision)?;
-        sqlx::query("DELETE FROM label WHERE id = ?")
-            .bind(id)
-            .execute(&mut *self.tx)
-            .await?;
-        self.record_child(
-            &before.demonstration_id,
-            "label",
-            id,
-            EventAction::Delete,
-            Some(&before),
-            None,
-        )
-        .await
+        self.delete_part("label", id, &before.demonstration_id, &before)
+            .await
     }
 }
