@@ -12,6 +12,7 @@
 //! temporal AoGs, learned symbols, recurrent policies) arrive one module per
 //! method, as ARCHITECTURE.md lays out.
 
+pub mod aog;
 pub mod samples;
 pub mod verb_frame;
 
