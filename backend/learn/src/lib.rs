@@ -13,6 +13,7 @@
 //! method, as ARCHITECTURE.md lays out.
 
 pub mod aog;
+pub mod grammar;
 pub mod parse;
 pub mod samples;
 pub mod verb_frame;

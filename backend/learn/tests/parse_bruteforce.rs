@@ -268,7 +268,50 @@ fn or_branch_probabilities_sum_to_one_on_random_graphs() {
             if let NodeKind::Or { branches } = &n.kind {
                 let total: f64 = branches.iter().map(|b| b.probability).sum();
                 assert!((total - 1.0).abs() < 1e-12);
+                assert!(
+                    branches.iter().all(|b| b.probability > 0.0),
+                    "no branch is impossible"
+                );
             }
         }
     }
+}
+
+#[test]
+fn the_exported_pcfg_parses_certain_states_like_the_lattice_parser() {
+    use taskstudio_learn::grammar::Pcfg;
+    use taskstudio_learn::parse::viterbi::viterbi;
+    let mut rng = Rng(99);
+    let mut compared = 0;
+    for _ in 0..200 {
+        let g = random_graph(&mut rng);
+        let pcfg = Pcfg::parse(&g.to_pcfg()).expect("the export reads back");
+        let mut memo = HashMap::new();
+        let derivs = derivations(&g, g.root, 5, &mut memo);
+        let Some((states, _)) = derivs.first() else {
+            continue;
+        };
+        // One certain hypothesis per position: the lattice score is log P(T | G) alone.
+        let lattice = Lattice {
+            hypotheses: states.iter().map(|s| vec![(*s, 1.0)]).collect(),
+        };
+        let lat = parse(&g, &lattice, &ParseConfig::default());
+        let tokens: Vec<String> = states
+            .windows(2)
+            .map(|w| format!("{}>{}", w[0], w[1]))
+            .collect();
+        let refs: Vec<&str> = tokens.iter().map(String::as_str).collect();
+        let Some(v) = viterbi(&pcfg, &refs) else {
+            panic!("{}\n{refs:?}", g.to_pcfg())
+        };
+        assert!(!lat.partial);
+        assert!(
+            (lat.log_score - v.log_prob).abs() < 1e-9,
+            "{} vs {}",
+            lat.log_score,
+            v.log_prob
+        );
+        compared += 1;
+    }
+    assert!(compared >= 150, "{compared}");
 }

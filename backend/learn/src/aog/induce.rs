@@ -19,7 +19,9 @@
 //!   another node, both become branches of the Or-node (s_l → s_r) and their
 //!   top-level instances become its instances, remembering the branch. Θ is the
 //!   ML estimate: a branch's share of the instances so relabelled. (Instances a
-//!   node had inside earlier And-nodes stay there, and are not counted.)
+//!   node had inside earlier And-nodes stay there, and are not counted; a node
+//!   with no top-level instance left does not become a branch, as it would have
+//!   probability 0.)
 //! - **Stop** when the best h falls below `threshold` or no candidate reaches
 //!   `min_support`. Beam search keeps the `beam_width` partial grammars with the
 //!   largest summed h; width 1 is greedy.
@@ -251,9 +253,20 @@ impl Grammar {
         let or = match self.or_by_endpoints.get(&(l, r)) {
             Some(&or) => or,
             None => {
-                let Some(other) = (0..self.nodes.len()).find(|&n| {
-                    n != and && self.nodes[n].start == Some(l) && self.nodes[n].end == Some(r)
-                }) else {
+                // The other way from s_l to s_r: the node with those endpoints that
+                // has the most top-level instances (a node whose instances all sit
+                // inside other nodes would be a branch of probability 0).
+                let mut top_level: HashMap<NodeId, usize> = HashMap::new();
+                for inst in self.rows.iter().flatten() {
+                    *top_level.entry(inst.node).or_default() += 1;
+                }
+                let Some(other) = (0..self.nodes.len())
+                    .filter(|&n| {
+                        n != and && self.nodes[n].start == Some(l) && self.nodes[n].end == Some(r)
+                    })
+                    .filter(|n| top_level.get(n).is_some_and(|&c| c > 0))
+                    .max_by(|a, b| top_level[a].cmp(&top_level[b]).then(b.cmp(a)))
+                else {
                     return;
                 };
                 self.nodes.push(WorkNode {

@@ -127,7 +127,7 @@ impl AndOrGraph {
                 NodeKind::Or { branches } => {
                     let alts: Vec<String> = branches
                         .iter()
-                        .map(|b| format!("{} [{}]", symbol(&self.nodes[b.child]), b.probability))
+                        .map(|b| format!("{} [{:?}]", symbol(&self.nodes[b.child]), b.probability))
                         .collect();
                     out.push_str(&format!("{lhs} -> {}\n", alts.join(" | ")));
                 }
