@@ -141,7 +141,12 @@ impl CompiledPcfg {
                 let j = i + len;
                 let cell = idx(i, j) * s;
                 if len == 1 {
-                    for &(a, lp) in self.lexical.get(tokens[i]).into_iter().flatten() {
+                    for &(a, lp) in tokens
+                        .get(i)
+                        .and_then(|t| self.lexical.get(*t))
+                        .into_iter()
+                        .flatten()
+                    {
                         if lp > score[cell + a] {
                             score[cell + a] = lp;
                             back[cell + a] = Back::Lexical;
