@@ -26,6 +26,7 @@ mod db;
 mod demonstrations;
 mod error;
 mod events;
+mod models;
 mod page;
 mod projects;
 mod streams;

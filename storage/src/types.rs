@@ -308,3 +308,39 @@ where
 {
     Option::<T>::deserialize(d).map(Some)
 }
+
+/// A stored model without its body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ModelSummary {
+    pub id: String,
+    pub project_id: String,
+    /// e.g. `aog`
+    pub kind: String,
+    /// 1, 2, … per project and kind.
+    pub version: i64,
+    pub parent_id: Option<String>,
+    pub config: serde_json::Value,
+    pub metrics: serde_json::Value,
+    /// The exact training data: `[{"demonstration_id", "revision"}, …]`.
+    pub training_data: serde_json::Value,
+    pub created_at: DateTime<Utc>,
+}
+
+/// A stored model with its body (for an AoG: its nodes and edges).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Model {
+    #[serde(flatten)]
+    pub summary: ModelSummary,
+    pub body: serde_json::Value,
+}
+
+/// What a learning job hands to storage.
+#[derive(Debug, Clone)]
+pub struct NewModel {
+    pub kind: String,
+    pub parent_id: Option<String>,
+    pub config: serde_json::Value,
+    pub body: serde_json::Value,
+    pub metrics: serde_json::Value,
+    pub training_data: serde_json::Value,
+}

@@ -1,9 +1,10 @@
-//! The command line: `serve`, `import`, `export`, `migrate`. Every flag can
+//! The command line: `serve`, `import`, `export`, `learn aog`, `model export`,
+//! `parse pcfg`, `migrate`. Every flag can
 //! also come from the environment (`TASKSTUDIO_ADDR`, `TASKSTUDIO_DATA_DIR`,
 //! `TASKSTUDIO_DATABASE_URL`, …).
 
 use crate::state::{AppState, ServerConfig};
-use crate::{app, bundle_io, sample};
+use crate::{app, bundle_io, commands, sample};
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -70,6 +71,25 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         store: StoreArgs,
+    },
+    /// Learn a task model.
+    Learn {
+        #[command(subcommand)]
+        what: commands::LearnCommand,
+        #[command(flatten)]
+        store: StoreArgs,
+    },
+    /// Work with learned models.
+    Model {
+        #[command(subcommand)]
+        what: commands::ModelCommand,
+        #[command(flatten)]
+        store: StoreArgs,
+    },
+    /// Parse input with a grammar.
+    Parse {
+        #[command(subcommand)]
+        what: commands::ParseCommand,
     },
     /// Apply pending database migrations and list them.
     Migrate {
@@ -191,6 +211,23 @@ async fn run(command: Command) -> anyhow::Result<()> {
             db.close().await;
             Ok(())
         }
+        Command::Learn { what, store } => {
+            let commands::LearnCommand::Aog(a) = &what;
+            let db = match a.project {
+                Some(_) => Some(open(&store).await?),
+                None => None,
+            };
+            commands::learn(what, db.as_ref()).await
+        }
+        Command::Model { what, store } => {
+            let commands::ModelCommand::Export { model, .. } = &what;
+            let db = match model {
+                Some(_) => Some(open(&store).await?),
+                None => None,
+            };
+            commands::export_model(what, db.as_ref()).await
+        }
+        Command::Parse { what } => commands::parse(what),
         Command::Migrate { store } => {
             let db = open(&store).await?;
             let applied = db.applied_migrations().await?;

@@ -7,14 +7,18 @@
 //! - [`error`]: the one error type, rendered as `application/problem+json`.
 //! - [`extract`]: JSON, query, `If-Match` and actor extractors.
 //! - [`bundle_io`]: bundle import and export; [`sample`]: the first-start sample.
-//! - [`cli`]: `taskstudio serve | import | export | migrate`.
+//! - [`learning`]: demonstrations → the learners' inputs; [`commands`]: the
+//!   learning commands.
+//! - [`cli`]: `taskstudio serve | import | export | learn | model | parse | migrate`.
 
 pub mod app;
 pub mod bundle_io;
 pub mod cli;
+pub mod commands;
 pub mod error;
 pub mod extract;
 pub mod failpoint;
+pub mod learning;
 pub mod openapi;
 pub mod routes;
 pub mod sample;

@@ -1,0 +1,225 @@
+//! Glue between demonstrations (in a bundle or in the database) and the
+//! learners in `taskstudio_learn`: turning stored streams, utterances,
+//! alignments and label tiers into the learners' plain inputs.
+//!
+//! Conventions read here: a demonstration's key states are its `states`
+//! stream; an utterance contributes its verb frame over the state span of its
+//! alignment to `states` (an alignment to a single state describes no change
+//! and is skipped); a label tier named `status` (unit `state`) gives the true
+//! status of states, which the learned state similarity trains on.
+
+use anyhow::{Context, bail};
+use std::collections::HashMap;
+use taskstudio_datasets::bundle::Bundle;
+use taskstudio_learn::aog::{
+    self, AlignedFrame, AndOrGraph, AogConfig, Similarity, SimilarityConfig, SimilarityKind,
+};
+use taskstudio_learn::{Samples, VerbFrame};
+use taskstudio_storage::{DemonstrationFilter, LabelUnit, PageRequest, Store, UtteranceFilter};
+
+/// Demonstrations ready for learning.
+#[derive(Debug, Clone, Default)]
+pub struct LearnInput {
+    pub demonstrations: Vec<aog::Demonstration>,
+    /// Per demonstration, the status name of each state, where a `status` tier gives one.
+    pub statuses: Vec<Vec<Option<String>>>,
+    /// (demonstration id, revision) of each, for the model's provenance.
+    pub provenance: Vec<(String, i64)>,
+}
+
+fn rows(samples: &Samples) -> Vec<Vec<f32>> {
+    (0..samples.len())
+        .map(|i| samples.row(i).to_vec())
+        .collect()
+}
+
+fn frames(spans: Vec<(Option<VerbFrame>, usize, usize)>) -> Vec<AlignedFrame> {
+    spans
+        .into_iter()
+        .filter_map(|(frame, i, j)| {
+            Some(AlignedFrame {
+                frame: frame?,
+                span: (i, j),
+            })
+            .filter(|_| i < j)
+        })
+        .collect()
+}
+
+fn status_of(n: usize, tiers: impl Iterator<Item = (i64, i64, String)>) -> Vec<Option<String>> {
+    let mut out = vec![None; n];
+    for (start, end, value) in tiers {
+        for s in out
+            .iter_mut()
+            .take((end + 1).max(0) as usize)
+            .skip(start.max(0) as usize)
+        {
+            *s = Some(value.clone());
+        }
+    }
+    out
+}
+
+impl LearnInput {
+    /// Reads a checked bundle.
+    pub fn from_bundle(b: &Bundle) -> anyhow::Result<LearnInput> {
+        let mut input = LearnInput::default();
+        for (d, demo) in b.manifest.demonstrations.iter().enumerate() {
+            let Some(s) = demo.streams.iter().position(|s| s.name == "states") else {
+                bail!("demonstration {:?} has no `states` stream", demo.name);
+            };
+            let states = rows(&b.streams[d][s].samples);
+            let by_utterance: HashMap<&str, &taskstudio_datasets::bundle::UtteranceEntry> =
+                demo.utterances.iter().map(|u| (u.id.as_str(), u)).collect();
+            let spans = demo
+                .alignments
+                .iter()
+                .filter(|a| a.stream == "states")
+                .map(|a| {
+                    let frame = by_utterance
+                        .get(a.utterance_id.as_str())
+                        .and_then(|u| u.verb_frame.clone());
+                    (frame, a.start_index as usize, a.end_index as usize)
+                })
+                .collect();
+            let status = status_of(
+                states.len(),
+                demo.labels
+                    .iter()
+                    .filter(|l| l.tier == "status" && l.unit == "state")
+                    .map(|l| (l.start, l.end, l.value.clone())),
+            );
+            input.demonstrations.push(aog::Demonstration {
+                states,
+                utterances: frames(spans),
+            });
+            input.statuses.push(status);
+            input.provenance.push((demo.id.clone(), 0));
+        }
+        Ok(input)
+    }
+
+    /// Reads every demonstration of a project that has a `states` stream.
+    pub async fn from_project(store: &Store, project_id: &str) -> anyhow::Result<LearnInput> {
+        let all = PageRequest {
+            cursor: None,
+            limit: Some(500),
+        };
+        let mut input = LearnInput::default();
+        let mut cursor = None;
+        loop {
+            let page = store
+                .demonstrations(
+                    project_id,
+                    &DemonstrationFilter::default(),
+                    &PageRequest {
+                        cursor,
+                        ..all.clone()
+                    },
+                )
+                .await?;
+            for demo in &page.items {
+                if !demo.streams.iter().any(|s| s.name == "states") {
+                    continue;
+                }
+                let (_, samples) = store.stream(&demo.id, "states").await?;
+                let states = rows(&samples);
+                let utterances = store
+                    .utterances(&demo.id, &UtteranceFilter::default(), &all)
+                    .await?
+                    .items;
+                let alignments = store.alignments(&demo.id, &all).await?.items;
+                let labels = store.labels(&demo.id, Some("status"), &all).await?.items;
+                let by_id: HashMap<&str, &taskstudio_storage::Utterance> =
+                    utterances.iter().map(|u| (u.id.as_str(), u)).collect();
+                let spans = alignments
+                    .iter()
+                    .filter(|a| a.stream == "states")
+                    .map(|a| {
+                        let frame = by_id
+                            .get(a.utterance_id.as_str())
+                            .and_then(|u| u.verb_frame.clone());
+                        (frame, a.start_index as usize, a.end_index as usize)
+                    })
+                    .collect();
+                let status = status_of(
+                    states.len(),
+                    labels
+                        .iter()
+                        .filter(|l| l.unit == LabelUnit::State)
+                        .map(|l| (l.start, l.end, l.value.clone())),
+                );
+                input.demonstrations.push(aog::Demonstration {
+                    states,
+                    utterances: frames(spans),
+                });
+                input.statuses.push(status);
+                input.provenance.push((demo.id.clone(), demo.revision));
+            }
+            match page.next_cursor {
+                Some(c) => cursor = Some(c),
+                None => break,
+            }
+        }
+        if input.demonstrations.is_empty() {
+            bail!("project {project_id} has no demonstration with a `states` stream to learn from");
+        }
+        Ok(input)
+    }
+
+    /// Every state with its status id (statuses numbered by first appearance);
+    /// fails unless every state has one.
+    pub fn labelled_states(&self) -> anyhow::Result<(Vec<&[f32]>, Vec<usize>)> {
+        let mut ids: HashMap<&str, usize> = HashMap::new();
+        let mut states = Vec::new();
+        let mut status = Vec::new();
+        for (demo, names) in self.demonstrations.iter().zip(&self.statuses) {
+            for (s, name) in demo.states.iter().zip(names) {
+                let name = name.as_deref().context(
+                    "the learned similarity needs a `status` label (unit state) on every state",
+                )?;
+                let next = ids.len();
+                status.push(*ids.entry(name).or_insert(next));
+                states.push(s.as_slice());
+            }
+        }
+        Ok((states, status))
+    }
+}
+
+/// Fits the state similarity: the distance one on the training states, or the
+/// "same status?" classifier on `similarity_set` (the paper's separate set).
+pub fn fit_similarity(
+    training: &LearnInput,
+    similarity_set: Option<&LearnInput>,
+    config: &SimilarityConfig,
+) -> anyhow::Result<Similarity> {
+    match config.kind {
+        SimilarityKind::Distance => {
+            let states: Vec<&[f32]> = training
+                .demonstrations
+                .iter()
+                .flat_map(|d| d.states.iter().map(Vec::as_slice))
+                .collect();
+            Ok(Similarity::fit_distance(&states, config.bandwidth))
+        }
+        SimilarityKind::Learned => {
+            let set = similarity_set.context(
+                "the learned similarity needs a separate set of demonstrations with status labels",
+            )?;
+            let (states, status) = set.labelled_states()?;
+            Ok(Similarity::fit_learned(&states, &status, config))
+        }
+    }
+}
+
+/// Learns an AoG from `training`.
+pub fn learn_aog(
+    training: &LearnInput,
+    similarity_set: Option<&LearnInput>,
+    similarity: &SimilarityConfig,
+    config: &AogConfig,
+) -> anyhow::Result<AndOrGraph> {
+    let sim = fit_similarity(training, similarity_set, similarity)?;
+    Ok(aog::fit(&training.demonstrations, &sim, config))
+}

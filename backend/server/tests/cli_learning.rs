@@ -1,0 +1,154 @@
+//! The learning commands end to end through the real binary: `learn aog` from a
+//! bundle and from a project, `model export` in every format, `parse pcfg`.
+
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_taskstudio");
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(BIN).args(args).output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).to_string(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+#[test]
+fn parse_pcfg_prints_the_natural_log_and_the_tree() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = dir.path().join("g.pcfg");
+    std::fs::write(
+        &g,
+        "S -> A B [1.0]\nA -> 'a' [0.25] | A A [0.75]\nB -> 'b' [1.0]\n",
+    )
+    .unwrap();
+    let g = g.to_str().unwrap();
+    let (ok, out, err) = run(&[
+        "parse",
+        "pcfg",
+        "--grammar",
+        g,
+        "--tokens",
+        "a a b",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["tree"], "(S (A (A a) (A a)) (B b))");
+    assert!((v["logprob"].as_f64().unwrap() - (0.75f64 * 0.25 * 0.25).ln()).abs() < 1e-12);
+    let (ok, out, _) = run(&["parse", "pcfg", "--grammar", g, "--tokens", "b a", "--json"]);
+    assert!(ok);
+    assert_eq!(out.trim(), r#"{"logprob":null,"tree":null}"#);
+    std::fs::write(dir.path().join("bad.pcfg"), "S -> 'a' [0.5]\n").unwrap();
+    let (ok, _, err) = run(&[
+        "parse",
+        "pcfg",
+        "--grammar",
+        dir.path().join("bad.pcfg").to_str().unwrap(),
+        "--tokens",
+        "a",
+    ]);
+    assert!(!ok && err.contains("line 1"), "{err}");
+}
+
+#[test]
+fn learn_aog_writes_a_model_that_exports_and_parses() {
+    let dir = tempfile::tempdir().unwrap();
+    let bundle = dir.path().join("sample");
+    taskstudio_datasets::sample::write_bundle(&bundle, None).unwrap();
+    let model = dir.path().join("m.json");
+    let (ok, out, err) = run(&[
+        "learn",
+        "aog",
+        "--bundle",
+        bundle.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("learned an AoG from"), "{out}");
+    let m = model.to_str().unwrap();
+    let (ok, pcfg, err) = run(&["model", "export", "--file", m, "--format", "pcfg"]);
+    assert!(ok, "{err}");
+    let (ok, dot, _) = run(&["model", "export", "--file", m, "--format", "dot"]);
+    assert!(ok && dot.starts_with("digraph aog"));
+    let (ok, json, _) = run(&["model", "export", "--file", m, "--format", "json"]);
+    assert!(ok);
+    let g: taskstudio_learn::aog::AndOrGraph = serde_json::from_str(&json).unwrap();
+    // The first training demonstration's changes are a sentence of the exported grammar.
+    let b = taskstudio_datasets::bundle::read(&bundle).unwrap();
+    let states = &b.streams[0][0].samples;
+    let symbols: Vec<usize> = (0..states.len())
+        .map(|i| g.states.nearest(states.row(i)))
+        .collect();
+    let tokens: Vec<String> = symbols
+        .windows(2)
+        .map(|w| format!("{}>{}", w[0], w[1]))
+        .collect();
+    let grammar = dir.path().join("m.pcfg");
+    std::fs::write(&grammar, pcfg).unwrap();
+    let (ok, out, err) = run(&[
+        "parse",
+        "pcfg",
+        "--grammar",
+        grammar.to_str().unwrap(),
+        "--tokens",
+        &tokens.join(" "),
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["logprob"].is_f64(), "{out}");
+
+    // From a project in the database, the model is stored.
+    let data = dir.path().join("data");
+    let (ok, out, err) = run(&[
+        "import",
+        bundle.to_str().unwrap(),
+        "--data-dir",
+        data.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let project = out.split_whitespace().nth(2).unwrap().to_string();
+    let (ok, out, err) = run(&[
+        "learn",
+        "aog",
+        "--project",
+        &project,
+        "--data-dir",
+        data.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let id = out
+        .lines()
+        .find_map(|l| l.strip_prefix("stored model "))
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .to_string();
+    let (ok, out, err) = run(&[
+        "model",
+        "export",
+        "--model",
+        &id,
+        "--format",
+        "pcfg",
+        "--data-dir",
+        data.to_str().unwrap(),
+    ]);
+    assert!(ok && out.contains("->"), "{err}");
+    // Learned similarity without a status-labelled set is refused with a reason.
+    let (ok, _, err) = run(&[
+        "learn",
+        "aog",
+        "--bundle",
+        bundle.to_str().unwrap(),
+        "--similarity",
+        "learned",
+        "--out",
+        m,
+    ]);
+    assert!(!ok && err.contains("separate set"), "{err}");
+}
