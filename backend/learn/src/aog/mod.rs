@@ -6,11 +6,13 @@
 //! 2. [`cluster`]: greedy clustering into symbolic states (§5.2.1).
 //! 3. [`induce`]: And-nodes by h(A), Or-nodes and Θ (§5.2.2).
 //! 4. [`model`]: the learned graph, serialisable, exportable as PCFG and DOT.
+//! 5. [`evaluate`]: normalised MED, P/R/F and the memory-based baselines (§6).
 //!
 //! [`fit`] runs 2–3 on a set of demonstrations. Parsing new demonstrations
 //! with a learned graph is `crate::parse::lattice`.
 
 pub mod cluster;
+pub mod evaluate;
 pub mod induce;
 pub mod model;
 pub mod similarity;
