@@ -1,6 +1,12 @@
 //! Evaluation as in §6: primitive actions by normalised minimum edit distance,
 //! complex actions by precision / recall / F over (label, span), and the
 //! paper's memory-based baselines for both levels.
+//!
+//! Labels are compared as verb frames ([`frames_match`]): an annotator writes
+//! the full frame (`FOLD [PART: right sleeve] [POSITION: middle]`) while a
+//! teacher, and so a node's label, often says less ("fold the right sleeve").
+//! A predicted frame matches when it has the same verb, names at least one
+//! role, and every role it names has the annotated value.
 
 use crate::VerbFrame;
 use crate::aog::induce::TrainingSequence;
@@ -12,14 +18,25 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 /// A labelled span of state indices.
 pub type Labelled = (VerbFrame, (usize, usize));
 
-/// Levenshtein distance: insertions, deletions and substitutions cost 1.
-pub fn edit_distance<T: PartialEq>(a: &[T], b: &[T]) -> usize {
+/// Whether a predicted frame says the annotated one (see the module doc).
+pub fn frames_match(truth: &VerbFrame, predicted: &VerbFrame) -> bool {
+    truth.verb == predicted.verb
+        && !predicted.args.is_empty()
+        && predicted
+            .args
+            .iter()
+            .all(|a| truth.arg(&a.role) == Some(a.value.as_str()))
+}
+
+/// Levenshtein distance under an equality: insertions, deletions and
+/// substitutions of unequal items cost 1.
+pub fn edit_distance_by<T, U>(a: &[T], b: &[U], equal: impl Fn(&T, &U) -> bool) -> usize {
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     let mut cur = vec![0; b.len() + 1];
     for (i, x) in a.iter().enumerate() {
         cur[0] = i + 1;
         for (j, y) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(x != y))
+            cur[j + 1] = (prev[j] + usize::from(!equal(x, y)))
                 .min(prev[j + 1] + 1)
                 .min(cur[j] + 1);
         }
@@ -28,12 +45,17 @@ pub fn edit_distance<T: PartialEq>(a: &[T], b: &[T]) -> usize {
     prev[b.len()]
 }
 
-/// The edit distance divided by the ground truth's length (0 when both are empty).
+pub fn edit_distance<T: PartialEq>(a: &[T], b: &[T]) -> usize {
+    edit_distance_by(a, b, |x, y| x == y)
+}
+
+/// The edit distance (frames compared by [`frames_match`]) divided by the
+/// ground truth's length (0 when both are empty).
 pub fn normalised_med(truth: &[VerbFrame], predicted: &[VerbFrame]) -> f64 {
     if truth.is_empty() {
         return if predicted.is_empty() { 0.0 } else { 1.0 };
     }
-    edit_distance(truth, predicted) as f64 / truth.len() as f64
+    edit_distance_by(truth, predicted, frames_match) as f64 / truth.len() as f64
 }
 
 /// Counts for precision, recall and F.
@@ -45,12 +67,19 @@ pub struct Prf {
 }
 
 impl Prf {
-    /// Adds one demonstration: a hit needs the same frame and the same span.
+    /// Adds one demonstration: a hit needs a matching frame over the same
+    /// span; each annotation is hit at most once.
     pub fn add(&mut self, truth: &[Labelled], predicted: &[Labelled]) {
-        let key = |l: &Labelled| (l.0.to_string(), l.1);
-        let truth: HashSet<_> = truth.iter().map(key).collect();
-        let predicted: HashSet<_> = predicted.iter().map(key).collect();
-        let hits = truth.intersection(&predicted).count();
+        let mut used = vec![false; truth.len()];
+        let mut hits = 0;
+        for (frame, span) in predicted {
+            if let Some(t) = (0..truth.len())
+                .find(|&t| !used[t] && truth[t].1 == *span && frames_match(&truth[t].0, frame))
+            {
+                used[t] = true;
+                hits += 1;
+            }
+        }
         self.true_positives += hits;
         self.false_positives += predicted.len() - hits;
         self.false_negatives += truth.len() - hits;
@@ -218,9 +247,17 @@ mod tests {
         assert_eq!(edit_distance(&[1, 2, 3], &[1, 3]), 1);
         assert_eq!(edit_distance(&[1, 2, 3], &[4, 5, 6, 7]), 4);
         assert_eq!(edit_distance::<u8>(&[], &[]), 0);
-        let truth = [f("FOLD [PART: a]"), f("FOLD [PART: b]")];
+        let truth = [f("FOLD [PART: a] [POSITION: middle]"), f("FOLD [PART: b]")];
         assert_eq!(normalised_med(&truth, &[f("FOLD [PART: a]")]), 0.5);
         assert_eq!(normalised_med(&truth, &truth), 0.0);
+        // Saying less matches; saying something else, or nothing, does not.
+        assert!(frames_match(&truth[0], &f("FOLD [POSITION: middle]")));
+        assert!(!frames_match(&truth[0], &f("FOLD [PART: b]")));
+        assert!(!frames_match(&truth[0], &f("FOLD")));
+        assert!(!frames_match(
+            &truth[1],
+            &f("FOLD [PART: b] [MANNER: twice]")
+        ));
     }
 
     #[test]

@@ -20,6 +20,11 @@ pub struct SimilarityConfig {
     pub l2: f64,
     /// Gradient steps of the classifier (full batch, so fitting is deterministic).
     pub iterations: usize,
+    /// Weight the two classes equally. Off by default: greedy clustering links
+    /// a state to another when the classifier says "same", and that decision
+    /// should reflect how rare same-status pairs are, as a classifier trained
+    /// on the plain pair distribution (like the paper's SVM) does.
+    pub balance_classes: bool,
     pub learning_rate: f64,
 }
 
@@ -38,6 +43,7 @@ impl Default for SimilarityConfig {
             l2: 1e-3,
             iterations: 400,
             learning_rate: 0.5,
+            balance_classes: false,
         }
     }
 }
@@ -111,8 +117,7 @@ impl Similarity {
     }
 
     /// Trains the "same status?" classifier on every pair of `states`, whose
-    /// true statuses are `status`. Classes are weighted to balance, since
-    /// different-status pairs far outnumber same-status ones.
+    /// true statuses are `status` (classes weighted equally if configured).
     pub fn fit_learned(
         states: &[&[f32]],
         status: &[usize],
@@ -134,7 +139,11 @@ impl Similarity {
         let positives = ys.iter().filter(|&&y| y > 0.5).count().max(1) as f64;
         let negatives = (ys.len() as f64 - positives).max(1.0);
         let n = ys.len().max(1) as f64;
-        let (wp, wn) = (n / (2.0 * positives), n / (2.0 * negatives));
+        let (wp, wn) = if config.balance_classes {
+            (n / (2.0 * positives), n / (2.0 * negatives))
+        } else {
+            (1.0, 1.0)
+        };
         let mut weights = vec![0.0; 2 * dim];
         let mut bias = 0.0;
         let mut grad = vec![0.0; 2 * dim];
