@@ -19,8 +19,8 @@
 //!   log p(c | S) + best(0, M−1, c) + log q_{M−1}(end(c)).
 //!
 //! Nodes only cover spans of the lengths their derivations have (computed once
-//! from the graph), so for a grammar without recursion the chart is banded and
-//! parsing is linear in M. When no full parse exists (often at k = 1, as the paper
+//! from the graph), at most `max_span` positions, so the chart is banded and
+//! parsing is linear in M for a fixed grammar. When no full parse exists (often at k = 1, as the paper
 //! notes), the result is the best **cover** of [0, M−1] by a sequence of
 //! fragments — chart entries of any node, or an "unknown change" step for a
 //! change no terminal explains — maximising the summed scores minus a penalty
@@ -81,6 +81,10 @@ pub struct ParseConfig {
     pub fragment_penalty: f64,
     /// Subtracted per change no terminal explains.
     pub unknown_penalty: f64,
+    /// The most positions one node may cover. Recursive grammars (a self-change
+    /// a → a) have unbounded derivations; without a bound the chart is cubic in
+    /// M. Longer inputs are covered by several fragments.
+    pub max_span: usize,
 }
 
 impl Default for ParseConfig {
@@ -90,6 +94,7 @@ impl Default for ParseConfig {
             temperature: 0.2,
             fragment_penalty: 2.0,
             unknown_penalty: 10.0,
+            max_span: 64,
         }
     }
 }
@@ -181,9 +186,9 @@ struct Chart<'a> {
 }
 
 impl<'a> Chart<'a> {
-    fn build(g: &'a AndOrGraph, lattice: &'a Lattice) -> Chart<'a> {
+    fn build(g: &'a AndOrGraph, lattice: &'a Lattice, max_span: usize) -> Chart<'a> {
         let m = lattice.len();
-        let lens = span_lengths(g, m.saturating_sub(1));
+        let lens = span_lengths(g, m.saturating_sub(1).min(max_span.max(1)));
         let mut chart = Chart {
             g,
             lattice,
@@ -199,7 +204,7 @@ impl<'a> Chart<'a> {
             .map(|n| n.id)
             .partition(|&id| matches!(g.nodes[id].kind, NodeKind::Or { .. }));
         for i in (0..m.saturating_sub(1)).rev() {
-            for l in 1..m - i {
+            for l in 1..(m - i).min(max_span.max(1) + 1) {
                 for &id in others.iter().chain(&ors) {
                     if chart.lens[id].contains(&l)
                         && let Some(e) = chart.compute(id, i, i + l)
@@ -239,6 +244,28 @@ impl<'a> Chart<'a> {
                     score,
                     back: Back::Or(child),
                 }),
+            NodeKind::And { children } if children.len() == 2 => {
+                // The common, binary case: try every split point directly.
+                let (x, y) = (children[0], children[1]);
+                let mut best: Option<(f64, usize)> = None;
+                for &l in &self.lens[x] {
+                    let k = i + l;
+                    if k >= j {
+                        break;
+                    }
+                    let (Some(a), Some(b)) = (self.get(x, i, k), self.get(y, k, j)) else {
+                        continue;
+                    };
+                    let v = a.score + b.score;
+                    if best.is_none_or(|(s, _)| v > s) {
+                        best = Some((v, k));
+                    }
+                }
+                best.map(|(score, k)| Entry {
+                    score,
+                    back: Back::And(vec![k, j]),
+                })
+            }
             NodeKind::And { children } => {
                 // best[p] = (score, ends) of the first t children covering i..p.
                 let mut best: HashMap<usize, (f64, Vec<usize>)> =
@@ -337,7 +364,7 @@ pub fn parse(g: &AndOrGraph, lattice: &Lattice, config: &ParseConfig) -> ParseRe
                 .map_or(0.0, |h| h.1.ln()),
         };
     }
-    let chart = Chart::build(g, lattice);
+    let chart = Chart::build(g, lattice, config.max_span);
     if let Some(full) = full_parse(&chart, m) {
         return full;
     }
@@ -436,24 +463,50 @@ fn cover(chart: &Chart<'_>, m: usize, config: &ParseConfig) -> ParseResult {
         };
         let mut entries: Vec<(&(NodeId, usize), &Entry)> = chart.cells[i].iter().collect();
         entries.sort_by_key(|(k, _)| **k);
+        // A fragment starting in state a takes the better of: the origin that
+        // ended in a (no seam), or the best other origin with its seam term.
+        // Keeping the two best seamed origins makes this O(1) per fragment.
+        let by_state: HashMap<Option<StateId>, usize> = origins
+            .iter()
+            .enumerate()
+            .map(|(k, o)| (o.state, k))
+            .collect();
+        let mut seamed: Vec<(f64, usize)> = origins
+            .iter()
+            .enumerate()
+            .map(|(k, o)| (o.score + o.state.map_or(0.0, |s| lat.log_q(i, s)), k))
+            .collect();
+        seamed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        seamed.truncate(2);
+        for &(&(node, j), e) in &entries {
+            let n = &chart.g.nodes[node];
+            let (Some(start), Some(end)) = (n.start, n.end) else {
+                continue;
+            };
+            let exact = match origins.first() {
+                Some(o) if o.state.is_none() => Some((o.score, 0)),
+                _ => by_state.get(&Some(start)).map(|&k| (origins[k].score, k)),
+            };
+            let other = seamed
+                .iter()
+                .find(|(_, k)| origins[*k].state != Some(start))
+                .copied();
+            let Some((base, k)) = [exact, other]
+                .into_iter()
+                .flatten()
+                .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+            else {
+                continue;
+            };
+            let r = Reached {
+                score: base + e.score - config.fragment_penalty,
+                from: origins[k].from,
+                step: Step::Node(node),
+                start,
+            };
+            offer(&mut best[j], end, r);
+        }
         for origin in origins {
-            for &(&(node, j), e) in &entries {
-                let n = &chart.g.nodes[node];
-                let (Some(start), Some(end)) = (n.start, n.end) else {
-                    continue;
-                };
-                let seam = match origin.state {
-                    Some(s) if s != start => lat.log_q(i, s),
-                    _ => 0.0,
-                };
-                let r = Reached {
-                    score: origin.score + seam + e.score - config.fragment_penalty,
-                    from: origin.from,
-                    step: Step::Node(node),
-                    start,
-                };
-                offer(&mut best[j], end, r);
-            }
             // An unknown change: i keeps its state (or takes its best one at the start).
             let (a, qa) = match origin.state {
                 Some(s) => (s, lat.log_q(i, s)),
