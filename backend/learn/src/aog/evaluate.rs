@@ -134,8 +134,11 @@ pub fn primitive_labels(g: &AndOrGraph, parse: &ParseResult) -> Vec<VerbFrame> {
         .collect()
 }
 
-/// (name, span) of every labelled non-terminal in a parse (§6.2); an Or-node
-/// and the branch it chose, named alike over the same span, count once.
+/// (name, span) of every labelled non-terminal in a parse that covers more
+/// than one change (§3: a complex action is "a sequence of multiple state
+/// changes"; an Or-node that chose a single terminal is a primitive action,
+/// and the baseline likewise only looks at segments of more than two states).
+/// An Or-node and the branch it chose, named alike over the same span, count once.
 pub fn complex_labels(g: &AndOrGraph, parse: &ParseResult) -> Vec<Labelled> {
     let mut nodes = Vec::new();
     for t in &parse.trees {
@@ -146,7 +149,7 @@ pub fn complex_labels(g: &AndOrGraph, parse: &ParseResult) -> Vec<Labelled> {
     for t in nodes {
         let Some(id) = t.node else { continue };
         let n = g.node(id);
-        if matches!(n.kind, NodeKind::Terminal) {
+        if matches!(n.kind, NodeKind::Terminal) || t.span.1 < t.span.0 + 2 {
             continue;
         }
         if let Some(frame) = n.name()
