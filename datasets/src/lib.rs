@@ -5,13 +5,16 @@
 //! - [`bundle`]: the self-describing bundle (`manifest.json` + media + stream
 //!   CSVs, as a directory or a `.tar`) that moves a project between studios;
 //!   reading validates everything before anything is imported.
-//! - [`sample`]: the small sample project the server loads on first start.
+//! - [`cloth`]: the cloth-folding simulator of the AoG paper (T-shirt
+//!   demonstrations with key visual states, aligned speech and ground truth).
+//! - [`sample`]: the sample project the server loads on first start (simulated cloth folding).
 //! - [`video`]: turning rendered frames into a WebM with Debian's `ffmpeg`.
 //!
 //! Pure data code, apart from reading and writing the files it is pointed at
 //! and running `ffmpeg`: nothing here knows about the database or HTTP.
 
 pub mod bundle;
+pub mod cloth;
 pub mod sample;
 pub mod streams;
 pub mod video;

@@ -91,10 +91,30 @@ enum Command {
         #[command(subcommand)]
         what: commands::ParseCommand,
     },
+    /// Run a benchmark and print its tables.
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
     /// Apply pending database migrations and list them.
     Migrate {
         #[command(flatten)]
         store: StoreArgs,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum BenchCommand {
+    /// The AoG paper's evaluation on simulated cloth folding (Figure 5, Table 1).
+    Aog {
+        /// Two folds and two training sizes instead of five and four.
+        #[arg(long)]
+        quick: bool,
+        /// Also write the report as JSON here (and Figure 5 as SVG beside it).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
     },
 }
 
@@ -228,6 +248,20 @@ async fn run(command: Command) -> anyhow::Result<()> {
             commands::export_model(what, db.as_ref()).await
         }
         Command::Parse { what } => commands::parse(what),
+        Command::Bench {
+            what: BenchCommand::Aog { quick, json, seed },
+        } => {
+            let mut options = if quick {
+                crate::bench_aog::BenchOptions::quick()
+            } else {
+                crate::bench_aog::BenchOptions::full()
+            };
+            options.seed = seed;
+            tokio::task::spawn_blocking(move || {
+                crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
         Command::Migrate { store } => {
             let db = open(&store).await?;
             let applied = db.applied_migrations().await?;

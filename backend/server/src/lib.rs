@@ -12,6 +12,7 @@
 //! - [`cli`]: `taskstudio serve | import | export | learn | model | parse | migrate`.
 
 pub mod app;
+pub mod bench_aog;
 pub mod bundle_io;
 pub mod cli;
 pub mod commands;

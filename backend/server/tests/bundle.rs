@@ -59,9 +59,10 @@ async fn export_then_import_reproduces_the_data() {
 
     let a = store(&work.path().join("a")).await;
     let first = bundle_io::import(&a, &sample, "test").await.unwrap();
+    let utterances: usize = m.demonstrations.iter().map(|d| d.utterances.len()).sum();
     assert_eq!(
         (first.demonstrations, first.utterances, first.media_files),
-        (2, 6, 1)
+        (m.demonstrations.len(), utterances, 1)
     );
     let exported = bundle_io::export(&a, &first.project.id, &work.path().join("one.tar"))
         .await

@@ -203,7 +203,8 @@ async fn kill_9_during_an_import_imports_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
     let bundle = dir.path().join("bundle");
-    taskstudio_datasets::sample::write_bundle(&bundle, None).unwrap();
+    let manifest = taskstudio_datasets::sample::write_bundle(&bundle, None).unwrap();
+    let demos = manifest.demonstrations.len();
     let import = |failpoint: Option<&str>| {
         let mut cmd = Command::new(BIN);
         cmd.args(["import", "--data-dir"])
@@ -222,7 +223,7 @@ async fn kill_9_during_an_import_imports_nothing() {
         "{}",
         String::from_utf8_lossy(&earlier.stderr)
     );
-    assert!(String::from_utf8_lossy(&earlier.stdout).contains("2 demonstrations"));
+    assert!(String::from_utf8_lossy(&earlier.stdout).contains(&format!("{demos} demonstrations")));
     let before = {
         let store = check_database(&data).await;
         let n = store.event_count().await.unwrap();
@@ -249,7 +250,7 @@ async fn kill_9_during_an_import_imports_nothing() {
         .unwrap()
         .items;
     assert_eq!(projects.len(), 1, "only the earlier import is there");
-    assert_eq!(projects[0].demonstration_count, 2);
+    assert_eq!(projects[0].demonstration_count, demos as i64);
     assert_eq!(store.event_count().await.unwrap(), before);
     let demos = store
         .demonstrations(&projects[0].id, &Default::default(), &Default::default())
@@ -257,5 +258,11 @@ async fn kill_9_during_an_import_imports_nothing() {
         .unwrap()
         .items;
     let (_, states) = store.stream(&demos[0].id, "states").await.unwrap();
-    assert_eq!(states.len(), 5);
+    let first = &manifest.demonstrations[0];
+    let expected = std::fs::read_to_string(bundle.join(&first.streams[0].path))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(states.len(), expected);
 }
