@@ -35,6 +35,8 @@ pub struct BenchOptions {
     pub seed: u64,
     pub parse: ParseConfig,
     pub cluster_threshold: f64,
+    /// Multiplies the simulator's vision noise (1 = its calibrated defaults).
+    pub noise_scale: f64,
 }
 
 impl BenchOptions {
@@ -45,6 +47,7 @@ impl BenchOptions {
             seed: 2016,
             parse: ParseConfig::default(),
             cluster_threshold: AogConfig::default().cluster_threshold,
+            noise_scale: 1.0,
         }
     }
 
@@ -153,7 +156,10 @@ struct Totals {
 
 /// Runs the evaluation; returns the JSON report (also printed as tables).
 pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Value> {
-    let data = simulate(&ClothConfig::default(), options.seed);
+    let data = simulate(
+        &ClothConfig::with_noise_scale(options.noise_scale),
+        options.seed,
+    );
     let similarity = cloth_similarity(&data.similarity_set);
     let n = data.demonstrations.len();
     let fold_size = n / 5;
@@ -275,6 +281,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
     let report = json!({
         "folds": options.folds,
         "seed": options.seed,
+        "noise_scale": options.noise_scale,
         "clusters_mean": mean(&clusters_f),
         "clusters_per_fold": clusters,
         "true_statuses": taskstudio_datasets::cloth::status_count(),
@@ -311,8 +318,8 @@ fn config(lambda: f64, cluster_threshold: f64) -> AogConfig {
 fn print_tables(r: &Value) {
     let f = |v: &Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.2}"));
     println!(
-        "\n## AoG on simulated cloth folding ({} folds, seed {})\n",
-        r["folds"], r["seed"]
+        "\n## AoG on simulated cloth folding ({} folds, seed {}, vision noise ×{})\n",
+        r["folds"], r["seed"], r["noise_scale"]
     );
     println!(
         "clusters: {:.1} on average from {} true statuses (per fold: {})",

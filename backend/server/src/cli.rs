@@ -115,6 +115,9 @@ enum BenchCommand {
         json: Option<PathBuf>,
         #[arg(long, default_value_t = 2016)]
         seed: u64,
+        /// Multiply the simulator's vision noise (1 = the calibrated defaults).
+        #[arg(long, default_value_t = 1.0)]
+        noise_scale: f64,
     },
 }
 
@@ -249,7 +252,13 @@ async fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::Parse { what } => commands::parse(what),
         Command::Bench {
-            what: BenchCommand::Aog { quick, json, seed },
+            what:
+                BenchCommand::Aog {
+                    quick,
+                    json,
+                    seed,
+                    noise_scale,
+                },
         } => {
             let mut options = if quick {
                 crate::bench_aog::BenchOptions::quick()
@@ -257,6 +266,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 crate::bench_aog::BenchOptions::full()
             };
             options.seed = seed;
+            options.noise_scale = noise_scale;
             tokio::task::spawn_blocking(move || {
                 crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
             })

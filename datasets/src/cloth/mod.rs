@@ -179,6 +179,28 @@ impl Default for ClothConfig {
     }
 }
 
+impl ClothConfig {
+    /// The defaults with every viewpoint, placement, contour and sensor noise
+    /// magnitude multiplied by `factor` (error rates unchanged): for studying
+    /// how a method degrades as vision gets worse.
+    pub fn with_noise_scale(factor: f64) -> Self {
+        let d = ClothConfig::default();
+        ClothConfig {
+            viewpoint_scale_sd: d.viewpoint_scale_sd * factor,
+            viewpoint_rotation_sd_deg: d.viewpoint_rotation_sd_deg * factor,
+            viewpoint_offset_sd_cm: d.viewpoint_offset_sd_cm * factor,
+            placement_rotation_sd_deg: d.placement_rotation_sd_deg * factor,
+            placement_offset_sd_cm: d.placement_offset_sd_cm * factor,
+            contour_noise_cm: d.contour_noise_cm * factor,
+            sensor_noise_rel: d.sensor_noise_rel * factor,
+            sensor_noise_angle_deg: d.sensor_noise_angle_deg * factor,
+            sensor_noise_solidity: d.sensor_noise_solidity * factor,
+            sensor_noise_offset_cm: d.sensor_noise_offset_cm * factor,
+            ..d
+        }
+    }
+}
+
 /// The simulated data: the main set and the separate similarity set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClothDataset {

@@ -258,3 +258,20 @@ fn calibration_lands_in_the_papers_range() {
     println!("clusters per fold {counts:?}, mean {mean}");
     assert!((25.0..=45.0).contains(&mean), "{counts:?}");
 }
+
+#[test]
+fn noise_scale_multiplies_only_the_noise() {
+    let base = ClothConfig::default();
+    assert_eq!(ClothConfig::with_noise_scale(1.0), base);
+    let doubled = ClothConfig::with_noise_scale(2.0);
+    assert_eq!(doubled.sensor_noise_rel, 2.0 * base.sensor_noise_rel);
+    assert_eq!(
+        doubled.viewpoint_rotation_sd_deg,
+        2.0 * base.viewpoint_rotation_sd_deg
+    );
+    assert_eq!(
+        doubled.missed_detection_rate, base.missed_detection_rate,
+        "error rates stay"
+    );
+    assert_eq!(doubled.demonstrations, base.demonstrations);
+}
