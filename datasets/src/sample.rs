@@ -47,8 +47,17 @@ mod tests {
             for tier in ["primitive", "status"] {
                 assert!(demo.labels.iter().any(|l| l.tier == tier), "{tier}");
             }
-            let statuses = demo.labels.iter().filter(|l| l.tier == "status").count();
-            assert_eq!(statuses, states.len());
+            // One status per real state; a half-done fold seen as a state has none,
+            // and such states lie strictly inside a step, never first or last.
+            let labelled: Vec<i64> = demo
+                .labels
+                .iter()
+                .filter(|l| l.tier == "status")
+                .map(|l| l.start)
+                .collect();
+            assert!(labelled.windows(2).all(|w| w[0] < w[1]) && labelled.len() <= states.len());
+            assert_eq!(labelled.first(), Some(&0));
+            assert_eq!(labelled.last(), Some(&(states.len() as i64 - 1)));
             assert!(demo.labels.iter().all(|l| l.unit == "state"));
             assert!(demo.video.is_none());
         }

@@ -167,21 +167,27 @@ impl LearnInput {
         Ok(input)
     }
 
-    /// Every state with its status id (statuses numbered by first appearance);
-    /// fails unless every state has one.
+    /// The states that have a status, with its id (statuses numbered by first
+    /// appearance); states without one (e.g. a half-done fold) are left out.
+    /// Fails when fewer than two states have one.
     pub fn labelled_states(&self) -> anyhow::Result<(Vec<&[f32]>, Vec<usize>)> {
         let mut ids: HashMap<&str, usize> = HashMap::new();
         let mut states = Vec::new();
         let mut status = Vec::new();
         for (demo, names) in self.demonstrations.iter().zip(&self.statuses) {
             for (s, name) in demo.states.iter().zip(names) {
-                let name = name.as_deref().context(
-                    "the learned similarity needs a `status` label (unit state) on every state",
-                )?;
+                let Some(name) = name.as_deref() else {
+                    continue;
+                };
                 let next = ids.len();
                 status.push(*ids.entry(name).or_insert(next));
                 states.push(s.as_slice());
             }
+        }
+        if states.len() < 2 {
+            bail!(
+                "the learned similarity needs `status` labels (unit state) on the similarity set's states"
+            );
         }
         Ok((states, status))
     }

@@ -139,6 +139,20 @@ fn learn_aog_writes_a_model_that_exports_and_parses() {
         data.to_str().unwrap(),
     ]);
     assert!(ok && out.contains("->"), "{err}");
+    // The learned similarity trains on a bundle's `status` tier (here the same sample).
+    let (ok, out, err) = run(&[
+        "learn",
+        "aog",
+        "--bundle",
+        bundle.to_str().unwrap(),
+        "--similarity",
+        "learned",
+        "--similarity-from",
+        bundle.to_str().unwrap(),
+        "--out",
+        m,
+    ]);
+    assert!(ok && out.contains("learned an AoG"), "{err}");
     // Learned similarity without a status-labelled set is refused with a reason.
     let (ok, _, err) = run(&[
         "learn",

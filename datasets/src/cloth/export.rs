@@ -129,7 +129,13 @@ fn entry(
             a.frame.to_string(),
         ));
     }
-    for (i, &s) in demo.true_status.iter().enumerate() {
+    // A half-done fold seen as a key state has no status: it gets no label.
+    for (i, &s) in demo
+        .true_status
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| **s != super::SPURIOUS)
+    {
         labels.push(label(
             format!("{}-s{i}", demo.id),
             "status",
