@@ -33,15 +33,21 @@ fn rows(samples: &Samples) -> Vec<Vec<f32>> {
         .collect()
 }
 
-fn frames(spans: Vec<(Option<VerbFrame>, usize, usize)>) -> Vec<AlignedFrame> {
-    spans
-        .into_iter()
-        .filter_map(|(frame, i, j)| {
+/// The verb frames of utterances over the `states` spans they are aligned to:
+/// `frames` maps an utterance id to its frame, `alignments` yields (stream,
+/// utterance id, first state, last state).
+fn aligned_frames<'a>(
+    frames: &HashMap<&str, Option<VerbFrame>>,
+    alignments: impl Iterator<Item = (&'a str, &'a str, i64, i64)>,
+) -> Vec<AlignedFrame> {
+    alignments
+        .filter(|(stream, _, i, j)| *stream == "states" && *i >= 0 && i < j)
+        .filter_map(|(_, utterance, i, j)| {
+            let frame = frames.get(utterance)?.clone()?;
             Some(AlignedFrame {
-                frame: frame?,
-                span: (i, j),
+                frame,
+                span: (i as usize, j as usize),
             })
-            .filter(|_| i < j)
         })
         .collect()
 }
@@ -69,19 +75,22 @@ impl LearnInput {
                 bail!("demonstration {:?} has no `states` stream", demo.name);
             };
             let states = rows(&b.streams[d][s].samples);
-            let by_utterance: HashMap<&str, &taskstudio_datasets::bundle::UtteranceEntry> =
-                demo.utterances.iter().map(|u| (u.id.as_str(), u)).collect();
-            let spans = demo
-                .alignments
+            let frames: HashMap<&str, Option<VerbFrame>> = demo
+                .utterances
                 .iter()
-                .filter(|a| a.stream == "states")
-                .map(|a| {
-                    let frame = by_utterance
-                        .get(a.utterance_id.as_str())
-                        .and_then(|u| u.verb_frame.clone());
-                    (frame, a.start_index as usize, a.end_index as usize)
-                })
+                .map(|u| (u.id.as_str(), u.verb_frame.clone()))
                 .collect();
+            let aligned = aligned_frames(
+                &frames,
+                demo.alignments.iter().map(|a| {
+                    (
+                        a.stream.as_str(),
+                        a.utterance_id.as_str(),
+                        a.start_index,
+                        a.end_index,
+                    )
+                }),
+            );
             let status = status_of(
                 states.len(),
                 demo.labels
@@ -91,7 +100,7 @@ impl LearnInput {
             );
             input.demonstrations.push(aog::Demonstration {
                 states,
-                utterances: frames(spans),
+                utterances: aligned,
             });
             input.statuses.push(status);
             input.provenance.push((demo.id.clone(), 0));
@@ -130,18 +139,21 @@ impl LearnInput {
                     .items;
                 let alignments = store.alignments(&demo.id, &all).await?.items;
                 let labels = store.labels(&demo.id, Some("status"), &all).await?.items;
-                let by_id: HashMap<&str, &taskstudio_storage::Utterance> =
-                    utterances.iter().map(|u| (u.id.as_str(), u)).collect();
-                let spans = alignments
+                let frames: HashMap<&str, Option<VerbFrame>> = utterances
                     .iter()
-                    .filter(|a| a.stream == "states")
-                    .map(|a| {
-                        let frame = by_id
-                            .get(a.utterance_id.as_str())
-                            .and_then(|u| u.verb_frame.clone());
-                        (frame, a.start_index as usize, a.end_index as usize)
-                    })
+                    .map(|u| (u.id.as_str(), u.verb_frame.clone()))
                     .collect();
+                let aligned = aligned_frames(
+                    &frames,
+                    alignments.iter().map(|a| {
+                        (
+                            a.stream.as_str(),
+                            a.utterance_id.as_str(),
+                            a.start_index,
+                            a.end_index,
+                        )
+                    }),
+                );
                 let status = status_of(
                     states.len(),
                     labels
@@ -151,7 +163,7 @@ impl LearnInput {
                 );
                 input.demonstrations.push(aog::Demonstration {
                     states,
-                    utterances: frames(spans),
+                    utterances: aligned,
                 });
                 input.statuses.push(status);
                 input.provenance.push((demo.id.clone(), demo.revision));
