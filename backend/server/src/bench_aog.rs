@@ -300,7 +300,14 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
         std::fs::write(path, serde_json::to_vec_pretty(&report)?)?;
         let svg = path.with_extension("figure5.svg");
         std::fs::write(&svg, figure5_svg(&report))?;
-        println!("\nwrote {} and {}", path.display(), svg.display());
+        let table = path.with_extension("table1.svg");
+        std::fs::write(&table, table1_svg(&report))?;
+        println!(
+            "\nwrote {}, {} and {}",
+            path.display(),
+            svg.display(),
+            table.display()
+        );
     }
     Ok(report)
 }
@@ -455,5 +462,71 @@ fn figure5_svg(r: &Value) -> String {
         ));
     }
     svg.push_str("</svg>\n");
+    svg
+}
+
+/// Table 1's F-scores as grouped bars (loose, tight) per k, with the
+/// baseline's F as a dashed line.
+fn table1_svg(r: &Value) -> String {
+    let (w, h, pad) = (560.0, 360.0, 50.0);
+    let f = |setting: &str, k: usize| {
+        r["complex"][setting][format!("k{k}")]["f"]
+            .as_f64()
+            .unwrap_or(0.0)
+    };
+    let y = |v: f64| h - pad - (h - 2.0 * pad) * v;
+    let group = (w - 2.0 * pad) / KS.len() as f64;
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
+         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
+         <text x=\"{}\" y=\"20\" text-anchor=\"middle\">Complex actions: F-score by k (loose, tight; dashed: baseline)</text>\n\
+         <line x1=\"{pad}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>\n",
+        w / 2.0,
+        h - pad,
+        w - pad,
+        h - pad
+    );
+    for i in 0..=4 {
+        let v = i as f64 / 4.0;
+        svg.push_str(&format!(
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{v:.2}</text>\n",
+            pad - 6.0,
+            y(v) + 4.0
+        ));
+    }
+    for (i, k) in KS.iter().enumerate() {
+        let x0 = pad + group * i as f64 + group * 0.15;
+        let bw = group * 0.35;
+        for (j, (setting, colour)) in [("loose", "#ff7f0e"), ("tight", "#1f77b4")]
+            .iter()
+            .enumerate()
+        {
+            let v = f(setting, *k);
+            svg.push_str(&format!(
+                "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{bw:.1}\" height=\"{:.1}\" fill=\"{colour}\"/>\n",
+                x0 + bw * j as f64,
+                y(v),
+                h - pad - y(v)
+            ));
+        }
+        svg.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">k={k}</text>\n",
+            x0 + bw,
+            h - pad + 16.0
+        ));
+    }
+    let base = r["complex"]["baseline"]["f"].as_f64().unwrap_or(0.0);
+    svg.push_str(&format!(
+        "<line x1=\"{pad}\" y1=\"{0:.1}\" x2=\"{1}\" y2=\"{0:.1}\" stroke=\"#888\" stroke-dasharray=\"6 4\"/>\n",
+        y(base),
+        w - pad
+    ));
+    svg.push_str(&format!(
+        "<text x=\"{}\" y=\"{}\" fill=\"#ff7f0e\">loose</text>\n<text x=\"{}\" y=\"{}\" fill=\"#1f77b4\">tight</text>\n</svg>\n",
+        w - pad + 4.0,
+        pad + 14.0,
+        w - pad + 4.0,
+        pad + 28.0
+    ));
     svg
 }

@@ -9,6 +9,7 @@ use taskstudio_learn::aog::{
 };
 use taskstudio_learn::grammar::Pcfg;
 use taskstudio_learn::parse::viterbi::viterbi;
+use taskstudio_learn::parse::{Lattice, ParseConfig};
 use taskstudio_storage::{NewModel, Store};
 
 #[derive(Debug, Subcommand)]
@@ -96,6 +97,22 @@ pub enum ParseCommand {
         /// Print {"logprob": natural log or null, "tree": bracketed tree or null}.
         #[arg(long)]
         json: bool,
+    },
+    /// Parse a demonstration of a bundle with a learned AoG (§5.3) and print
+    /// the tree (node ids, state and time spans, labels, confidence) and the
+    /// primitive and complex label sequences as JSON.
+    Aog {
+        /// A model JSON file (as `learn aog --out` writes).
+        #[arg(long)]
+        model: PathBuf,
+        #[arg(long)]
+        bundle: PathBuf,
+        /// The demonstration's id in the bundle (default: the first).
+        #[arg(long)]
+        demonstration: Option<String>,
+        /// State hypotheses per observation.
+        #[arg(long, default_value_t = ParseConfig::default().k)]
+        k: usize,
     },
 }
 
@@ -219,11 +236,19 @@ pub async fn export_model(cmd: ModelCommand, store: Option<&Store>) -> anyhow::R
 
 /// Runs `parse pcfg`.
 pub fn parse(cmd: ParseCommand) -> anyhow::Result<()> {
-    let ParseCommand::Pcfg {
-        grammar,
-        tokens,
-        json,
-    } = cmd;
+    let (grammar, tokens, json) = match cmd {
+        ParseCommand::Pcfg {
+            grammar,
+            tokens,
+            json,
+        } => (grammar, tokens, json),
+        ParseCommand::Aog {
+            model,
+            bundle,
+            demonstration,
+            k,
+        } => return parse_aog(&model, &bundle, demonstration.as_deref(), k),
+    };
     let text = std::fs::read_to_string(&grammar)
         .with_context(|| format!("cannot read {}", grammar.display()))?;
     let g = Pcfg::parse(&text).with_context(|| format!("{}", grammar.display()))?;
@@ -241,5 +266,47 @@ pub fn parse(cmd: ParseCommand) -> anyhow::Result<()> {
             None => println!("no parse"),
         }
     }
+    Ok(())
+}
+
+fn parse_aog(
+    model: &std::path::Path,
+    bundle: &std::path::Path,
+    demonstration: Option<&str>,
+    k: usize,
+) -> anyhow::Result<()> {
+    let g: AndOrGraph = serde_json::from_slice(
+        &std::fs::read(model).with_context(|| format!("cannot read {}", model.display()))?,
+    )
+    .with_context(|| format!("{} is not an AoG model", model.display()))?;
+    let b = taskstudio_datasets::bundle::read(bundle)?;
+    let demos = &b.manifest.demonstrations;
+    let d = match demonstration {
+        Some(id) => demos
+            .iter()
+            .position(|d| d.id == id)
+            .with_context(|| format!("the bundle has no demonstration {id:?}"))?,
+        None => 0,
+    };
+    let Some(demo) = demos.get(d) else {
+        bail!("the bundle has no demonstrations")
+    };
+    let s = demo
+        .streams
+        .iter()
+        .position(|s| s.name == "states")
+        .with_context(|| format!("demonstration {:?} has no `states` stream", demo.name))?;
+    let samples = &b.streams[d][s].samples;
+    let states: Vec<Vec<f32>> = (0..samples.len())
+        .map(|i| samples.row(i).to_vec())
+        .collect();
+    let config = ParseConfig {
+        k,
+        ..ParseConfig::default()
+    };
+    let lattice = Lattice::from_states(&g.states, &states, k, config.temperature);
+    let result = taskstudio_learn::parse::parse(&g, &lattice, &config);
+    let report = crate::learning::describe_parse(&g, &result, &samples.t_ms);
+    println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
 }

@@ -11,9 +11,12 @@
 use anyhow::{Context, bail};
 use std::collections::HashMap;
 use taskstudio_datasets::bundle::Bundle;
+use taskstudio_learn::aog::NodeKind;
+use taskstudio_learn::aog::evaluate;
 use taskstudio_learn::aog::{
     self, AlignedFrame, AndOrGraph, AogConfig, Similarity, SimilarityConfig, SimilarityKind,
 };
+use taskstudio_learn::parse::{ParseResult, ParseTree};
 use taskstudio_learn::{Samples, VerbFrame};
 use taskstudio_storage::{DemonstrationFilter, LabelUnit, PageRequest, Store, UtteranceFilter};
 
@@ -240,4 +243,42 @@ pub fn learn_aog(
 ) -> anyhow::Result<AndOrGraph> {
     let sim = fit_similarity(training, similarity_set, similarity)?;
     Ok(aog::fit(&training.demonstrations, &sim, config))
+}
+
+/// A parse as JSON: the trees (node id and kind, name and other labels, state
+/// span, time span from the stream's sample times, confidence), the chosen
+/// states, and the primitive and complex label sequences (§6).
+pub fn describe_parse(g: &AndOrGraph, result: &ParseResult, t_ms: &[i64]) -> serde_json::Value {
+    fn tree(g: &AndOrGraph, t: &ParseTree, t_ms: &[i64]) -> serde_json::Value {
+        let node = t.node.map(|n| g.node(n));
+        let kind = match node.map(|n| &n.kind) {
+            None => "unknown",
+            Some(NodeKind::Terminal) => "terminal",
+            Some(NodeKind::And { .. }) => "and",
+            Some(NodeKind::Or { .. }) => "or",
+        };
+        let time = |i: usize| t_ms.get(i).copied();
+        serde_json::json!({
+            "node": t.node,
+            "kind": kind,
+            "name": node.and_then(|n| n.name()).map(|f| f.to_string()),
+            "labels": node.map(|n| n.labels.iter().map(|l| serde_json::json!({"frame": l.frame.to_string(), "count": l.count})).collect::<Vec<_>>()),
+            "state_span": [t.span.0, t.span.1],
+            "time_span_ms": [time(t.span.0), time(t.span.1)],
+            "states": [t.start_state, t.end_state],
+            "confidence": t.confidence,
+            "children": t.children.iter().map(|c| tree(g, c, t_ms)).collect::<Vec<_>>(),
+        })
+    }
+    serde_json::json!({
+        "partial": result.partial,
+        "log_score": result.log_score,
+        "states": result.states,
+        "trees": result.trees.iter().map(|t| tree(g, t, t_ms)).collect::<Vec<_>>(),
+        "primitive": evaluate::primitive_labels(g, result).iter().map(|f| f.to_string()).collect::<Vec<_>>(),
+        "complex": evaluate::complex_labels(g, result)
+            .iter()
+            .map(|(f, span)| serde_json::json!({"frame": f.to_string(), "state_span": [span.0, span.1]}))
+            .collect::<Vec<_>>(),
+    })
 }

@@ -153,6 +153,35 @@ fn learn_aog_writes_a_model_that_exports_and_parses() {
         m,
     ]);
     assert!(ok && out.contains("learned an AoG"), "{err}");
+    // Parsing a demonstration with the model: a tree with spans in states and ms.
+    let (ok, out, err) = run(&[
+        "parse",
+        "aog",
+        "--model",
+        m,
+        "--bundle",
+        bundle.to_str().unwrap(),
+        "--k",
+        "5",
+    ]);
+    assert!(ok, "{err}");
+    let p: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let tree = &p["trees"][0];
+    assert_eq!(tree["state_span"][0], 0);
+    assert!(tree["time_span_ms"][1].as_i64().unwrap() > 0, "{tree}");
+    assert!(tree["confidence"].as_f64().unwrap() > 0.0);
+    assert!(p["primitive"].is_array() && p["complex"].is_array());
+    let (ok, _, err) = run(&[
+        "parse",
+        "aog",
+        "--model",
+        m,
+        "--bundle",
+        bundle.to_str().unwrap(),
+        "--demonstration",
+        "nope",
+    ]);
+    assert!(!ok && err.contains("no demonstration"), "{err}");
     // Learned similarity without a status-labelled set is refused with a reason.
     let (ok, _, err) = run(&[
         "learn",
