@@ -11,8 +11,12 @@ export async function withDiagnostics(server, browser, fn) {
   }
 }
 
-/** Resolves in the page once the <video> has its metadata; returns its duration in seconds. */
-export function videoDuration(page, selector = '[data-testid="video"]') {
+/**
+ * Resolves once the <video> is on the page (the demonstration page renders it after
+ * its data has loaded) and has its metadata; returns its duration in seconds.
+ */
+export async function videoDuration(page, selector = '[data-testid="video"]') {
+  await page.locator(selector).waitFor({ state: 'attached', timeout: 30_000 });
   return page.evaluate(
     (sel) =>
       new Promise((resolve, reject) => {
