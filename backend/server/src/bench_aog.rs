@@ -37,6 +37,8 @@ pub struct BenchOptions {
     pub cluster_threshold: f64,
     /// Multiplies the simulator's vision noise (1 = its calibrated defaults).
     pub noise_scale: f64,
+    /// Partial grammars kept by the induction's beam search (1 = greedy).
+    pub beam_width: usize,
 }
 
 impl BenchOptions {
@@ -48,6 +50,7 @@ impl BenchOptions {
             parse: ParseConfig::default(),
             cluster_threshold: AogConfig::default().cluster_threshold,
             noise_scale: 1.0,
+            beam_width: InductionConfig::default().beam_width,
         }
     }
 
@@ -194,7 +197,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
         for (size, meds, base) in figure5.iter_mut() {
             let subset = &train[..(*size).min(train.len())];
             let t = Instant::now();
-            let g = aog::fit(subset, &similarity, &config(0.5, options.cluster_threshold));
+            let g = aog::fit(subset, &similarity, &config(0.5, options));
             if *size >= train.len() {
                 learn_secs.push(t.elapsed().as_secs_f64());
                 clusters.push(g.states.len());
@@ -204,7 +207,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
             let (seqs, _) = sequences(subset, &similarity, options.cluster_threshold);
             let baseline = MemoryBaseline::fit(&seqs);
             let loose = (*size >= train.len())
-                .then(|| aog::fit(subset, &similarity, &config(0.0, options.cluster_threshold)));
+                .then(|| aog::fit(subset, &similarity, &config(0.0, options)));
             if let Some(l) = &loose {
                 frac_loose.push(labelled_fraction(l));
             }
@@ -282,6 +285,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
         "folds": options.folds,
         "seed": options.seed,
         "noise_scale": options.noise_scale,
+        "beam_width": options.beam_width,
         "clusters_mean": mean(&clusters_f),
         "clusters_per_fold": clusters,
         "true_statuses": taskstudio_datasets::cloth::status_count(),
@@ -312,11 +316,12 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
     Ok(report)
 }
 
-fn config(lambda: f64, cluster_threshold: f64) -> AogConfig {
+fn config(lambda: f64, options: &BenchOptions) -> AogConfig {
     AogConfig {
-        cluster_threshold,
+        cluster_threshold: options.cluster_threshold,
         induction: InductionConfig {
             lambda,
+            beam_width: options.beam_width,
             ..InductionConfig::default()
         },
     }

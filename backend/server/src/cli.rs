@@ -118,6 +118,9 @@ enum BenchCommand {
         /// Multiply the simulator's vision noise (1 = the calibrated defaults).
         #[arg(long, default_value_t = 1.0)]
         noise_scale: f64,
+        /// Beam width of the grammar induction (1 = greedy).
+        #[arg(long, default_value_t = 1)]
+        beam: usize,
     },
 }
 
@@ -258,6 +261,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
                     json,
                     seed,
                     noise_scale,
+                    beam,
                 },
         } => {
             let mut options = if quick {
@@ -267,6 +271,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             };
             options.seed = seed;
             options.noise_scale = noise_scale;
+            options.beam_width = beam;
             tokio::task::spawn_blocking(move || {
                 crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
             })

@@ -284,6 +284,90 @@ mod tests {
     }
 
     #[test]
+    fn complex_labels_come_from_non_terminals_over_several_changes() {
+        use crate::aog::cluster::StateClusters;
+        use crate::aog::model::{Branch, LabelCount, MODEL_VERSION, Node};
+        use crate::aog::similarity::Similarity;
+        let named = |text: &str| {
+            vec![LabelCount {
+                frame: f(text),
+                count: 1,
+            }]
+        };
+        let node = |id, kind, start, end, labels| Node {
+            id,
+            kind,
+            start: Some(start),
+            end: Some(end),
+            labels,
+            support: 1,
+        };
+        let g = AndOrGraph {
+            version: MODEL_VERSION,
+            nodes: vec![
+                node(0, NodeKind::Terminal, 0, 1, named("FOLD [PART: right]")),
+                node(1, NodeKind::Terminal, 1, 2, vec![]),
+                // An Or-node that chose a single change: a primitive action.
+                node(
+                    2,
+                    NodeKind::Or {
+                        branches: vec![Branch {
+                            child: 0,
+                            probability: 1.0,
+                            count: 1,
+                        }],
+                    },
+                    0,
+                    1,
+                    named("FOLD [PART: right]"),
+                ),
+                node(
+                    3,
+                    NodeKind::And {
+                        children: vec![2, 1],
+                    },
+                    0,
+                    2,
+                    named("FOLD [PART: sleeves]"),
+                ),
+            ],
+            root: 3,
+            states: StateClusters {
+                similarity: Similarity::Distance {
+                    mean: vec![],
+                    std: vec![],
+                    bandwidth: 1.0,
+                },
+                members: vec![vec![]; 3],
+            },
+        };
+        let leaf = |n, span: (usize, usize)| ParseTree {
+            node: Some(n),
+            span,
+            start_state: span.0,
+            end_state: span.1,
+            log_score: 0.0,
+            confidence: 1.0,
+            children: vec![],
+        };
+        let mut or = leaf(2, (0, 1));
+        or.children.push(leaf(0, (0, 1)));
+        let mut and = leaf(3, (0, 2));
+        and.children = vec![or, leaf(1, (1, 2))];
+        let parse = ParseResult {
+            trees: vec![and],
+            partial: false,
+            states: vec![0, 1, 2],
+            log_score: 0.0,
+        };
+        assert_eq!(
+            complex_labels(&g, &parse),
+            vec![(f("FOLD [PART: sleeves]"), (0, 2))]
+        );
+        assert_eq!(primitive_labels(&g, &parse), vec![f("FOLD [PART: right]")]);
+    }
+
+    #[test]
     fn the_baseline_remembers_changes_and_segments() {
         let seq = TrainingSequence {
             states: vec![0, 1, 2, 3],
