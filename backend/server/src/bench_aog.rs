@@ -21,7 +21,6 @@ use taskstudio_learn::aog::evaluate::{
 };
 use taskstudio_learn::aog::{
     self, AlignedFrame, AndOrGraph, AogConfig, InductionConfig, Similarity, SimilarityConfig,
-    TrainingSequence, greedy_cluster,
 };
 use taskstudio_learn::parse::{Lattice, ParseConfig, parse};
 
@@ -107,32 +106,6 @@ fn truth_complex(d: &ClothDemonstration) -> Vec<Labelled> {
         .collect()
 }
 
-/// The training sequences a graph's clustering gives (for the baselines).
-fn sequences(
-    train: &[aog::Demonstration],
-    similarity: &Similarity,
-    threshold: f64,
-) -> (Vec<TrainingSequence>, usize) {
-    let all: Vec<&[f32]> = train
-        .iter()
-        .flat_map(|d| d.states.iter().map(Vec::as_slice))
-        .collect();
-    let c = greedy_cluster(&all, similarity, threshold);
-    let mut offset = 0;
-    let seqs = train
-        .iter()
-        .map(|d| {
-            let states = c.assignment[offset..offset + d.states.len()].to_vec();
-            offset += d.states.len();
-            TrainingSequence {
-                states,
-                utterances: d.utterances.clone(),
-            }
-        })
-        .collect();
-    (seqs, c.clusters.len())
-}
-
 fn labelled_fraction(g: &AndOrGraph) -> f64 {
     let nt: Vec<_> = g.non_terminals().collect();
     if nt.is_empty() {
@@ -196,18 +169,20 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
             .collect();
         for (size, meds, base) in figure5.iter_mut() {
             let subset = &train[..(*size).min(train.len())];
+            // One clustering serves the tight graph, the loose graph and the baseline.
             let t = Instant::now();
-            let g = aog::fit(subset, &similarity, &config(0.5, options));
+            let (seqs, states) =
+                aog::cluster_demonstrations(subset, &similarity, options.cluster_threshold);
+            let g = aog::fit_clustered(&seqs, states.clone(), &induction(0.5, options));
             if *size >= train.len() {
                 learn_secs.push(t.elapsed().as_secs_f64());
                 clusters.push(g.states.len());
                 frac_tight.push(labelled_fraction(&g));
                 summaries.push(describe(&g));
             }
-            let (seqs, _) = sequences(subset, &similarity, options.cluster_threshold);
             let baseline = MemoryBaseline::fit(&seqs);
             let loose = (*size >= train.len())
-                .then(|| aog::fit(subset, &similarity, &config(0.0, options)));
+                .then(|| aog::fit_clustered(&seqs, states, &induction(0.0, options)));
             if let Some(l) = &loose {
                 frac_loose.push(labelled_fraction(l));
             }
@@ -316,14 +291,11 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
     Ok(report)
 }
 
-fn config(lambda: f64, options: &BenchOptions) -> AogConfig {
-    AogConfig {
-        cluster_threshold: options.cluster_threshold,
-        induction: InductionConfig {
-            lambda,
-            beam_width: options.beam_width,
-            ..InductionConfig::default()
-        },
+fn induction(lambda: f64, options: &BenchOptions) -> InductionConfig {
+    InductionConfig {
+        lambda,
+        beam_width: options.beam_width,
+        ..InductionConfig::default()
     }
 }
 

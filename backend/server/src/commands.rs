@@ -297,9 +297,7 @@ fn parse_aog(
         .position(|s| s.name == "states")
         .with_context(|| format!("demonstration {:?} has no `states` stream", demo.name))?;
     let samples = &b.streams[d][s].samples;
-    let states: Vec<Vec<f32>> = (0..samples.len())
-        .map(|i| samples.row(i).to_vec())
-        .collect();
+    let states = crate::learning::rows(samples);
     let config = ParseConfig {
         k,
         ..ParseConfig::default()

@@ -30,7 +30,8 @@ pub struct LearnInput {
     pub provenance: Vec<(String, i64)>,
 }
 
-fn rows(samples: &Samples) -> Vec<Vec<f32>> {
+/// The samples as one vector per state.
+pub(crate) fn rows(samples: &Samples) -> Vec<Vec<f32>> {
     (0..samples.len())
         .map(|i| samples.row(i).to_vec())
         .collect()

@@ -50,19 +50,20 @@ impl Default for AogConfig {
 }
 
 /// Clusters the demonstrations' states (all of them, demonstration by
-/// demonstration, in order) with `similarity`, then induces the graph.
-pub fn fit(
+/// demonstration, in order) with `similarity`: the training sequences of
+/// symbolic states, and the clusters they refer to.
+pub fn cluster_demonstrations(
     demonstrations: &[Demonstration],
     similarity: &Similarity,
-    config: &AogConfig,
-) -> AndOrGraph {
+    threshold: f64,
+) -> (Vec<TrainingSequence>, StateClusters) {
     let all: Vec<&[f32]> = demonstrations
         .iter()
         .flat_map(|d| d.states.iter().map(Vec::as_slice))
         .collect();
-    let clustering = greedy_cluster(&all, similarity, config.cluster_threshold);
+    let clustering = greedy_cluster(&all, similarity, threshold);
     let mut offset = 0;
-    let sequences: Vec<TrainingSequence> = demonstrations
+    let sequences = demonstrations
         .iter()
         .map(|d| {
             let states = clustering.assignment[offset..offset + d.states.len()].to_vec();
@@ -73,11 +74,31 @@ pub fn fit(
             }
         })
         .collect();
-    let (nodes, root) = induce(&sequences, &config.induction);
+    (sequences, clustering.clusters)
+}
+
+/// Induces the graph over already clustered sequences.
+pub fn fit_clustered(
+    sequences: &[TrainingSequence],
+    states: StateClusters,
+    induction: &InductionConfig,
+) -> AndOrGraph {
+    let (nodes, root) = induce(sequences, induction);
     AndOrGraph {
         version: MODEL_VERSION,
         nodes,
         root,
-        states: clustering.clusters,
+        states,
     }
+}
+
+/// Clusters the demonstrations' states, then induces the graph.
+pub fn fit(
+    demonstrations: &[Demonstration],
+    similarity: &Similarity,
+    config: &AogConfig,
+) -> AndOrGraph {
+    let (sequences, states) =
+        cluster_demonstrations(demonstrations, similarity, config.cluster_threshold);
+    fit_clustered(&sequences, states, &config.induction)
 }

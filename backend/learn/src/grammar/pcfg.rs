@@ -66,14 +66,13 @@ impl fmt::Display for GrammarError {
 
 impl std::error::Error for GrammarError {}
 
-struct Cursor<'a> {
+struct Cursor {
     chars: Vec<char>,
     pos: usize,
     line: usize,
-    _text: &'a str,
 }
 
-impl Cursor<'_> {
+impl Cursor {
     fn err(&self, message: impl Into<String>) -> GrammarError {
         GrammarError {
             line: self.line,
@@ -195,7 +194,6 @@ impl Pcfg {
                 chars: raw.chars().collect(),
                 pos: 0,
                 line: n + 1,
-                _text: raw,
             };
             c.skip_ws();
             if c.peek().is_none() || c.peek() == Some('#') {
