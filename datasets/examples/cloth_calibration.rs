@@ -1,10 +1,10 @@
 //! Prints the calibration table of the cloth simulator (see the `cloth`
-//! module doc): clusters per fold from the documented greedy-clustering
-//! stand-in, and a few facts about the simulated data.
+//! module doc): clusters per fold from the learner's own similarity model
+//! and greedy clustering, and a few facts about the simulated data.
 //!
 //! `cargo run -p taskstudio-datasets --example cloth_calibration [SEED] [-v] [-d]`
 //!
-//! `-v` prints the first three demonstrations; `-d` the threshold τ and how
+//! `-v` prints the first three demonstrations; `-d` how
 //! spread each feature is within a status. `CLOTH_SET="name=value,…"`
 //! overrides noise fields (see `set` below) for exploring.
 
@@ -17,6 +17,8 @@ fn set(config: &mut ClothConfig, spec: &str) {
         match k {
             "fold_offset" => config.fold_offset_jitter_cm = v,
             "fold_angle" => config.fold_angle_jitter_deg = v,
+            "habit" => config.fold_habit_scale = v,
+            "similarity_habit" => config.similarity_fold_habit_scale = v,
             "view_scale" => config.viewpoint_scale_sd = v,
             "view_rot" => config.viewpoint_rotation_sd_deg = v,
             "place_rot" => config.placement_rotation_sd_deg = v,
@@ -66,6 +68,9 @@ fn main() {
     if args.iter().any(|a| a == "-v") {
         show(&data);
     }
+    if args.iter().any(|a| a == "-p") {
+        purity(&data);
+    }
     if args.iter().any(|a| a == "-d") {
         spread(&data);
     }
@@ -101,8 +106,6 @@ fn show(data: &ClothDataset) {
 
 fn spread(data: &ClothDataset) {
     let z = calibration::Standardizer::fit(&data.similarity_set);
-    let tau = calibration::same_status_threshold(&data.similarity_set, &z, 0.9);
-    println!("tau (z units) {tau:.3}");
     let mut by: Vec<Vec<Vec<f64>>> = vec![Vec::new(); cloth::status_count()];
     for d in &data.demonstrations {
         for (i, &s) in d.true_status.iter().enumerate() {
@@ -123,4 +126,40 @@ fn spread(data: &ClothDataset) {
             / groups.len() as f64;
         println!("{name:>16}: within-status sd {:.2} (z units)", var.sqrt());
     }
+}
+
+/// Over all 45 demonstrations: how the learner's clusters relate to the true
+/// statuses (merges: clusters holding several statuses; splits: statuses
+/// spread over several clusters), counting only real states.
+fn purity(data: &ClothDataset) {
+    use taskstudio_learn::aog::{AogConfig, greedy_cluster};
+    let similarity = calibration::learned_similarity(&data.similarity_set);
+    let (rows, truth): (Vec<&[f32]>, Vec<usize>) = data
+        .demonstrations
+        .iter()
+        .flat_map(|d| (0..d.states.len()).map(move |i| (d.states.row(i), d.true_status[i])))
+        .unzip();
+    let c = greedy_cluster(&rows, &similarity, AogConfig::default().cluster_threshold);
+    let mut pairs: Vec<(usize, usize)> = c
+        .assignment
+        .iter()
+        .zip(&truth)
+        .filter(|(_, t)| **t != cloth::SPURIOUS)
+        .map(|(&a, &t)| (a, t))
+        .collect();
+    pairs.sort();
+    pairs.dedup();
+    let clusters = c.clusters.len();
+    let merged = (0..clusters)
+        .filter(|&k| pairs.iter().filter(|p| p.0 == k).count() > 1)
+        .count();
+    let split = (0..cloth::status_count())
+        .filter(|&s| pairs.iter().filter(|p| p.1 == s).count() > 1)
+        .count();
+    let spurious_only = (0..clusters)
+        .filter(|&k| !pairs.iter().any(|p| p.0 == k))
+        .count();
+    println!(
+        "all 45: {clusters} clusters; {merged} hold several statuses, {split} statuses are split, {spurious_only} hold only half-done folds"
+    );
 }

@@ -14,14 +14,12 @@ use crate::commands::describe;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::time::Instant;
-use taskstudio_datasets::cloth::{ClothConfig, ClothDemonstration, SPURIOUS, simulate};
+use taskstudio_datasets::cloth::{ClothConfig, ClothDemonstration, simulate};
 use taskstudio_learn::VerbFrame;
 use taskstudio_learn::aog::evaluate::{
     Labelled, MemoryBaseline, Prf, complex_labels, normalised_med, primitive_labels,
 };
-use taskstudio_learn::aog::{
-    self, AlignedFrame, AndOrGraph, AogConfig, InductionConfig, Similarity, SimilarityConfig,
-};
+use taskstudio_learn::aog::{self, AlignedFrame, AndOrGraph, AogConfig, InductionConfig};
 use taskstudio_learn::parse::{Lattice, ParseConfig, parse};
 
 pub const KS: [usize; 5] = [1, 5, 10, 15, 20];
@@ -63,16 +61,9 @@ impl BenchOptions {
     }
 }
 
-/// The "same status?" similarity trained on the separate set's true statuses.
-/// Half-done folds (marked SPURIOUS) have no status and stay out of the pairs.
-pub fn cloth_similarity(similarity_set: &[ClothDemonstration]) -> Similarity {
-    let (states, status): (Vec<&[f32]>, Vec<usize>) = similarity_set
-        .iter()
-        .flat_map(|d| (0..d.states.len()).map(move |i| (d.states.row(i), d.true_status[i])))
-        .filter(|(_, s)| *s != SPURIOUS)
-        .unzip();
-    Similarity::fit_learned(&states, &status, &SimilarityConfig::default())
-}
+/// The "same status?" similarity trained on the separate set's true statuses
+/// (the one the simulator is calibrated with).
+pub use taskstudio_datasets::cloth::calibration::learned_similarity as cloth_similarity;
 
 /// A simulated demonstration as the learner reads it.
 pub fn demo_input(d: &ClothDemonstration) -> aog::Demonstration {
@@ -125,6 +116,8 @@ type Mean = (f64, usize);
 struct Totals {
     med: Vec<Mean>,
     med_baseline: Mean,
+    /// Per k: (full parses, parses) of the tight graph at the full training size.
+    full: Vec<Mean>,
     tight: Vec<Prf>,
     loose: Vec<Prf>,
     baseline: Prf,
@@ -141,6 +134,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
     let fold_size = n / 5;
     let mut totals = Totals {
         med: vec![(0.0, 0); KS.len()],
+        full: vec![(0.0, 0); KS.len()],
         tight: vec![Prf::default(); KS.len()],
         loose: vec![Prf::default(); KS.len()],
         ..Totals::default()
@@ -215,6 +209,8 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
                     meds[ki] = (meds[ki].0 + med, meds[ki].1 + 1);
                     if *size >= train.len() {
                         totals.med[ki] = (totals.med[ki].0 + med, totals.med[ki].1 + 1);
+                        let full = if p.partial { 0.0 } else { 1.0 };
+                        totals.full[ki] = (totals.full[ki].0 + full, totals.full[ki].1 + 1);
                         totals.tight[ki].add(&truth_complex(d), &complex_labels(&g, &p));
                         if let Some(l) = &loose {
                             let lattice =
@@ -240,7 +236,9 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
     primitive.insert("baseline".into(), json!(avg(totals.med_baseline)));
     let mut tight = serde_json::Map::new();
     let mut loose = serde_json::Map::new();
+    let mut full = serde_json::Map::new();
     for (ki, k) in KS.iter().enumerate() {
+        full.insert(format!("k{k}"), json!(avg(totals.full[ki])));
         primitive.insert(format!("k{k}"), json!(avg(totals.med[ki])));
         tight.insert(format!("k{k}"), prf_json(&totals.tight[ki]));
         loose.insert(format!("k{k}"), prf_json(&totals.loose[ki]));
@@ -266,6 +264,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
         "true_statuses": taskstudio_datasets::cloth::status_count(),
         "primitive_med": primitive,
         "primitive_med_by_training_size": fig5,
+        "full_parse_fraction": full,
         "complex": {"baseline": prf_json(&totals.baseline), "loose": loose, "tight": tight},
         "labelled_nonterminal_fraction": {"loose": mean(&frac_loose), "tight": mean(&frac_tight)},
         "graphs": summaries,
@@ -350,6 +349,19 @@ fn print_tables(r: &Value) {
         f(&b["p"]),
         f(&b["r"]),
         f(&b["f"])
+    );
+    let full: Vec<String> = KS
+        .iter()
+        .map(|k| {
+            let f = r["full_parse_fraction"][format!("k{k}")]
+                .as_f64()
+                .unwrap_or(0.0);
+            format!("k={k} {:.0}%", 100.0 * f)
+        })
+        .collect();
+    println!(
+        "test demonstrations parsed whole (tight, not a partial cover): {}",
+        full.join(", ")
     );
     let l = &r["labelled_nonterminal_fraction"];
     println!(

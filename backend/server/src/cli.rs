@@ -121,6 +121,9 @@ enum BenchCommand {
         /// Beam width of the grammar induction (1 = greedy).
         #[arg(long, default_value_t = 1)]
         beam: usize,
+        /// Softmax temperature of the state hypotheses (default: the parser's).
+        #[arg(long)]
+        temperature: Option<f64>,
     },
 }
 
@@ -262,6 +265,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
                     seed,
                     noise_scale,
                     beam,
+                    temperature,
                 },
         } => {
             let mut options = if quick {
@@ -272,6 +276,9 @@ async fn run(command: Command) -> anyhow::Result<()> {
             options.seed = seed;
             options.noise_scale = noise_scale;
             options.beam_width = beam;
+            if let Some(t) = temperature {
+                options.parse.temperature = t;
+            }
             tokio::task::spawn_blocking(move || {
                 crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
             })

@@ -1,10 +1,11 @@
-//! The documented stand-in used to calibrate the simulator's noise against
-//! the paper's observation (about 30 clusters from 18 statuses over 36
-//! training demonstrations). Not the learner: it only fixes how hard the
-//! simulated vision is, with a plain distance instead of a learned
-//! similarity. See the module doc of [`super`] for the numbers.
+//! Calibrating the simulator against the paper's observation (about 30
+//! clusters from 18 statuses over 36 training demonstrations): the cluster
+//! count of the learner's own similarity model and clustering, and a
+//! z-scoring helper for looking at feature spreads. See the module doc of
+//! [`super`] for the numbers.
 
 use super::{ClothDataset, ClothDemonstration};
+use taskstudio_learn::aog::{AogConfig, Similarity, SimilarityConfig, greedy_cluster};
 
 /// Per-feature mean and standard deviation, for z-scoring.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,96 +47,39 @@ impl Standardizer {
     }
 }
 
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
-}
-
-/// The `quantile` (0..1) of the distances between all pairs of states of
-/// `set` that share a true status (spurious states share none).
-pub fn same_status_threshold(set: &[ClothDemonstration], z: &Standardizer, quantile: f64) -> f64 {
-    let states: Vec<(usize, Vec<f64>)> = set
+/// The learner's state-similarity model trained on the similarity set, as
+/// the benchmark trains it: a logistic model of "same status?" over pairs of
+/// real (not spurious) states.
+pub fn learned_similarity(similarity_set: &[ClothDemonstration]) -> Similarity {
+    let (states, status): (Vec<&[f32]>, Vec<usize>) = similarity_set
         .iter()
-        .flat_map(|d| {
-            (0..d.states.len()).map(move |i| (d.true_status[i], z.apply(d.states.row(i))))
-        })
-        .collect();
-    let mut ds = Vec::new();
-    for (i, a) in states.iter().enumerate() {
-        for b in &states[i + 1..] {
-            if a.0 == b.0 && a.0 != super::SPURIOUS {
-                ds.push(distance(&a.1, &b.1));
-            }
-        }
-    }
-    if ds.is_empty() {
-        return 0.0;
-    }
-    ds.sort_by(f64::total_cmp);
-    let k = ((ds.len() - 1) as f64 * quantile).round() as usize;
-    ds[k]
+        .flat_map(|d| (0..d.states.len()).map(move |i| (d.states.row(i), d.true_status[i])))
+        .filter(|(_, s)| *s != super::SPURIOUS)
+        .unzip();
+    Similarity::fit_learned(&states, &status, &SimilarityConfig::default())
 }
 
-/// Greedy clustering in the manner of Ng & Cardie (2002): each state, in
-/// order, joins the cluster of its nearest earlier state when that distance
-/// is below `tau`, else starts a new cluster. Returns the cluster per state.
-pub fn greedy_cluster(states: &[Vec<f64>], tau: f64) -> Vec<usize> {
-    let mut cluster = Vec::with_capacity(states.len());
-    let mut next = 0;
-    for (i, s) in states.iter().enumerate() {
-        let nearest = (0..i)
-            .map(|j| (distance(s, &states[j]), j))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        match nearest {
-            Some((d, j)) if d < tau => cluster.push(cluster[j]),
-            _ => {
-                cluster.push(next);
-                next += 1;
-            }
-        }
-    }
-    cluster
-}
-
-/// The number of clusters over the training demonstrations of each of
-/// `folds` folds (fold f tests the f-th consecutive block of the main set).
+/// The number of clusters the learner's own clustering (its learned
+/// similarity and greedy clustering at the default threshold) makes over
+/// the training demonstrations of each of `folds` folds (fold f tests the
+/// f-th consecutive block of the main set).
 pub fn fold_cluster_counts(data: &ClothDataset, folds: usize) -> Vec<usize> {
-    let z = Standardizer::fit(&data.similarity_set);
-    let tau = same_status_threshold(&data.similarity_set, &z, 0.9);
+    let similarity = learned_similarity(&data.similarity_set);
+    let threshold = AogConfig::default().cluster_threshold;
     let n = data.demonstrations.len();
     (0..folds)
         .map(|f| {
             let (lo, hi) = (f * n / folds, (f + 1) * n / folds);
-            let states: Vec<Vec<f64>> = data
+            let states: Vec<&[f32]> = data
                 .demonstrations
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| *i < lo || *i >= hi)
                 .flat_map(|(_, d)| (0..d.states.len()).map(move |i| d.states.row(i)))
-                .map(|r| z.apply(r))
                 .collect();
-            let c = greedy_cluster(&states, tau);
-            c.iter().max().map_or(0, |m| m + 1)
+            greedy_cluster(&states, &similarity, threshold)
+                .clusters
+                .len()
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn greedy_clustering_separates_far_groups_and_joins_near_ones() {
-        let s = vec![
-            vec![0.0, 0.0],
-            vec![10.0, 0.0],
-            vec![0.1, 0.0],
-            vec![10.0, 0.2],
-            vec![5.0, 5.0],
-        ];
-        assert_eq!(greedy_cluster(&s, 1.0), vec![0, 1, 0, 1, 2]);
-    }
 }

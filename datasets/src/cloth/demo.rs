@@ -105,9 +105,17 @@ pub fn simulate_one(
             .lines()
             .into_iter()
             .map(|l| {
+                let habit = config.fold_habit_scale;
+                // Mirrored: the left sleeve's normal points the other way.
+                let sleeve_turn = if step.is_sleeve() {
+                    teacher.sleeve_fold_deg * l.n.x.signum()
+                } else {
+                    0.0
+                };
                 l.jittered(
-                    config.fold_offset_jitter_cm * noise * normal(rng),
-                    config.fold_angle_jitter_deg * noise * normal(rng),
+                    habit * teacher.fold_habit_cm
+                        + config.fold_offset_jitter_cm * noise * normal(rng),
+                    habit * sleeve_turn + config.fold_angle_jitter_deg * noise * normal(rng),
                 )
             })
             .collect();

@@ -23,46 +23,46 @@
 //!
 //! The paper reports that clustering the visual states of the 36 training
 //! demonstrations of a fold gives "more than 30" clusters from 18 true
-//! statuses. The noise defaults of [`ClothConfig`] were set so that a
-//! documented stand-in for the learner's clustering lands there, never by
-//! looking at any learning result. The stand-in ([`calibration`]): z-score
-//! each feature with the similarity set's mean and standard deviation;
-//! τ = the 90th percentile of the Euclidean distances between same-status
-//! pairs of states in the similarity set; greedy clustering in the manner of
-//! Ng & Cardie (each state, in order, joins the cluster of its nearest
-//! earlier state when that distance is below τ, else starts a new cluster)
-//! over the 36 training demonstrations of each of the 5 folds (fold f tests
-//! demonstrations 9f..9f+9). With the defaults and seed 2016:
+//! statuses. The defaults of [`ClothConfig`] were set so that the learner's
+//! own clustering lands there, never by looking at any learning result
+//! (MED, F): [`calibration::fold_cluster_counts`] trains the learner's
+//! similarity model on the similarity set ([`calibration::learned_similarity`])
+//! and clusters the 36 training demonstrations of each of the 5 folds (fold
+//! f tests demonstrations 9f..9f+9) with `taskstudio_learn::aog::greedy_cluster`
+//! at the default threshold. With the defaults and seed 2016:
 //!
 //! | fold (test block) | 1 | 2 | 3 | 4 | 5 | mean |
 //! | --- | --- | --- | --- | --- | --- | --- |
-//! | clusters | 33 | 34 | 32 | 32 | 34 | **33.0** |
+//! | clusters | 25 | 28 | 26 | 25 | 25 | **25.8** |
 //!
-//! (τ = 0.99 in z units; 19 statuses; about 190 states per training fold.)
-//! Over seeds 1–9 the mean is 32.0, 31.4, 23.6, 25.2, 36.6, 37.0, 31.4, 33.2
-//! and 24.8 (30.6 overall), so the range is not a property of one seed.
+//! (19 statuses; about 190 states per training fold.) Over seeds 1–9 the
+//! mean is 30.0, 33.4, 29.4, 30.8, 29.8, 28.0, 33.2, 28.4 and 24.2 (29.3
+//! with 2016), so the range is not a property of one seed. Over all 45
+//! demonstrations (seed 2016) the 28 clusters are not a clean refinement of
+//! the statuses: 11 statuses are split over several clusters and 8 clusters
+//! hold states of several statuses.
 //!
-//! What the calibration taught, for whoever changes the noise: with this
-//! stand-in the cluster count is set by two things. (1) Statuses must stay
-//! apart under a plain distance in which every feature counts equally, and
-//! the rectangle's angle carries almost no status information, so any
-//! rotation (viewpoint, placement, a turned fold line) turns it into pure
-//! noise that inflates τ: with 1.5° / 0.75° / 2° of viewpoint / placement /
-//! fold-line rotation the mean over seeds 2016, 1–4 falls to about 21, with
-//! 4° / 2° / 4° to about 9 (statuses merge). (2) Vision errors labelled with
-//! a status (occlusions: the arm over the cloth) widen the same-status
-//! distances and so τ as well: at a 12 % occlusion rate the mean swings
-//! between 8 and 27 with the seed. Errors that are no status ([`SPURIOUS`] half-done
-//! folds) add clusters without moving τ. The defaults are therefore small
-//! rotations, a 0.8 % size noise, rare occlusions and a 20 % rate of
-//! half-done folds. A learned similarity (the learner's SVM or logistic
-//! model) can discount the uninformative features; this stand-in cannot,
-//! which is why the calibration uses it only to fix the noise, never to
-//! judge a learner.
+//! What the calibration taught, for whoever changes the noise. A learned
+//! similarity discounts whatever varies within a status in its training
+//! pairs, so turning up sensor, contour, viewpoint or occlusion noise barely
+//! moves the count (without habits, over seeds 2016, 1–4: 18–24 clusters
+//! at the default noise, 17–22 with every noise magnitude tripled): the
+//! model widens its notion of "same" and merges as much as it splits. What a similarity model trained elsewhere
+//! cannot discount is variation it has not seen. Two things model that:
+//! teachers' fold habits ([`Teacher::fold_habit_cm`],
+//! [`Teacher::sleeve_fold_deg`]: where a line goes and whether a sleeve goes
+//! across or down, so one status has several outlines), and a similarity set
+//! recorded as a separate session by careful folders
+//! (`similarity_fold_habit_scale` 0), the paper's "separate dataset". With
+//! habits in both sets the model learns them (20–24 clusters at scale 1); with
+//! habits only in the main set, `fold_habit_scale` 1 gives a mean of 26.4
+//! over seeds 2016, 1–4 and 1.5 gives 29.9, the default. Half-done folds
+//! ([`SPURIOUS`]) mostly join real clusters (2–8 clusters hold nothing else).
 //!
 //! The test `calibration_lands_in_the_papers_range` re-runs this and checks
 //! the mean lies in 25–45; `cargo run -p taskstudio-datasets --example
-//! cloth_calibration [SEED]` prints the table.
+//! cloth_calibration [SEED] [-p]` prints the table (`-p`: the split and
+//! merge counts above).
 
 pub mod calibration;
 mod demo;
@@ -100,6 +100,15 @@ pub struct ClothConfig {
     pub fold_offset_jitter_cm: f64,
     /// … and turn (default 0.5°); both scaled by the teacher's `noise`.
     pub fold_angle_jitter_deg: f64,
+    /// Multiplier on every teacher's fold habits ([`Teacher::fold_habit_cm`],
+    /// [`Teacher::sleeve_fold_deg`]) in the main set (default 1.5, see
+    /// Calibration); 0 makes all teachers fold as drawn.
+    pub fold_habit_scale: f64,
+    /// The same multiplier for the similarity set (default 0): the paper's
+    /// 22 similarity videos are a separate dataset; here they stand for a
+    /// session recorded by careful folders, so the main set's habits are
+    /// new to the similarity model, as a separately collected set's are.
+    pub similarity_fold_habit_scale: f64,
     /// Per demonstration: the camera's distance, as a scale factor (default 0.015).
     pub viewpoint_scale_sd: f64,
     /// … its rotation about the optical axis (default 0.3°).
@@ -156,6 +165,8 @@ impl Default for ClothConfig {
             teachers: teachers::default_teachers(),
             fold_offset_jitter_cm: 0.4,
             fold_angle_jitter_deg: 0.5,
+            fold_habit_scale: 1.5,
+            similarity_fold_habit_scale: 0.0,
             viewpoint_scale_sd: 0.015,
             viewpoint_rotation_sd_deg: 0.3,
             viewpoint_offset_sd_cm: 5.0,
@@ -285,7 +296,10 @@ pub fn simulate(config: &ClothConfig, seed: u64) -> ClothDataset {
         .map(|i| {
             let teacher = &config.teachers[i % config.teachers.len()];
             demo::simulate_one(
-                config,
+                &ClothConfig {
+                    fold_habit_scale: config.similarity_fold_habit_scale,
+                    ..config.clone()
+                },
                 format!("similarity-{:02}", i + 1),
                 teacher,
                 Some(i % STRATEGIES.len()),

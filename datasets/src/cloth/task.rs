@@ -56,6 +56,14 @@ impl Step {
         }
     }
 
+    /// Whether this step folds a sleeve (or both).
+    pub fn is_sleeve(self) -> bool {
+        matches!(
+            self,
+            Step::RightSleeve | Step::LeftSleeve | Step::BothSleeves
+        )
+    }
+
     /// The status after this step from `from`.
     pub fn apply(self, from: Status) -> Status {
         let bits = match self {

@@ -31,6 +31,17 @@ pub struct Teacher {
     /// Multiplier on the fold-line imprecision and on the sensor noise of
     /// this teacher's demonstrations (1 = the config's magnitudes).
     pub noise: f64,
+    /// Where this teacher habitually puts every fold line, relative to the
+    /// canonical one: shifted along its normal (cm; positive folds less
+    /// cloth over)…
+    pub fold_habit_cm: f64,
+    /// … and how this teacher folds a sleeve: 0° straight across onto the
+    /// body, larger angles turn the line (mirrored for the left sleeve) so
+    /// the sleeve goes down along the side. Both are multiplied by
+    /// [`super::ClothConfig::fold_habit_scale`]. Habits make one status look
+    /// different from teacher to teacher, as real folders' sleeves and
+    /// halves differ: a status is which folds are done, not their outline.
+    pub sleeve_fold_deg: f64,
     /// Mean duration of one fold, grip to release, in ms.
     pub step_ms: f64,
     /// Mean time from the grip to the start of speech, in ms (negative: the
@@ -48,6 +59,18 @@ fn weights(pairs: &[(usize, f64)]) -> Vec<f64> {
     w
 }
 
+/// Each default teacher's fold habits, (line shift in cm, sleeve angle in
+/// degrees), in the order of [`default_teachers`]: Ana folds as drawn; Ben
+/// leaves more cloth and folds his sleeves down; Chen folds deep; and so on.
+const FOLD_HABITS: [(f64, f64); 6] = [
+    (0.0, 0.0),
+    (2.5, 40.0),
+    (-2.0, 0.0),
+    (1.5, 30.0),
+    (-3.0, 10.0),
+    (3.0, 45.0),
+];
+
 /// The six default teachers. Every strategy is preferred by someone.
 pub fn default_teachers() -> Vec<Teacher> {
     let t =
@@ -59,10 +82,12 @@ pub fn default_teachers() -> Vec<Teacher> {
             skip_rate,
             noise,
             step_ms,
+            fold_habit_cm: 0.0,
+            sleeve_fold_deg: 0.0,
             speech_lead_ms: 150.0,
             ms_per_word: 300.0,
         };
-    vec![
+    let mut teachers = vec![
         t(
             "Ana",
             &[(0, 3.0), (2, 1.0), (5, 1.0)],
@@ -126,7 +151,12 @@ pub fn default_teachers() -> Vec<Teacher> {
                 2400.0,
             )
         },
-    ]
+    ];
+    for (teacher, (cm, deg)) in teachers.iter_mut().zip(FOLD_HABITS) {
+        teacher.fold_habit_cm = cm;
+        teacher.sleeve_fold_deg = deg;
+    }
+    teachers
 }
 
 #[cfg(test)]

@@ -275,3 +275,28 @@ fn noise_scale_multiplies_only_the_noise() {
     );
     assert_eq!(doubled.demonstrations, base.demonstrations);
 }
+
+#[test]
+fn fold_habits_shape_the_main_set_only() {
+    let small = |habit: f64| ClothConfig {
+        demonstrations: 6,
+        similarity_demonstrations: 6,
+        fold_habit_scale: habit,
+        ..ClothConfig::default()
+    };
+    let habitual = simulate(&small(1.5), 7);
+    let as_drawn = simulate(&small(0.0), 7);
+    assert_eq!(
+        habitual.similarity_set, as_drawn.similarity_set,
+        "the similarity set is folded as drawn by default"
+    );
+    // Ana's habits are zero, the others' are not: only their demonstrations change.
+    assert_eq!(habitual.demonstrations[0], as_drawn.demonstrations[0]);
+    for i in 1..6 {
+        assert_ne!(
+            habitual.demonstrations[i].states, as_drawn.demonstrations[i].states,
+            "{}",
+            habitual.demonstrations[i].teacher
+        );
+    }
+}
