@@ -8,15 +8,19 @@
 //! - [`cloth`]: the cloth-folding simulator of the AoG paper (T-shirt
 //!   demonstrations with key visual states, aligned speech and ground truth).
 //! - [`sample`]: the sample project the server loads on first start (simulated cloth folding).
+//! - [`transcripts`]: WebVTT, SRT, ELAN `.eaf` and Praat TextGrid readers, each
+//!   with errors that name the line.
 //! - [`video`]: turning rendered frames into a WebM with Debian's `ffmpeg`.
 //!
 //! Pure data code, apart from reading and writing the files it is pointed at
 //! and running `ffmpeg`: nothing here knows about the database or HTTP.
 
+pub mod audio;
 pub mod bundle;
 pub mod cloth;
 pub mod sample;
 pub mod streams;
+pub mod transcripts;
 pub mod video;
 
 pub use streams::FormatError;

@@ -71,8 +71,25 @@ impl ApiError {
         self
     }
 
+    /// Where in an uploaded file the problem is (1-based line and column).
+    pub fn with_position(mut self, line: u64, column: Option<u64>) -> Self {
+        self.problem.line = Some(line);
+        self.problem.column = column;
+        self
+    }
+
     pub fn status(&self) -> StatusCode {
         self.status
+    }
+
+    /// The problem as a person reads it: the detail, with the line and
+    /// column where there are some (for the CLI).
+    pub fn message(&self) -> String {
+        match (self.problem.line, self.problem.column) {
+            (Some(l), Some(c)) => format!("{} (line {l}, column {c})", self.problem.detail),
+            (Some(l), None) => format!("{} (line {l})", self.problem.detail),
+            _ => self.problem.detail.clone(),
+        }
     }
 
     fn internal(e: impl std::fmt::Display) -> Self {

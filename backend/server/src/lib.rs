@@ -24,5 +24,6 @@ pub mod openapi;
 pub mod routes;
 pub mod sample;
 pub mod state;
+pub mod transcript_import;
 
 pub use state::{AppState, ServerConfig};

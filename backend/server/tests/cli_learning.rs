@@ -195,3 +195,61 @@ fn learn_aog_writes_a_model_that_exports_and_parses() {
     ]);
     assert!(!ok && err.contains("separate set"), "{err}");
 }
+
+#[test]
+fn transcript_import_takes_a_file_whole_or_says_which_line_is_wrong() {
+    use taskstudio_storage::{NewDemonstration, NewProject, Store};
+    let dir = tempfile::tempdir().unwrap();
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    let demonstration = rt.block_on(async {
+        let store = Store::open(dir.path(), None).await.unwrap();
+        let mut tx = store.write("test").await.unwrap();
+        let p = tx
+            .create_project(NewProject {
+                name: "p".into(),
+                description: String::new(),
+            })
+            .await
+            .unwrap();
+        let d = tx
+            .create_demonstration(
+                &p.id,
+                NewDemonstration {
+                    name: "d".into(),
+                    teacher: String::new(),
+                    notes: String::new(),
+                },
+            )
+            .await
+            .unwrap();
+        tx.commit().await.unwrap();
+        store.close().await;
+        d.id
+    });
+    let data = dir.path().to_str().unwrap();
+    let grid = dir.path().join("words.TextGrid");
+    std::fs::write(
+        &grid,
+        "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n2\n<exists>\n1\n\"IntervalTier\"\n\"speech\"\n0\n2\n2\n0\n1\n\"fold it\"\n1\n2\n\"\"\n",
+    )
+    .unwrap();
+    let args = |file: &str| {
+        [
+            "transcript",
+            "import",
+            "--demonstration",
+            &demonstration,
+            "--data-dir",
+            data,
+            file,
+        ]
+        .map(str::to_owned)
+    };
+    let (ok, out, err) = run(&args(grid.to_str().unwrap()).each_ref().map(String::as_str));
+    assert!(ok, "{err}");
+    assert!(out.contains("(textgrid): 1 utterances"), "{out}");
+    let bad = dir.path().join("bad.srt");
+    std::fs::write(&bad, "1\n00:00:01,000 --> 00:00:02,000\nok\n\nx\n").unwrap();
+    let (ok, _, err) = run(&args(bad.to_str().unwrap()).each_ref().map(String::as_str));
+    assert!(!ok && err.contains("line 5"), "{err}");
+}

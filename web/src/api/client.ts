@@ -23,6 +23,8 @@ export type UtteranceSource = Utterance['source'];
 export type Event = Schemas['Event'];
 export type EventPage = Schemas['EventPage'];
 export type Problem = Schemas['Problem'];
+export type TranscriptImport = Schemas['TranscriptImport'];
+export type TranscriptFormatName = 'auto' | 'vtt' | 'srt' | 'eaf' | 'textgrid';
 
 type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
 /**
@@ -64,6 +66,7 @@ export const routes = {
   updateUtterance: route('patch', '/api/v1/utterances/{id}'),
   deleteUtterance: route('delete', '/api/v1/utterances/{id}'),
   listEvents: route('get', '/api/v1/demonstrations/{id}/events'),
+  importTranscript: route('post', '/api/v1/demonstrations/{id}/transcripts'),
 } as const;
 
 export type Query = Record<string, string | number | null | undefined>;
@@ -288,6 +291,23 @@ export class ApiClient {
   }
   deleteUtterance(id: string, ifMatch: string): Promise<void> {
     return this.request(routes.deleteUtterance, { params: { id }, ifMatch });
+  }
+
+  /**
+   * Imports a WebVTT, SRT, ELAN or TextGrid file on the server (one transaction:
+   * a malformed file rejects with the line in `problem.line` and imports nothing).
+   */
+  importTranscript(
+    demonstrationId: string,
+    file: Blob,
+    query: { format?: TranscriptFormatName; file_name?: string; tier?: string } = {},
+  ): Promise<TranscriptImport> {
+    return this.request(routes.importTranscript, {
+      params: { id: demonstrationId },
+      query,
+      body: file,
+      contentType: 'text/plain',
+    });
   }
 
   // History

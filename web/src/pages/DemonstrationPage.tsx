@@ -4,6 +4,7 @@ import { api, type Demonstration, type Utterance } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { EventHistory } from '../components/EventHistory';
 import { StreamList } from '../components/StreamList';
+import { TranscriptImport } from '../components/TranscriptImport';
 import { UtteranceList } from '../components/UtteranceList';
 import { VideoPlayer, type PlayerHandle } from '../components/VideoPlayer';
 import { usePlayerKeys } from '../hooks/usePlayerKeys';
@@ -111,6 +112,15 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
           </div>
           <div className="demo-side">
             <StreamList streams={demo.streams} />
+            <TranscriptImport
+              demonstrationId={demo.id}
+              onImported={() => {
+                reloadUtterances().catch((e: unknown) => {
+                  setError(e);
+                });
+                changed(true);
+              }}
+            />
             <EventHistory demonstrationId={demo.id} version={version} />
           </div>
         </div>

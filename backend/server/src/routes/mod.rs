@@ -8,6 +8,7 @@ mod events;
 mod media;
 mod projects;
 mod streams;
+mod transcripts;
 
 use crate::error::ApiError;
 use crate::openapi::ApiDoc;
@@ -29,6 +30,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(streams::router())
         .merge(annotations::router())
         .merge(events::router())
+        .merge(transcripts::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))

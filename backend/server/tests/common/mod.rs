@@ -91,7 +91,12 @@ impl TestServer {
             .await
     }
 
-    pub async fn post_raw(&self, path: &str, content_type: &str, body: &'static str) -> Reply {
+    pub async fn post_raw(
+        &self,
+        path: &str,
+        content_type: &str,
+        body: impl Into<reqwest::Body>,
+    ) -> Reply {
         self.send(
             self.client
                 .post(self.url(path))

@@ -1,0 +1,307 @@
+//! Tests of the transcript readers: good files of each format, and
+//! malformed ones rejected with the line of the fault.
+
+use super::*;
+
+const VTT: &str = "\u{feff}WEBVTT - cloth folding\nKind: captions\n\nNOTE written by hand\nover two lines\n\n1\n00:01.000 --> 00:02.500 align:start\n<v Ana>fold the <b>right</b> sleeve</v>\n\nSTYLE\n::cue { color: red }\n\n01:00:03.000 --> 01:00:04.000\nnow the left &amp; the\nmiddle\n";
+
+#[test]
+fn webvtt_cues_with_identifiers_voices_markup_and_hours() {
+    let t = parse(VTT, None, None).unwrap();
+    assert_eq!(t.format, Format::Vtt);
+    let s = &t.tiers[0].segments;
+    assert_eq!(s.len(), 2);
+    assert_eq!((s[0].start_ms, s[0].end_ms), (1000, 2500));
+    assert_eq!(s[0].text, "fold the right sleeve");
+    assert_eq!(s[0].speaker, "Ana");
+    assert_eq!((s[1].start_ms, s[1].end_ms), (3_603_000, 3_604_000));
+    assert_eq!(s[1].text, "now the left & the middle");
+}
+
+#[test]
+fn malformed_webvtt_is_rejected_with_its_line() {
+    let e = parse(
+        "WEBVTTX\n\n00:01.000 --> 00:02.000\nhi\n",
+        Some(Format::Vtt),
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 1);
+    let e = parse(
+        "WEBVTT\n\n00:01.000 --> 00:02.000\nhi\n\n00:01.0 --> 00:02.000\nbad\n",
+        None,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 6, "{e}");
+    assert!(e.message.contains("00:01.0"), "{e}");
+    let e = parse(
+        "WEBVTT\n\n\n\n00:03.000 --> 00:02.000\nbackwards\n",
+        None,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 5, "{e}");
+    let e = parse("WEBVTT\n\nid-only\nno timing here\n", None, None).unwrap_err();
+    assert_eq!(e.line, 4, "{e}");
+    let e = parse(
+        "WEBVTT\n\n00:61.000 --> 01:02.000\nsixty-one seconds\n",
+        None,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+}
+
+#[test]
+fn srt_cues_drop_markup_and_positioning() {
+    let srt = "1\r\n00:00:01,000 --> 00:00:02,000\r\n<i>fold it</i>\r\nin half\r\n\r\n2\r\n00:00:03,250 --> 00:00:04,000\r\n{\\an8}done\r\n";
+    let t = parse(srt, None, Some("x.srt")).unwrap();
+    assert_eq!(t.format, Format::Srt);
+    let s = &t.tiers[0].segments;
+    assert_eq!(s.len(), 2);
+    assert_eq!(
+        (s[0].start_ms, s[0].end_ms, s[0].text.as_str()),
+        (1000, 2000, "fold it in half")
+    );
+    assert_eq!((s[1].start_ms, s[1].text.as_str()), (3250, "done"));
+}
+
+#[test]
+fn malformed_srt_is_rejected_with_its_line() {
+    let ok = "1\n00:00:01,000 --> 00:00:02,000\na\n\n";
+    let e = parse(
+        &format!("{ok}two\n00:00:03,000 --> 00:00:04,000\nb\n"),
+        Some(Format::Srt),
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 5, "{e}");
+    let e = parse(
+        &format!("{ok}2\n00:00:03.000 --> 00:00:04,000\nb\n"),
+        Some(Format::Srt),
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 6, "{e}");
+    let e = parse(&format!("{ok}3\n"), Some(Format::Srt), None).unwrap_err();
+    assert_eq!(e.line, 5, "{e}");
+}
+
+const TEXTGRID_LONG: &str = r#"File type = "ooTextFile"
+Object class = "TextGrid"
+
+xmin = 0
+xmax = 4.5
+tiers? <exists>
+size = 2
+item []:
+    item [1]:
+        class = "IntervalTier"
+        name = "utterances"
+        xmin = 0
+        xmax = 4.5
+        intervals: size = 3
+        intervals [1]:
+            xmin = 0
+            xmax = 1.25
+            text = ""
+        intervals [2]:
+            xmin = 1.25
+            xmax = 3.0005
+            text = "fold the ""right"" sleeve"
+        intervals [3]:
+            xmin = 3.0005
+            xmax = 4.5
+            text = "in half"
+    item [2]:
+        class = "TextTier"
+        name = "events"
+        xmin = 0
+        xmax = 4.5
+        points: size = 1
+        points [1]:
+            number = 2
+            mark = "grip"
+"#;
+
+const TEXTGRID_SHORT: &str = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n0\n4.5\n<exists>\n2\n\"IntervalTier\"\n\"utterances\"\n0\n4.5\n3\n0\n1.25\n\"\"\n1.25\n3.0005\n\"fold the \"\"right\"\" sleeve\"\n3.0005\n4.5\n\"in half\"\n\"TextTier\"\n\"events\"\n0\n4.5\n1\n2\n\"grip\"\n";
+
+#[test]
+fn textgrid_long_and_short_formats_read_alike() {
+    let long = parse(TEXTGRID_LONG, None, None).unwrap();
+    let short = parse(TEXTGRID_SHORT, None, None).unwrap();
+    assert_eq!(long.format, Format::TextGrid);
+    assert_eq!(long, short);
+    let u = &long.tiers[0];
+    assert_eq!(u.name, "utterances");
+    assert_eq!(u.segments.len(), 2, "the empty interval is dropped");
+    assert_eq!((u.segments[0].start_ms, u.segments[0].end_ms), (1250, 3001));
+    assert_eq!(u.segments[0].text, "fold the \"right\" sleeve");
+    let p = &long.tiers[1].segments[0];
+    assert_eq!(
+        (p.start_ms, p.end_ms, p.text.as_str()),
+        (2000, 2000, "grip")
+    );
+}
+
+#[test]
+fn textgrid_in_utf16_is_decoded() {
+    let mut bytes = vec![0xFF, 0xFE];
+    for unit in TEXTGRID_SHORT.encode_utf16() {
+        bytes.extend(unit.to_le_bytes());
+    }
+    let text = decode_text(&bytes).unwrap();
+    assert_eq!(parse(&text, None, None).unwrap().tiers.len(), 2);
+    assert_eq!(decode_text(b"ok\n\xff").unwrap_err().line, 2);
+}
+
+#[test]
+fn malformed_textgrids_are_rejected_with_their_line() {
+    let broken = TEXTGRID_LONG.replace("xmax = 1.25", "xmax = 1.2.5");
+    assert_eq!(parse(&broken, None, None).unwrap_err().line, 17);
+    let unclosed = TEXTGRID_LONG.replace("\"in half\"", "\"in half");
+    let e = parse(&unclosed, None, None).unwrap_err();
+    assert_eq!(e.line, 26, "{e}");
+    assert!(e.message.contains("closing quote"), "{e}");
+    let class = TEXTGRID_LONG.replace("\"TextTier\"", "\"PitchTier\"");
+    assert_eq!(parse(&class, None, None).unwrap_err().line, 28);
+    let truncated: String = TEXTGRID_LONG
+        .lines()
+        .take(22)
+        .collect::<Vec<_>>()
+        .join("\n");
+    let e = parse(&truncated, None, None).unwrap_err();
+    assert!(e.message.contains("ends"), "{e}");
+    let backwards = TEXTGRID_SHORT.replace("3.0005\n4.5\n\"in", "3.0005\n2.5\n\"in");
+    assert!(
+        parse(&backwards, None, None)
+            .unwrap_err()
+            .message
+            .contains("before")
+    );
+}
+
+const EAF: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ANNOTATION_DOCUMENT AUTHOR="" DATE="2026-12-13T00:00:00+00:00" FORMAT="3.0" VERSION="3.0">
+    <HEADER MEDIA_FILE="" TIME_UNITS="milliseconds">
+        <MEDIA_DESCRIPTOR MEDIA_URL="file:///demo.webm" MIME_TYPE="video/webm"/>
+    </HEADER>
+    <TIME_ORDER>
+        <TIME_SLOT TIME_SLOT_ID="ts1" TIME_VALUE="1000"/>
+        <TIME_SLOT TIME_SLOT_ID="ts2" TIME_VALUE="2000"/>
+        <TIME_SLOT TIME_SLOT_ID="ts3"/>
+        <TIME_SLOT TIME_SLOT_ID="ts4" TIME_VALUE="4000"/>
+    </TIME_ORDER>
+    <TIER LINGUISTIC_TYPE_REF="utterance" PARTICIPANT="Ben" TIER_ID="speech">
+        <ANNOTATION>
+            <ALIGNABLE_ANNOTATION ANNOTATION_ID="a1" TIME_SLOT_REF1="ts1" TIME_SLOT_REF2="ts2">
+                <ANNOTATION_VALUE>fold the right sleeve</ANNOTATION_VALUE>
+            </ALIGNABLE_ANNOTATION>
+        </ANNOTATION>
+        <ANNOTATION>
+            <ALIGNABLE_ANNOTATION ANNOTATION_ID="a2" TIME_SLOT_REF1="ts3" TIME_SLOT_REF2="ts4">
+                <ANNOTATION_VALUE>now in half</ANNOTATION_VALUE>
+            </ALIGNABLE_ANNOTATION>
+        </ANNOTATION>
+    </TIER>
+    <TIER LINGUISTIC_TYPE_REF="frame" PARENT_REF="speech" TIER_ID="verb frames">
+        <ANNOTATION>
+            <REF_ANNOTATION ANNOTATION_ID="a3" ANNOTATION_REF="a1">
+                <ANNOTATION_VALUE>FOLD [PART: right sleeve]</ANNOTATION_VALUE>
+            </REF_ANNOTATION>
+        </ANNOTATION>
+    </TIER>
+    <TIER LINGUISTIC_TYPE_REF="words" PARENT_REF="speech" TIER_ID="words">
+        <ANNOTATION>
+            <REF_ANNOTATION ANNOTATION_ID="w2" ANNOTATION_REF="a2" PREVIOUS_ANNOTATION="w1">
+                <ANNOTATION_VALUE>half</ANNOTATION_VALUE>
+            </REF_ANNOTATION>
+        </ANNOTATION>
+        <ANNOTATION>
+            <REF_ANNOTATION ANNOTATION_ID="w1" ANNOTATION_REF="a2">
+                <ANNOTATION_VALUE>now-in</ANNOTATION_VALUE>
+            </REF_ANNOTATION>
+        </ANNOTATION>
+    </TIER>
+    <LINGUISTIC_TYPE LINGUISTIC_TYPE_ID="utterance" TIME_ALIGNABLE="true"/>
+    <LINGUISTIC_TYPE CONSTRAINTS="Symbolic_Association" LINGUISTIC_TYPE_ID="frame" TIME_ALIGNABLE="false"/>
+    <LINGUISTIC_TYPE CONSTRAINTS="Symbolic_Subdivision" LINGUISTIC_TYPE_ID="words" TIME_ALIGNABLE="false"/>
+</ANNOTATION_DOCUMENT>
+"#;
+
+#[test]
+fn elan_tiers_slots_references_and_subdivisions() {
+    let t = parse(EAF, None, Some("demo.eaf")).unwrap();
+    assert_eq!(t.format, Format::Eaf);
+    let names: Vec<&str> = t.tiers.iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(names, ["speech", "verb frames", "words"]);
+    let speech = &t.tiers[0].segments;
+    assert_eq!(speech[0].speaker, "Ben");
+    // ts3 has no value: halfway between ts2 (2000) and ts4 (4000).
+    assert_eq!((speech[1].start_ms, speech[1].end_ms), (3000, 4000));
+    let frames = &t.tiers[1];
+    assert_eq!(frames.parent.as_deref(), Some("speech"));
+    assert_eq!(frames.constraint.as_deref(), Some("Symbolic_Association"));
+    assert_eq!(
+        (frames.segments[0].start_ms, frames.segments[0].end_ms),
+        (1000, 2000)
+    );
+    // The subdivision shares a2's interval in PREVIOUS_ANNOTATION order.
+    let words: Vec<(i64, i64, &str)> = t.tiers[2]
+        .segments
+        .iter()
+        .map(|s| (s.start_ms, s.end_ms, s.text.as_str()))
+        .collect();
+    assert_eq!(words, [(3000, 3500, "now-in"), (3500, 4000, "half")]);
+
+    let split = t.split(None).unwrap();
+    assert_eq!(split.utterances.unwrap().name, "speech");
+    assert_eq!(split.frames.unwrap().name, "verb frames");
+    assert_eq!(split.labels.len(), 1);
+    assert_eq!(split.labels[0].name, "words");
+    assert!(t.split(Some("nope")).unwrap_err().contains("speech"));
+}
+
+#[test]
+fn malformed_elan_files_are_rejected_with_their_line() {
+    let unclosed = EAF.replace(
+        "</TIER>\n    <TIER LINGUISTIC_TYPE_REF=\"frame\"",
+        "\n    <TIER LINGUISTIC_TYPE_REF=\"frame\"",
+    );
+    let e = parse(&unclosed, Some(Format::Eaf), None).unwrap_err();
+    assert!(e.column.is_some() && e.message.contains("XML"), "{e}");
+    let dangling = EAF.replace("TIME_SLOT_REF2=\"ts2\"", "TIME_SLOT_REF2=\"ts9\"");
+    let e = parse(&dangling, None, None).unwrap_err();
+    assert_eq!(e.line, 14, "{e}");
+    assert!(e.message.contains("ts9"), "{e}");
+    let orphan = EAF.replace("ANNOTATION_REF=\"a1\"", "ANNOTATION_REF=\"a7\"");
+    assert_eq!(parse(&orphan, None, None).unwrap_err().line, 26);
+    let value = EAF.replace("TIME_VALUE=\"4000\"", "TIME_VALUE=\"4s\"");
+    assert_eq!(parse(&value, None, None).unwrap_err().line, 10);
+    let units = EAF.replace("TIME_UNITS=\"milliseconds\"", "TIME_UNITS=\"NTSC-frames\"");
+    assert_eq!(parse(&units, None, None).unwrap_err().line, 3);
+}
+
+#[test]
+fn formats_are_told_apart_by_content_then_extension() {
+    assert_eq!(Format::detect(VTT, None), Some(Format::Vtt));
+    assert_eq!(Format::detect(TEXTGRID_SHORT, None), Some(Format::TextGrid));
+    assert_eq!(Format::detect(EAF, None), Some(Format::Eaf));
+    assert_eq!(
+        Format::detect("1\n00:00:01,000 --> 00:00:02,000\nx\n", None),
+        Some(Format::Srt)
+    );
+    assert_eq!(
+        Format::detect("", Some("a.TextGrid")),
+        Some(Format::TextGrid)
+    );
+    assert_eq!(Format::detect("hello", Some("notes.txt")), None);
+    assert!(
+        parse("hello", None, None)
+            .unwrap_err()
+            .message
+            .contains("format")
+    );
+    assert!(Format::from_name("docx").is_err());
+}
