@@ -22,6 +22,7 @@ struct UtteranceRow {
     speaker: String,
     source: UtteranceSource,
     verb_frame: Option<String>,
+    proposed: bool,
     revision: i64,
     created_at: Timestamp,
     updated_at: Timestamp,
@@ -38,6 +39,7 @@ impl From<UtteranceRow> for Utterance {
             speaker: r.speaker,
             source: r.source,
             verb_frame: r.verb_frame.and_then(|s| serde_json::from_str(&s).ok()),
+            proposed: r.proposed,
             revision: r.revision,
             created_at: r.created_at,
             updated_at: r.updated_at,
@@ -66,7 +68,7 @@ fn check_span(start_field: &str, start: i64, end_field: &str, end: i64) -> Resul
 async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Result<Utterance> {
     let row: Option<UtteranceRow> = sqlx::query_as(&format!(
         "SELECT x.id, x.demonstration_id, x.start_ms, x.end_ms, x.text, x.speaker, x.source, x.verb_frame,
-                x.revision, x.created_at, x.updated_at
+                x.proposed, x.revision, x.created_at, x.updated_at
          FROM utterance x {LIVE_DEMONSTRATION} WHERE x.id = ?"
     ))
     .bind(id)
@@ -127,7 +129,7 @@ impl Store {
             None => (None, None),
         };
         let rows: Vec<UtteranceRow> = sqlx::query_as(
-            "SELECT id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, revision, created_at, updated_at
+            "SELECT id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, revision, created_at, updated_at
              FROM utterance WHERE demonstration_id = ?
                AND (? IS NULL OR start_ms > ? OR (start_ms = ? AND id > ?))
                AND (? IS NULL OR end_ms >= ?) AND (? IS NULL OR start_ms <= ?) AND (? IS NULL OR speaker = ?)
@@ -280,8 +282,8 @@ impl WriteTx {
         let id = new_id();
         let t = now();
         sqlx::query(
-            "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, created_at, updated_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, created_at, updated_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         )
         .bind(&id)
         .bind(&demonstration_id)
@@ -291,6 +293,7 @@ impl WriteTx {
         .bind(new.speaker.trim())
         .bind(new.source)
         .bind(frame_json(&new.verb_frame))
+        .bind(new.proposed)
         .bind(t)
         .bind(t)
         .execute(&mut *self.tx)
@@ -329,15 +332,17 @@ impl WriteTx {
         let frame = patch
             .verb_frame
             .unwrap_or_else(|| before.verb_frame.clone());
+        let proposed = patch.proposed.unwrap_or(before.proposed);
         sqlx::query(
             "UPDATE utterance SET start_ms = ?, end_ms = ?, text = ?, speaker = ?, verb_frame = ?,
-               revision = revision + 1, updated_at = ? WHERE id = ?",
+               proposed = ?, revision = revision + 1, updated_at = ? WHERE id = ?",
         )
         .bind(start_ms)
         .bind(end_ms)
         .bind(&text)
         .bind(&speaker)
         .bind(frame_json(&frame))
+        .bind(proposed)
         .bind(now())
         .bind(id)
         .execute(&mut *self.tx)

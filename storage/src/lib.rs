@@ -26,6 +26,7 @@ mod db;
 mod demonstrations;
 mod error;
 mod events;
+mod jobs;
 mod models;
 mod page;
 mod projects;
@@ -35,6 +36,7 @@ mod types;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use db::{Store, WriteTx};
 pub use error::StorageError;
+pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, NewJob};
 pub use page::{Page, PageRequest};
 pub use types::*;
 

@@ -135,6 +135,9 @@ pub struct Utterance {
     pub speaker: String,
     pub source: UtteranceSource,
     pub verb_frame: Option<VerbFrame>,
+    /// Made by a speech job and not yet accepted by a teacher (accepting is
+    /// a PATCH with `proposed: false`; rejecting is a DELETE).
+    pub proposed: bool,
     pub revision: i64,
     pub created_at: DateTime<Utc>,
     pub updated_at: DateTime<Utc>,
@@ -152,6 +155,8 @@ pub struct NewUtterance {
     pub source: UtteranceSource,
     #[serde(default)]
     pub verb_frame: Option<VerbFrame>,
+    #[serde(default)]
+    pub proposed: bool,
 }
 
 /// Fields to change; `verb_frame: null` clears the frame, absent leaves it.
@@ -165,6 +170,7 @@ pub struct UtterancePatch {
     #[serde(default, deserialize_with = "double_option")]
     #[schema(value_type = Option<VerbFrame>)]
     pub verb_frame: Option<Option<VerbFrame>>,
+    pub proposed: Option<bool>,
 }
 
 /// The Δ of the AoG paper: an utterance describes states `start_index..=end_index`.

@@ -58,6 +58,7 @@ async fn every_change_writes_its_event_with_the_actor() {
                 speaker: String::new(),
                 source: UtteranceSource::Recogniser,
                 verb_frame: None,
+                proposed: false,
             },
         )
         .await

@@ -147,6 +147,7 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
                         speaker: entry.speaker.clone(),
                         source: parse_enum(&entry.source).unwrap_or_default(),
                         verb_frame: entry.verb_frame.clone(),
+                        proposed: false,
                     },
                 )
                 .await

@@ -9,7 +9,6 @@ use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
 use std::time::Duration;
 use taskstudio_storage::Store;
 
@@ -54,6 +53,13 @@ enum Command {
         /// Do not load the sample project on first start.
         #[arg(long, env = "TASKSTUDIO_NO_SAMPLE")]
         no_sample: bool,
+        /// Jobs that run at once.
+        #[arg(long, env = "TASKSTUDIO_JOB_WORKERS", default_value_t = 2)]
+        job_workers: usize,
+        /// A Python with PocketSphinx 5.1.1, for speech recognition jobs
+        /// (`make run` creates one; without it recognition jobs fail and say so).
+        #[arg(long, env = "TASKSTUDIO_SPEECH_PYTHON")]
+        speech_python: Option<PathBuf>,
         #[command(flatten)]
         store: StoreArgs,
     },
@@ -195,6 +201,8 @@ async fn run(command: Command) -> anyhow::Result<()> {
             max_upload_bytes,
             request_timeout_s,
             no_sample,
+            job_workers,
+            speech_python,
             store,
         } => {
             let db = open(&store).await?;
@@ -226,10 +234,12 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 .await
                 .with_context(|| format!("cannot listen on {addr}"))?;
             tracing::info!("taskstudio listening on http://{}", listener.local_addr()?);
-            let state = AppState {
-                store: db.clone(),
-                config: Arc::new(config),
+            let runner = crate::jobs::RunnerConfig {
+                workers: job_workers,
+                speech_python,
             };
+            let state = AppState::new(db.clone(), config, runner);
+            state.jobs.start().await?;
             app::serve(listener, state).await?;
             db.close().await;
             Ok(())

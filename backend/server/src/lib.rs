@@ -7,9 +7,11 @@
 //! - [`error`]: the one error type, rendered as `application/problem+json`.
 //! - [`extract`]: JSON, query, `If-Match` and actor extractors.
 //! - [`bundle_io`]: bundle import and export; [`sample`]: the first-start sample.
+//! - [`jobs`]: the job queue's workers and the kinds of job (speech detection
+//!   and recognition); [`transcript_import`]: transcripts into a demonstration.
 //! - [`learning`]: demonstrations → the learners' inputs; [`commands`]: the
 //!   learning commands.
-//! - [`cli`]: `taskstudio serve | import | export | learn | model | parse | migrate`.
+//! - [`cli`]: `taskstudio serve | import | export | transcript | learn | model | parse | bench | migrate`.
 
 pub mod app;
 pub mod bench_aog;
@@ -19,6 +21,7 @@ pub mod commands;
 pub mod error;
 pub mod extract;
 pub mod failpoint;
+pub mod jobs;
 pub mod learning;
 pub mod openapi;
 pub mod routes;

@@ -1,5 +1,6 @@
 //! The state every handler shares.
 
+use crate::jobs::{JobRunner, RunnerConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
@@ -33,4 +34,17 @@ impl Default for ServerConfig {
 pub struct AppState {
     pub store: Store,
     pub config: Arc<ServerConfig>,
+    pub jobs: JobRunner,
+}
+
+impl AppState {
+    /// The state of a server over `store`; the job workers start with
+    /// [`JobRunner::start`].
+    pub fn new(store: Store, config: ServerConfig, runner: RunnerConfig) -> AppState {
+        AppState {
+            jobs: JobRunner::new(store.clone(), runner),
+            store,
+            config: Arc::new(config),
+        }
+    }
 }

@@ -83,6 +83,7 @@ pub async fn import(
                     speaker: s.speaker.clone(),
                     source: UtteranceSource::Imported,
                     verb_frame: frame,
+                    proposed: false,
                 },
             )
             .await?;

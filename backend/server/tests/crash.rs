@@ -1,6 +1,7 @@
-//! `kill -9` of the real binary during an upload and during a bundle import:
-//! after a restart the database passes `PRAGMA integrity_check`, nothing of
-//! the interrupted work is visible, and earlier data is intact.
+//! `kill -9` of the real binary during an upload, during a bundle import and
+//! while a job runs: after a restart the database passes `PRAGMA
+//! integrity_check`, nothing of the interrupted work is visible, earlier data
+//! is intact, and the interrupted job runs again to its end.
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -25,8 +26,17 @@ struct Server {
 
 impl Server {
     async fn start(data: &Path) -> Server {
+        Self::start_with(data, None).await
+    }
+
+    /// With a failpoint set, stderr is piped so the test can wait for it.
+    async fn start_with(data: &Path, failpoint: Option<&str>) -> Server {
         let port = free_port();
-        let child = Command::new(BIN)
+        let mut cmd = Command::new(BIN);
+        if let Some(f) = failpoint {
+            cmd.env("TASKSTUDIO_FAILPOINT", f);
+        }
+        let child = cmd
             .args([
                 "serve",
                 "--no-sample",
@@ -36,7 +46,11 @@ impl Server {
             ])
             .arg(data)
             .stdout(Stdio::null())
-            .stderr(Stdio::null())
+            .stderr(if failpoint.is_some() {
+                Stdio::piped()
+            } else {
+                Stdio::null()
+            })
             .spawn()
             .unwrap();
         let base = format!("http://127.0.0.1:{port}");
@@ -265,4 +279,115 @@ async fn kill_9_during_an_import_imports_nothing() {
         .count()
         - 1;
     assert_eq!(states.len(), expected);
+}
+
+#[tokio::test]
+async fn kill_9_while_a_job_runs_loses_no_job() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    let mut server = Server::start_with(&data, Some("job.running")).await;
+    let client = reqwest::Client::new();
+    let project = json(
+        client
+            .post(format!("{}/api/v1/projects", server.base))
+            .json(&serde_json::json!({"name": "jobs"}))
+            .send()
+            .await
+            .unwrap(),
+    )
+    .await;
+    let demo = json(
+        client
+            .post(format!(
+                "{}/api/v1/projects/{}/demonstrations",
+                server.base,
+                project["id"].as_str().unwrap()
+            ))
+            .json(&serde_json::json!({"name": "d"}))
+            .send()
+            .await
+            .unwrap(),
+    )
+    .await;
+    let did = demo["id"].as_str().unwrap().to_string();
+    let mut wav = std::io::Cursor::new(Vec::new());
+    {
+        let spec = hound::WavSpec {
+            channels: 1,
+            sample_rate: 16_000,
+            bits_per_sample: 16,
+            sample_format: hound::SampleFormat::Int,
+        };
+        let mut w = hound::WavWriter::new(&mut wav, spec).unwrap();
+        for i in 0..32_000 {
+            w.write_sample(((i as f64 * 0.05).sin() * 3000.0) as i16)
+                .unwrap();
+        }
+        w.finalize().unwrap();
+    }
+    let put = client
+        .put(format!(
+            "{}/api/v1/demonstrations/{did}/media/audio",
+            server.base
+        ))
+        .header("content-type", "audio/wav")
+        .body(wav.into_inner())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(put.status(), 200);
+    let job = json(
+        client
+            .post(format!("{}/api/v1/jobs", server.base))
+            .json(&serde_json::json!({"kind": "detect-speech", "demonstration_id": did}))
+            .send()
+            .await
+            .unwrap(),
+    )
+    .await;
+    let id = job["id"].as_str().unwrap().to_string();
+
+    // The worker has claimed the job and stalls at the failpoint: kill it there.
+    let stderr = server.child.stderr.take().unwrap();
+    let reached = tokio::task::spawn_blocking(move || {
+        BufReader::new(stderr).lines().any(|l| {
+            l.map(|l| l.contains("failpoint job.running reached"))
+                .unwrap_or(false)
+        })
+    })
+    .await
+    .unwrap();
+    assert!(reached, "the job never started");
+    server.kill9();
+    let store = check_database(&data).await;
+    assert_eq!(
+        store.job(&id).await.unwrap().status,
+        taskstudio_storage::JobStatus::Running
+    );
+    store.close().await;
+
+    let server = Server::start(&data).await;
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let done = loop {
+        let j = json(
+            reqwest::get(format!("{}/api/v1/jobs/{id}", server.base))
+                .await
+                .unwrap(),
+        )
+        .await;
+        if j["status"] != "queued" && j["status"] != "running" {
+            break j;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the re-queued job did not finish: {j}"
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    };
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert!(
+        done["log"].as_str().unwrap().contains("re-queued"),
+        "{done}"
+    );
+    server.stop();
 }

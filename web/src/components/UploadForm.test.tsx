@@ -55,6 +55,7 @@ describe('UploadForm', () => {
       calls.push(`utterance ${id} ${body.start_ms} ${body.text} ${body.source ?? ''}`);
       return Promise.resolve({
         ...body,
+        proposed: false,
         id: 'u',
         demonstration_id: id,
         speaker: '',

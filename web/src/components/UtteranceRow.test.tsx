@@ -13,6 +13,7 @@ const base: Utterance = {
   speaker: 'teacher',
   source: 'imported',
   verb_frame: null,
+  proposed: false,
   revision: 1,
   created_at: '2026-01-01T00:00:00Z',
   updated_at: '2026-01-01T00:00:00Z',

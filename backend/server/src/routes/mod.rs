@@ -5,6 +5,7 @@
 mod annotations;
 mod demonstrations;
 mod events;
+mod jobs;
 mod media;
 mod projects;
 mod streams;
@@ -31,6 +32,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(annotations::router())
         .merge(events::router())
         .merge(transcripts::router())
+        .merge(jobs::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))
@@ -38,8 +40,12 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
             StatusCode::REQUEST_TIMEOUT,
             state.config.request_timeout,
         ));
-    // Media transfers stream for as long as they take and have their own size limit.
-    let v1 = OpenApiRouter::new().merge(timed).merge(media::router());
+    // Media transfers stream for as long as they take and have their own size
+    // limit; a job's event stream lasts as long as the job.
+    let v1 = OpenApiRouter::new()
+        .merge(timed)
+        .merge(media::router())
+        .merge(jobs::streaming_router());
     let (router, doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .nest("/api/v1", v1)
         .split_for_parts();

@@ -2,7 +2,6 @@
 //! directory, and a small HTTP client for the tests.
 #![allow(dead_code)] // each test binary uses a different part
 
-use std::sync::Arc;
 use std::time::Duration;
 use taskstudio::{AppState, ServerConfig};
 use taskstudio_storage::Store;
@@ -50,10 +49,12 @@ impl TestServer {
     pub async fn start_with(config: ServerConfig) -> TestServer {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path(), None).await.unwrap();
-        let state = AppState {
-            store,
-            config: Arc::new(config),
+        let runner = taskstudio::jobs::RunnerConfig {
+            workers: 1,
+            speech_python: std::env::var_os("TASKSTUDIO_SPEECH_PYTHON").map(Into::into),
         };
+        let state = AppState::new(store, config, runner);
+        state.jobs.start().await.unwrap();
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
         let base = format!("http://{}", listener.local_addr().unwrap());
         let app = taskstudio::app::router(state.clone());

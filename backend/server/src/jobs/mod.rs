@@ -1,0 +1,256 @@
+//! The job runner: a pool of workers that take queued jobs from the
+//! database (oldest first), run them off the async runtime where they are
+//! CPU-heavy, report progress (stored, and broadcast to the server-sent
+//! event streams of `GET /jobs/{id}/events`), and record how they ended.
+//! Cancelling a running job sets a flag its work checks between steps. On
+//! start, jobs a dead process left running go back to the queue.
+//!
+//! The kinds of job, and what each does, are in [`kinds`].
+
+pub mod kinds;
+mod speech;
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use taskstudio_storage::{Job, JobOutcome, Store};
+use tokio::sync::{Notify, broadcast};
+
+/// What a job sends its watchers: the job as it is now.
+pub type JobUpdate = Job;
+
+/// How many jobs run at once, and where the runner finds its tools.
+#[derive(Debug, Clone)]
+pub struct RunnerConfig {
+    pub workers: usize,
+    /// The Python with PocketSphinx for the recogniser (see `make speech-venv`).
+    pub speech_python: Option<std::path::PathBuf>,
+}
+
+impl Default for RunnerConfig {
+    fn default() -> Self {
+        RunnerConfig {
+            workers: 2,
+            speech_python: None,
+        }
+    }
+}
+
+/// Shared by the API (to queue, cancel and watch) and the workers.
+#[derive(Debug, Clone)]
+pub struct JobRunner {
+    inner: Arc<Inner>,
+}
+
+#[derive(Debug)]
+struct Inner {
+    store: Store,
+    config: RunnerConfig,
+    wake: Notify,
+    cancels: Mutex<HashMap<String, Arc<AtomicBool>>>,
+    updates: broadcast::Sender<JobUpdate>,
+}
+
+/// A job's handle on the runner while it works.
+#[derive(Debug, Clone)]
+pub struct JobContext {
+    pub store: Store,
+    pub job: Job,
+    pub config: RunnerConfig,
+    cancelled: Arc<AtomicBool>,
+    updates: broadcast::Sender<JobUpdate>,
+    last_report: Arc<Mutex<Instant>>,
+}
+
+/// Why a job stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    #[error("cancelled")]
+    Cancelled,
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl From<anyhow::Error> for JobError {
+    fn from(e: anyhow::Error) -> Self {
+        JobError::Failed(format!("{e:#}"))
+    }
+}
+
+impl From<taskstudio_storage::StorageError> for JobError {
+    fn from(e: taskstudio_storage::StorageError) -> Self {
+        JobError::Failed(e.to_string())
+    }
+}
+
+/// What a job made.
+#[derive(Debug, Clone, Default)]
+pub struct JobSuccess {
+    pub result: serde_json::Value,
+    pub model_id: Option<String>,
+    pub message: String,
+}
+
+impl JobContext {
+    /// Whether someone asked to cancel this job.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancelled.load(Ordering::Relaxed)
+    }
+
+    /// `Err(Cancelled)` when cancelled: call between steps.
+    pub fn check(&self) -> Result<(), JobError> {
+        if self.is_cancelled() {
+            Err(JobError::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Stores and broadcasts progress, at most every 200 ms (and always at 1).
+    pub async fn progress(&self, fraction: f64, message: &str) {
+        {
+            let mut last = self.last_report.lock().expect("not poisoned");
+            if fraction < 1.0 && last.elapsed() < Duration::from_millis(200) {
+                return;
+            }
+            *last = Instant::now();
+        }
+        if let Err(e) = self
+            .store
+            .set_job_progress(&self.job.id, fraction, message)
+            .await
+        {
+            tracing::warn!(job = %self.job.id, "cannot store progress: {e}");
+        }
+        if let Ok(job) = self.store.job(&self.job.id).await {
+            let _ = self.updates.send(job);
+        }
+    }
+
+    pub async fn log(&self, line: &str) {
+        if let Err(e) = self.store.append_job_log(&self.job.id, line).await {
+            tracing::warn!(job = %self.job.id, "cannot append to the log: {e}");
+        }
+    }
+}
+
+impl JobRunner {
+    pub fn new(store: Store, config: RunnerConfig) -> JobRunner {
+        let (updates, _) = broadcast::channel(256);
+        JobRunner {
+            inner: Arc::new(Inner {
+                store,
+                config,
+                wake: Notify::new(),
+                cancels: Mutex::new(HashMap::new()),
+                updates,
+            }),
+        }
+    }
+
+    /// Re-queues interrupted jobs and starts the workers.
+    pub async fn start(&self) -> anyhow::Result<()> {
+        let requeued = self.inner.store.requeue_interrupted_jobs().await?;
+        if !requeued.is_empty() {
+            tracing::info!(
+                "re-queued {} job(s) left running: {requeued:?}",
+                requeued.len()
+            );
+        }
+        for n in 0..self.inner.config.workers.max(1) {
+            let runner = self.clone();
+            tokio::spawn(async move { runner.work(n).await });
+        }
+        Ok(())
+    }
+
+    /// Tells an idle worker that a job was queued.
+    pub fn wake(&self) {
+        self.inner.wake.notify_one();
+    }
+
+    /// Watches every job's changes.
+    pub fn subscribe(&self) -> broadcast::Receiver<JobUpdate> {
+        self.inner.updates.subscribe()
+    }
+
+    /// Broadcasts a job's current state (after a change made outside a worker).
+    pub fn announce(&self, job: &Job) {
+        let _ = self.inner.updates.send(job.clone());
+    }
+
+    /// Asks a running job to stop; returns whether one was running here.
+    pub fn cancel_running(&self, id: &str) -> bool {
+        match self.inner.cancels.lock().expect("not poisoned").get(id) {
+            Some(flag) => {
+                flag.store(true, Ordering::Relaxed);
+                true
+            }
+            None => false,
+        }
+    }
+
+    async fn work(&self, worker: usize) {
+        loop {
+            let job = match self.inner.store.claim_next_job().await {
+                Ok(Some(job)) => job,
+                Ok(None) => {
+                    // Woken when a job is queued; the timeout is a safety net.
+                    let _ =
+                        tokio::time::timeout(Duration::from_secs(2), self.inner.wake.notified())
+                            .await;
+                    continue;
+                }
+                Err(e) => {
+                    tracing::error!("worker {worker}: cannot claim a job: {e}");
+                    tokio::time::sleep(Duration::from_secs(2)).await;
+                    continue;
+                }
+            };
+            self.run(job).await;
+        }
+    }
+
+    async fn run(&self, job: Job) {
+        let id = job.id.clone();
+        let cancelled = Arc::new(AtomicBool::new(false));
+        self.inner
+            .cancels
+            .lock()
+            .expect("not poisoned")
+            .insert(id.clone(), cancelled.clone());
+        self.announce(&job);
+        crate::failpoint::hit("job.running").await;
+        let ctx = JobContext {
+            store: self.inner.store.clone(),
+            job: job.clone(),
+            config: self.inner.config.clone(),
+            cancelled,
+            updates: self.inner.updates.clone(),
+            last_report: Arc::new(Mutex::new(Instant::now() - Duration::from_secs(1))),
+        };
+        tracing::info!(job = %id, kind = %job.kind, "job started");
+        // A panic in a job fails the job, not the worker.
+        let outcome = match tokio::spawn(kinds::run(ctx)).await {
+            Ok(Ok(s)) => JobOutcome::Succeeded {
+                result: s.result,
+                model_id: s.model_id,
+                message: s.message,
+            },
+            Ok(Err(JobError::Cancelled)) => JobOutcome::Cancelled,
+            Ok(Err(JobError::Failed(error))) => JobOutcome::Failed { error },
+            Err(e) => JobOutcome::Failed {
+                error: format!("the job crashed: {e}"),
+            },
+        };
+        self.inner.cancels.lock().expect("not poisoned").remove(&id);
+        match self.inner.store.finish_job(&id, outcome).await {
+            Ok(done) => {
+                tracing::info!(job = %id, status = ?done.status, "job finished");
+                self.announce(&done);
+            }
+            Err(e) => tracing::error!(job = %id, "cannot record the end of the job: {e}"),
+        }
+    }
+}

@@ -1,0 +1,335 @@
+//! The speech jobs: voice-activity detection and PocketSphinx recognition
+//! over a demonstration's audio, written back as proposed utterances.
+
+use super::{JobContext, JobError, JobSuccess};
+use serde::Deserialize;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use taskstudio_datasets::audio::{self, SpeechRegion, VadConfig};
+use taskstudio_storage::{NewUtterance, PageRequest, UtteranceFilter, UtteranceSource};
+use tokio::io::{AsyncBufReadExt, BufReader};
+
+/// Job config fields that override the detector's defaults.
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct DetectConfig {
+    margin_db: Option<f64>,
+    min_speech_ms: Option<u32>,
+    min_silence_ms: Option<u32>,
+    padding_ms: Option<u32>,
+    /// recognise-speech only: words to add to the project's vocabulary.
+    words: Vec<String>,
+}
+
+impl DetectConfig {
+    fn parse(config: &serde_json::Value) -> Result<DetectConfig, JobError> {
+        if config.is_null() {
+            return Ok(DetectConfig::default());
+        }
+        serde_json::from_value(config.clone())
+            .map_err(|e| JobError::Failed(format!("bad job config: {e}")))
+    }
+
+    fn vad(&self) -> VadConfig {
+        let d = VadConfig::default();
+        VadConfig {
+            margin_db: self.margin_db.unwrap_or(d.margin_db),
+            min_speech_ms: self.min_speech_ms.unwrap_or(d.min_speech_ms),
+            min_silence_ms: self.min_silence_ms.unwrap_or(d.min_silence_ms),
+            padding_ms: self.padding_ms.unwrap_or(d.padding_ms),
+            ..d
+        }
+    }
+}
+
+const RATE: u32 = 16_000;
+
+/// Decodes the demonstration's audio (its audio file, else its video's
+/// audio track) to 16 kHz mono WAV at `out` with ffmpeg.
+async fn decode_audio(ctx: &JobContext, out: &Path) -> Result<(), JobError> {
+    let id = ctx.job.demonstration_id.as_deref().unwrap_or_default();
+    let demo = ctx.store.demonstration(id).await?;
+    let media = demo.audio.or(demo.video).ok_or_else(|| {
+        JobError::Failed("the demonstration has no audio or video to listen to".into())
+    })?;
+    let source = ctx.store.blobs().path(&media.sha256)?;
+    let ffmpeg = taskstudio_datasets::video::find_ffmpeg()
+        .ok_or_else(|| JobError::Failed("ffmpeg is not installed (make run installs it)".into()))?;
+    let output = tokio::process::Command::new(ffmpeg)
+        .args(["-y", "-loglevel", "error", "-i"])
+        .arg(&source)
+        .args(["-vn", "-ac", "1", "-ar", &RATE.to_string(), "-f", "wav"])
+        .arg(out)
+        .output()
+        .await
+        .map_err(|e| JobError::Failed(format!("cannot run ffmpeg: {e}")))?;
+    if !output.status.success() {
+        let err = String::from_utf8_lossy(&output.stderr);
+        let reason =
+            if err.contains("does not contain any stream") || err.contains("matches no streams") {
+                "the demonstration's media has no audio track".to_string()
+            } else {
+                format!("ffmpeg could not decode the audio: {}", err.trim())
+            };
+        return Err(JobError::Failed(reason));
+    }
+    Ok(())
+}
+
+/// Detects speech regions in `wav`, reporting progress in `lo..hi`.
+async fn regions(
+    ctx: &JobContext,
+    wav: PathBuf,
+    vad: VadConfig,
+    (lo, hi): (f64, f64),
+) -> Result<Vec<SpeechRegion>, JobError> {
+    let (tx, mut rx) = tokio::sync::watch::channel(0.0f64);
+    let work = tokio::task::spawn_blocking(move || -> anyhow::Result<Vec<SpeechRegion>> {
+        let (samples, rate) = audio::read_wav_mono_path(&wav)?;
+        Ok(audio::detect(&samples, rate, &vad, &mut |f| {
+            let _ = tx.send(f);
+        }))
+    });
+    tokio::pin!(work);
+    loop {
+        tokio::select! {
+            done = &mut work => {
+                return done.map_err(|e| JobError::Failed(format!("the detector crashed: {e}")))?
+                    .map_err(JobError::from);
+            }
+            changed = rx.changed() => {
+                if changed.is_ok() {
+                    let f = *rx.borrow();
+                    ctx.progress(lo + (hi - lo) * f, "detecting speech").await;
+                }
+                ctx.check()?;
+            }
+        }
+    }
+}
+
+/// Replaces this source's unaccepted proposals with `proposals`, in one transaction.
+async fn propose(
+    ctx: &JobContext,
+    source: UtteranceSource,
+    proposals: Vec<(i64, i64, String)>,
+) -> Result<Vec<String>, JobError> {
+    let id = ctx.job.demonstration_id.as_deref().unwrap_or_default();
+    let mut stale = Vec::new();
+    let mut page = PageRequest {
+        cursor: None,
+        limit: Some(500),
+    };
+    loop {
+        let p = ctx
+            .store
+            .utterances(id, &UtteranceFilter::default(), &page)
+            .await?;
+        stale.extend(
+            p.items
+                .into_iter()
+                .filter(|u| u.proposed && u.source == source),
+        );
+        match p.next_cursor {
+            Some(c) => page.cursor = Some(c),
+            None => break,
+        }
+    }
+    let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
+    for u in stale {
+        tx.delete_utterance(&u.id, u.revision).await?;
+    }
+    let mut ids = Vec::new();
+    for (start_ms, end_ms, text) in proposals {
+        let u = tx
+            .create_utterance(
+                id,
+                NewUtterance {
+                    start_ms,
+                    end_ms,
+                    text,
+                    speaker: String::new(),
+                    source,
+                    verb_frame: None,
+                    proposed: true,
+                },
+            )
+            .await?;
+        ids.push(u.id);
+    }
+    ctx.check()?;
+    tx.commit().await?;
+    Ok(ids)
+}
+
+/// `detect-speech`.
+pub async fn detect(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let config = DetectConfig::parse(&ctx.job.config)?;
+    let dir = tempfile::tempdir().map_err(|e| JobError::Failed(e.to_string()))?;
+    let wav = dir.path().join("audio.wav");
+    ctx.progress(0.0, "decoding the audio").await;
+    decode_audio(ctx, &wav).await?;
+    let found = regions(ctx, wav, config.vad(), (0.1, 0.9)).await?;
+    let proposals = found
+        .iter()
+        .map(|r| (r.start_ms, r.end_ms, String::new()))
+        .collect();
+    let ids = propose(ctx, UtteranceSource::SpeechDetector, proposals).await?;
+    Ok(JobSuccess {
+        result: json!({
+            "regions": found.iter().map(|r| json!({"start_ms": r.start_ms, "end_ms": r.end_ms, "confidence": r.confidence})).collect::<Vec<_>>(),
+            "utterance_ids": ids,
+        }),
+        model_id: None,
+        message: format!("{} speech region(s) proposed", found.len()),
+    })
+}
+
+/// The words of every utterance of the demonstration's project, plus `extra`.
+async fn vocabulary(ctx: &JobContext, extra: &[String]) -> Result<Vec<String>, JobError> {
+    let mut words: std::collections::BTreeSet<String> =
+        extra.iter().map(|w| w.to_lowercase()).collect();
+    if let Some(project) = &ctx.job.project_id {
+        let mut page = PageRequest {
+            cursor: None,
+            limit: Some(500),
+        };
+        loop {
+            let demos = ctx
+                .store
+                .demonstrations(project, &Default::default(), &page)
+                .await?;
+            for d in &demos.items {
+                let mut upage = PageRequest {
+                    cursor: None,
+                    limit: Some(500),
+                };
+                loop {
+                    let us = ctx
+                        .store
+                        .utterances(&d.id, &UtteranceFilter::default(), &upage)
+                        .await?;
+                    for u in &us.items {
+                        words.extend(
+                            u.text
+                                .split(|c: char| !c.is_alphabetic() && c != '\'')
+                                .filter(|w| !w.is_empty())
+                                .map(str::to_lowercase),
+                        );
+                    }
+                    match us.next_cursor {
+                        Some(c) => upage.cursor = Some(c),
+                        None => break,
+                    }
+                }
+            }
+            match demos.next_cursor {
+                Some(c) => page.cursor = Some(c),
+                None => break,
+            }
+        }
+    }
+    Ok(words.into_iter().collect())
+}
+
+#[derive(Debug, Deserialize)]
+struct Recognised {
+    start_ms: i64,
+    end_ms: i64,
+    words: Vec<RecognisedWord>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RecognisedWord {
+    word: String,
+}
+
+/// `recognise-speech`.
+pub async fn recognise(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let python = ctx.config.speech_python.clone().ok_or_else(|| {
+        JobError::Failed(
+            "speech recognition is not set up: run the server with --speech-python pointing at a Python with pocketsphinx (make run does this)".into(),
+        )
+    })?;
+    let config = DetectConfig::parse(&ctx.job.config)?;
+    let dir = tempfile::tempdir().map_err(|e| JobError::Failed(e.to_string()))?;
+    let wav = dir.path().join("audio.wav");
+    ctx.progress(0.0, "decoding the audio").await;
+    decode_audio(ctx, &wav).await?;
+    let found = regions(ctx, wav.clone(), config.vad(), (0.05, 0.2)).await?;
+    let words = vocabulary(ctx, &config.words).await?;
+    ctx.log(&format!(
+        "{} speech regions; a vocabulary of {} words",
+        found.len(),
+        words.len()
+    ))
+    .await;
+    let write = |name: &str, body: String| -> Result<PathBuf, JobError> {
+        let p = dir.path().join(name);
+        std::fs::write(&p, body).map_err(|e| JobError::Failed(e.to_string()))?;
+        Ok(p)
+    };
+    let script = write("recognise.py", include_str!("recognise.py").to_string())?;
+    let regions_json: Vec<[i64; 2]> = found.iter().map(|r| [r.start_ms, r.end_ms]).collect();
+    let regions_file = write(
+        "regions.json",
+        serde_json::to_string(&regions_json).unwrap_or_default(),
+    )?;
+    let vocabulary_file = write("vocabulary.txt", words.join("\n"))?;
+    let mut child = tokio::process::Command::new(&python)
+        .arg(&script)
+        .arg(&wav)
+        .arg(&regions_file)
+        .arg(&vocabulary_file)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .kill_on_drop(true)
+        .spawn()
+        .map_err(|e| JobError::Failed(format!("cannot run {}: {e}", python.display())))?;
+    let mut lines = BufReader::new(child.stdout.take().expect("piped")).lines();
+    let mut proposals = Vec::new();
+    while let Some(line) = lines
+        .next_line()
+        .await
+        .map_err(|e| JobError::Failed(e.to_string()))?
+    {
+        ctx.check()?;
+        let value: serde_json::Value = serde_json::from_str(&line)
+            .map_err(|e| JobError::Failed(format!("the recogniser printed {line:?}: {e}")))?;
+        if let Some(f) = value.get("progress").and_then(|f| f.as_f64()) {
+            ctx.progress(0.2 + 0.75 * f, "recognising").await;
+        } else if let Ok(r) = serde_json::from_value::<Recognised>(value) {
+            let text: Vec<&str> = r.words.iter().map(|w| w.word.as_str()).collect();
+            if !text.is_empty() {
+                proposals.push((r.start_ms, r.end_ms, text.join(" ")));
+            }
+        }
+    }
+    let status = child
+        .wait()
+        .await
+        .map_err(|e| JobError::Failed(e.to_string()))?;
+    if !status.success() {
+        let mut err = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            use tokio::io::AsyncReadExt;
+            let _ = e.read_to_string(&mut err).await;
+        }
+        let hint = if err.contains("No module named 'pocketsphinx'") {
+            " (pocketsphinx is not installed in that Python: pip install pocketsphinx==5.1.1)"
+        } else {
+            ""
+        };
+        return Err(JobError::Failed(format!(
+            "the recogniser failed{hint}: {}",
+            err.trim()
+        )));
+    }
+    let n = proposals.len();
+    let ids = propose(ctx, UtteranceSource::Recogniser, proposals).await?;
+    Ok(JobSuccess {
+        result: json!({"utterance_ids": ids, "regions": found.len(), "vocabulary": words.len()}),
+        model_id: None,
+        message: format!("{n} utterance(s) recognised"),
+    })
+}

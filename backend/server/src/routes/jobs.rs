@@ -1,0 +1,170 @@
+//! Jobs: queue one (`POST /jobs` → 202), list, read, cancel, and watch one's
+//! progress as server-sent events (`GET /jobs/{id}/events`).
+
+use crate::error::{ApiError, ApiResult, Problem};
+use crate::extract::{ApiJson, ApiQuery};
+use crate::jobs::kinds;
+use crate::state::AppState;
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::response::sse::{Event, KeepAlive, Sse};
+use futures_util::stream::{self, Stream};
+use serde::{Deserialize, Serialize};
+use std::convert::Infallible;
+use taskstudio_storage::{Job, JobFilter, JobStatus, NewJob};
+use tokio::sync::broadcast::error::RecvError;
+use utoipa::{IntoParams, ToSchema};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+/// The routes that answer at once (under the request timeout).
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(list_jobs, create_job))
+        .routes(routes!(get_job))
+        .routes(routes!(cancel_job))
+}
+
+/// The event stream, which lasts as long as the job.
+pub fn streaming_router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(job_events))
+}
+
+/// A job to queue.
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct JobRequest {
+    /// `detect-speech` or `recognise-speech`.
+    pub kind: String,
+    pub project_id: Option<String>,
+    pub demonstration_id: Option<String>,
+    /// Kind-specific settings (e.g. `{"margin_db": 12}` for detect-speech).
+    #[serde(default)]
+    #[schema(value_type = Object)]
+    pub config: serde_json::Value,
+}
+
+#[derive(Debug, Serialize, ToSchema)]
+pub struct JobList {
+    pub items: Vec<Job>,
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+struct JobQuery {
+    status: Option<JobStatus>,
+    project_id: Option<String>,
+    demonstration_id: Option<String>,
+    /// At most this many, newest first (default 50, at most 500).
+    limit: Option<u32>,
+}
+
+/// Queue a job; a worker picks it up in order.
+#[utoipa::path(post, path = "/jobs", tag = "jobs", request_body = JobRequest,
+    responses((status = 202, body = Job), (status = 400, body = Problem), (status = 404, body = Problem)))]
+async fn create_job(
+    State(app): State<AppState>,
+    ApiJson(request): ApiJson<JobRequest>,
+) -> ApiResult<(StatusCode, Json<Job>)> {
+    kinds::validate(&request.kind, request.demonstration_id.as_deref())
+        .map_err(|e| ApiError::bad_request(e).with_field("kind"))?;
+    let job = app
+        .store
+        .create_job(NewJob {
+            kind: request.kind,
+            project_id: request.project_id,
+            demonstration_id: request.demonstration_id,
+            config: request.config,
+        })
+        .await?;
+    app.jobs.announce(&job);
+    app.jobs.wake();
+    Ok((StatusCode::ACCEPTED, Json(job)))
+}
+
+/// Jobs, newest first.
+#[utoipa::path(get, path = "/jobs", tag = "jobs", params(JobQuery),
+    responses((status = 200, body = JobList)))]
+async fn list_jobs(
+    State(app): State<AppState>,
+    ApiQuery(q): ApiQuery<JobQuery>,
+) -> ApiResult<Json<JobList>> {
+    let filter = JobFilter {
+        status: q.status,
+        project_id: q.project_id,
+        demonstration_id: q.demonstration_id,
+    };
+    let items = app.store.jobs(&filter, q.limit.unwrap_or(50)).await?;
+    Ok(Json(JobList { items }))
+}
+
+/// One job: status, progress, message, log, result.
+#[utoipa::path(get, path = "/jobs/{id}", tag = "jobs", params(("id" = String, Path)),
+    responses((status = 200, body = Job), (status = 404, body = Problem)))]
+async fn get_job(State(app): State<AppState>, Path(id): Path<String>) -> ApiResult<Json<Job>> {
+    Ok(Json(app.store.job(&id).await?))
+}
+
+/// Cancel a job: a queued one at once, a running one at its next check.
+/// Cancelling a finished job changes nothing.
+#[utoipa::path(post, path = "/jobs/{id}/cancel", tag = "jobs", params(("id" = String, Path)),
+    responses((status = 200, body = Job), (status = 404, body = Problem)))]
+async fn cancel_job(State(app): State<AppState>, Path(id): Path<String>) -> ApiResult<Json<Job>> {
+    let job = app.store.cancel_queued_job(&id).await?;
+    if job.status == JobStatus::Running {
+        app.jobs.cancel_running(&id);
+    } else {
+        app.jobs.announce(&job);
+    }
+    Ok(Json(job))
+}
+
+/// Server-sent events: `job` events carrying the job (as `GET /jobs/{id}`
+/// returns it), first its state now, then every change, ending after it finishes.
+#[utoipa::path(get, path = "/jobs/{id}/events", tag = "jobs", params(("id" = String, Path)),
+    responses((status = 200, content_type = "text/event-stream", body = String), (status = 404, body = Problem)))]
+async fn job_events(
+    State(app): State<AppState>,
+    Path(id): Path<String>,
+) -> ApiResult<Sse<impl Stream<Item = Result<Event, Infallible>>>> {
+    // Subscribe before reading, so no change falls between the two.
+    let rx = app.jobs.subscribe();
+    let now = app.store.job(&id).await?;
+    let store = app.store.clone();
+    let event = |job: &Job| {
+        Event::default()
+            .event("job")
+            .json_data(job)
+            .unwrap_or_else(|_| Event::default().comment("unserialisable"))
+    };
+    let first = event(&now);
+    let finished = now.status.is_finished();
+    let updates = stream::unfold((rx, finished), move |(mut rx, done)| {
+        let id = id.clone();
+        let store = store.clone();
+        async move {
+            if done {
+                return None;
+            }
+            loop {
+                match rx.recv().await {
+                    Ok(job) if job.id == id => {
+                        let finished = job.status.is_finished();
+                        return Some((Ok(event(&job)), (rx, finished)));
+                    }
+                    Ok(_) => {}
+                    // Fell behind: send the state as stored now.
+                    Err(RecvError::Lagged(_)) => {
+                        let job = store.job(&id).await.ok()?;
+                        let finished = job.status.is_finished();
+                        return Some((Ok(event(&job)), (rx, finished)));
+                    }
+                    Err(RecvError::Closed) => return None,
+                }
+            }
+        }
+    });
+    let stream = stream::StreamExt::chain(stream::once(async move { Ok(first) }), updates);
+    Ok(Sse::new(stream).keep_alive(KeepAlive::default()))
+}

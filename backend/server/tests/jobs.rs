@@ -1,0 +1,231 @@
+//! Jobs over HTTP: queue, progress, result, event stream, cancellation, and
+//! the speech detector's proposals on synthetic audio with known speech.
+
+mod common;
+
+use common::TestServer;
+use serde_json::{Value, json};
+use std::time::{Duration, Instant};
+
+/// 5 s of 16 kHz audio: faint noise, with voiced bursts (harmonics of
+/// 150 Hz under a 4 Hz syllable envelope) at 1.0–2.0 s and 3.0–4.2 s.
+fn speechy_wav() -> Vec<u8> {
+    let rate = 16_000u32;
+    let mut out = std::io::Cursor::new(Vec::new());
+    let spec = hound::WavSpec {
+        channels: 1,
+        sample_rate: rate,
+        bits_per_sample: 16,
+        sample_format: hound::SampleFormat::Int,
+    };
+    let mut w = hound::WavWriter::new(&mut out, spec).unwrap();
+    let mut seed = 12345u32;
+    for i in 0..5 * rate {
+        let t = i as f64 / rate as f64;
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        let noise = ((seed >> 8) as f64 / (1u32 << 24) as f64 - 0.5) * 0.002;
+        let voiced = (1.0..2.0).contains(&t) || (3.0..4.2).contains(&t);
+        let speech = if voiced {
+            let envelope = 0.6 + 0.4 * (2.0 * std::f64::consts::PI * 4.0 * t).sin().abs();
+            envelope
+                * (1..=12)
+                    .map(|h| (2.0 * std::f64::consts::PI * 150.0 * h as f64 * t).sin() / h as f64)
+                    .sum::<f64>()
+                * 0.1
+        } else {
+            0.0
+        };
+        w.write_sample(((speech + noise) * 32767.0) as i16).unwrap();
+    }
+    w.finalize().unwrap();
+    out.into_inner()
+}
+
+async fn wait_for(s: &TestServer, id: &str) -> Value {
+    let start = Instant::now();
+    loop {
+        let job = s.get(&format!("/api/v1/jobs/{id}")).await.json();
+        if ["succeeded", "failed", "cancelled"].contains(&job["status"].as_str().unwrap()) {
+            return job;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "job {id} did not finish: {job}"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+async fn utterances(s: &TestServer, path: &str) -> Vec<Value> {
+    s.get(path).await.json()["items"]
+        .as_array()
+        .unwrap()
+        .clone()
+}
+
+#[tokio::test]
+async fn detect_speech_proposes_the_spoken_regions() {
+    let s = TestServer::start().await;
+    let (_, did) = s.project_with_demonstration().await;
+
+    let no_media = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "detect-speech", "demonstration_id": did}),
+        )
+        .await;
+    assert_eq!(no_media.status, 202, "{}", no_media.text());
+    let failed = wait_for(&s, no_media.json()["id"].as_str().unwrap()).await;
+    assert_eq!(failed["status"], "failed");
+    assert!(
+        failed["error"].as_str().unwrap().contains("no audio"),
+        "{failed}"
+    );
+
+    let put = s
+        .put(
+            &format!("/api/v1/demonstrations/{did}/media/audio"),
+            "audio/wav",
+            speechy_wav(),
+        )
+        .await;
+    assert_eq!(put.status, 200, "{}", put.text());
+    let queued = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "detect-speech", "demonstration_id": did}),
+        )
+        .await
+        .json();
+    assert_eq!(queued["status"], "queued");
+    let done = wait_for(&s, queued["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(done["progress"], 1.0);
+    let regions: Vec<(i64, i64)> = done["result"]["regions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["start_ms"].as_i64().unwrap(),
+                r["end_ms"].as_i64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(regions.len(), 2, "{regions:?}");
+    for ((start, end), (want_start, want_end)) in regions.iter().zip([(1000, 2000), (3000, 4200)]) {
+        assert!(
+            (start - want_start).abs() <= 100 && (end - want_end).abs() <= 100,
+            "{regions:?}"
+        );
+    }
+    let list_path = format!("/api/v1/demonstrations/{did}/utterances");
+    let proposed = utterances(&s, &list_path).await;
+    assert_eq!(proposed.len(), 2);
+    assert!(
+        proposed
+            .iter()
+            .all(|u| u["proposed"] == true && u["source"] == "speech_detector")
+    );
+
+    // Accept one; a new run replaces only the proposals nobody accepted.
+    let first = &proposed[0];
+    let accepted = s
+        .patch(
+            &format!("/api/v1/utterances/{}", first["id"].as_str().unwrap()),
+            Some(&format!("\"{}\"", first["revision"])),
+            json!({"proposed": false, "text": "fold the right sleeve"}),
+        )
+        .await;
+    assert_eq!(accepted.status, 200, "{}", accepted.text());
+    let again = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "detect-speech", "demonstration_id": did, "config": {"padding_ms": 20}}),
+        )
+        .await
+        .json();
+    assert_eq!(
+        wait_for(&s, again["id"].as_str().unwrap()).await["status"],
+        "succeeded"
+    );
+    let after = utterances(&s, &list_path).await;
+    assert_eq!(after.len(), 3, "the accepted one stays, two new proposals");
+    assert_eq!(after.iter().filter(|u| u["proposed"] == true).count(), 2);
+
+    // The event stream of a finished job: its state, then the end.
+    let events = s
+        .get(&format!(
+            "/api/v1/jobs/{}/events",
+            again["id"].as_str().unwrap()
+        ))
+        .await;
+    assert_eq!(events.status, 200);
+    let text = events.text();
+    assert!(text.starts_with("event: job\ndata: {"), "{text}");
+    assert!(text.contains("\"status\":\"succeeded\""), "{text}");
+
+    let listed = s
+        .get(&format!("/api/v1/jobs?demonstration_id={did}"))
+        .await
+        .json();
+    assert_eq!(listed["items"].as_array().unwrap().len(), 3);
+}
+
+#[tokio::test]
+async fn bad_job_requests_are_refused_and_cancelling_is_safe() {
+    let s = TestServer::start().await;
+    let (_, did) = s.project_with_demonstration().await;
+    let unknown = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "bake", "demonstration_id": did}),
+        )
+        .await;
+    assert_eq!(
+        (unknown.status, unknown.json()["field"].as_str()),
+        (400, Some("kind"))
+    );
+    assert!(
+        unknown.json()["detail"]
+            .as_str()
+            .unwrap()
+            .contains("detect-speech")
+    );
+    let no_demo = s
+        .post("/api/v1/jobs", json!({"kind": "detect-speech"}))
+        .await;
+    assert_eq!(no_demo.status, 400);
+    let missing = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "detect-speech", "demonstration_id": "nope"}),
+        )
+        .await;
+    assert_eq!(missing.status, 404);
+    let bad_config = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "detect-speech", "demonstration_id": did, "config": {"margin": 3}}),
+        )
+        .await
+        .json();
+    let failed = wait_for(&s, bad_config["id"].as_str().unwrap()).await;
+    assert!(
+        failed["error"].as_str().unwrap().contains("margin"),
+        "{failed}"
+    );
+    let cancel = s
+        .post(
+            &format!("/api/v1/jobs/{}/cancel", failed["id"].as_str().unwrap()),
+            json!({}),
+        )
+        .await;
+    assert_eq!(
+        (cancel.status, cancel.json()["status"].as_str()),
+        (200, Some("failed")),
+        "finished stays finished"
+    );
+    assert_eq!(s.get("/api/v1/jobs/nope").await.status, 404);
+    assert_eq!(s.get("/api/v1/jobs/nope/events").await.status, 404);
+}
