@@ -11,10 +11,14 @@ ADDR ?= 127.0.0.1:8080
 DATA_DIR ?= ./data
 
 # Debian packages each command needs, as command=package pairs.
-RUN_TOOLS := ffmpeg=ffmpeg
-TEST_TOOLS := ffmpeg=ffmpeg /usr/bin/chromium=chromium
+RUN_TOOLS := ffmpeg=ffmpeg espeak-ng=espeak-ng
+TEST_TOOLS := ffmpeg=ffmpeg espeak-ng=espeak-ng /usr/bin/chromium=chromium
 
-.PHONY: help run test bench lint web web-deps e2e-deps openapi run-deps test-deps clean
+# PocketSphinx 5.1.1 (it ships its en-us model) for the speech-recognition jobs.
+SPEECH_VENV := $(CARGO_TARGET_DIR)/speech-venv
+export TASKSTUDIO_SPEECH_PYTHON := $(SPEECH_VENV)/bin/python
+
+.PHONY: help run test bench lint web web-deps e2e-deps speech-venv openapi run-deps test-deps clean
 
 help:
 	@sed -n 's/^#   //p' Makefile
@@ -43,13 +47,22 @@ e2e/node_modules/.installed: e2e/package.json e2e/package-lock.json
 	cd e2e && npm ci --no-audit --no-fund
 	@touch $@
 
+# Debian's python3 may lack the venv module until python3-venv is installed.
+$(SPEECH_VENV)/.installed:
+	python3 -m venv $(SPEECH_VENV) 2>/dev/null || { rm -rf $(SPEECH_VENV); \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-venv && \
+	  python3 -m venv $(SPEECH_VENV); }
+	$(SPEECH_VENV)/bin/pip install --quiet --disable-pip-version-check pocketsphinx==5.1.1
+	@touch $@
+
+speech-venv: $(SPEECH_VENV)/.installed
 web-deps: web/node_modules/.installed
 e2e-deps: e2e/node_modules/.installed
 
 web: web-deps
 	cd web && npm run build
 
-run: run-deps web
+run: run-deps speech-venv web
 	cargo build --release -p taskstudio
 	$(CARGO_TARGET_DIR)/release/taskstudio serve --addr $(ADDR) --data-dir $(DATA_DIR) --web-dir web/dist
 
@@ -58,7 +71,7 @@ lint: web-deps
 	cargo clippy --workspace --all-targets -- -D warnings
 	cd web && npm run lint && npm run typecheck
 
-test: test-deps web-deps e2e-deps lint
+test: test-deps speech-venv web-deps e2e-deps lint
 	cargo test --workspace
 	cd web && npm test
 	$(MAKE) web

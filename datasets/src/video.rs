@@ -82,3 +82,25 @@ pub fn encode_webm(
     }
     Ok(())
 }
+
+/// Copies the video of `video` and adds `audio` as an Opus track, at `out`.
+pub fn mux_audio(ffmpeg: &Path, video: &Path, audio: &Path, out: &Path) -> std::io::Result<()> {
+    let output = Command::new(ffmpeg)
+        .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-i"])
+        .arg(video)
+        .arg("-i")
+        .arg(audio)
+        .args([
+            "-map", "0:v", "-map", "1:a", "-c:v", "copy", "-c:a", "libopus", "-b:a", "48k",
+        ])
+        .arg(out)
+        .stdin(Stdio::null())
+        .output()?;
+    if !output.status.success() {
+        return Err(std::io::Error::other(format!(
+            "ffmpeg could not add the audio track: {}",
+            String::from_utf8_lossy(&output.stderr).trim()
+        )));
+    }
+    Ok(())
+}

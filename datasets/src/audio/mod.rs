@@ -7,7 +7,9 @@
 //! noise floor and that energy is not spread evenly like broadband noise;
 //! speech frames then become padded regions, bridging short pauses and
 //! dropping blips. The tests below build synthetic scenes with known speech.
+//! [`speak`] makes speech tracks for simulated demonstrations with espeak-ng.
 
+pub mod speak;
 pub mod vad;
 pub mod wav;
 

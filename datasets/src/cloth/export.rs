@@ -6,18 +6,20 @@
 use super::demo::Recording;
 use super::render::{self, FPS, HEIGHT, WIDTH};
 use super::{ClothConfig, ClothDemonstration, main_demo, status_name};
+use crate::audio::speak::{find_espeak, write_track};
 use crate::bundle::{
     AlignmentEntry, BundleWriter, DemonstrationEntry, FORMAT, LabelEntry, Manifest, MediaEntry,
     ProjectEntry, StreamEntry, UtteranceEntry, VERSION,
 };
 use crate::streams::write_csv;
-use crate::video::encode_webm;
+use crate::video::{encode_webm, mux_audio};
 use std::path::Path;
 
 /// Writes the first `demonstrations` demonstrations of the default
 /// simulation with `seed` as a bundle in `dir` (which must not exist or be
 /// empty), named [`crate::sample::PROJECT_NAME`]. With no `ffmpeg` the
-/// demonstrations have no video.
+/// demonstrations have no video; with `espeak-ng` as well, each video has
+/// an audio track in which every utterance is spoken at its time.
 pub fn write_bundle(
     dir: &Path,
     ffmpeg: Option<&Path>,
@@ -29,20 +31,45 @@ pub fn write_bundle(
     let demos: Vec<(ClothDemonstration, Recording)> = (0..demonstrations)
         .map(|i| main_demo(&config, seed, i))
         .collect();
+    let espeak = find_espeak();
     let mut entries = Vec::new();
     for (demo, recording) in &demos {
         let video = match ffmpeg {
             Some(ffmpeg) => {
                 let path = format!("media/{}.webm", demo.id);
                 std::fs::create_dir_all(dir.join("media"))?;
-                encode_webm(
-                    ffmpeg,
-                    WIDTH,
-                    HEIGHT,
-                    FPS,
-                    render::frames(recording),
-                    &dir.join(&path),
-                )?;
+                let target = dir.join(&path);
+                match &espeak {
+                    // The teacher's words, spoken at their times, as the video's audio.
+                    Some(espeak) => {
+                        let scratch = tempfile::tempdir()?;
+                        let silent = scratch.path().join("silent.webm");
+                        let speech = scratch.path().join("speech.wav");
+                        encode_webm(
+                            ffmpeg,
+                            WIDTH,
+                            HEIGHT,
+                            FPS,
+                            render::frames(recording),
+                            &silent,
+                        )?;
+                        let said: Vec<(i64, &str)> = demo
+                            .utterances
+                            .iter()
+                            .map(|u| (u.start_ms, u.text.as_str()))
+                            .collect();
+                        write_track(espeak, &said, recording.end_ms, &speech)?;
+                        mux_audio(ffmpeg, &silent, &speech, &target)?;
+                    }
+                    None => encode_webm(
+                        ffmpeg,
+                        WIDTH,
+                        HEIGHT,
+                        FPS,
+                        render::frames(recording),
+                        &target,
+                    )?,
+                }
                 Some(MediaEntry {
                     path,
                     media_type: "video/webm".into(),
