@@ -24,6 +24,9 @@ export type Event = Schemas['Event'];
 export type EventPage = Schemas['EventPage'];
 export type Problem = Schemas['Problem'];
 export type TranscriptImport = Schemas['TranscriptImport'];
+export type Job = Schemas['Job'];
+export type JobRequest = Schemas['JobRequest'];
+export type JobList = Schemas['JobList'];
 export type TranscriptFormatName = 'auto' | 'vtt' | 'srt' | 'eaf' | 'textgrid';
 
 type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
@@ -67,6 +70,11 @@ export const routes = {
   deleteUtterance: route('delete', '/api/v1/utterances/{id}'),
   listEvents: route('get', '/api/v1/demonstrations/{id}/events'),
   importTranscript: route('post', '/api/v1/demonstrations/{id}/transcripts'),
+  createJob: route('post', '/api/v1/jobs'),
+  listJobs: route('get', '/api/v1/jobs'),
+  getJob: route('get', '/api/v1/jobs/{id}'),
+  cancelJob: route('post', '/api/v1/jobs/{id}/cancel'),
+  jobEvents: route('get', '/api/v1/jobs/{id}/events'),
 } as const;
 
 export type Query = Record<string, string | number | null | undefined>;
@@ -308,6 +316,24 @@ export class ApiClient {
       body: file,
       contentType: 'text/plain',
     });
+  }
+
+  // Jobs
+  createJob(body: Body<JobRequest>): Promise<Job> {
+    return this.request(routes.createJob, { json: body });
+  }
+  listJobs(query: { demonstration_id?: string; project_id?: string; limit?: number } = {}): Promise<JobList> {
+    return this.request(routes.listJobs, { query });
+  }
+  getJob(id: string): Promise<Job> {
+    return this.request(routes.getJob, { params: { id } });
+  }
+  cancelJob(id: string): Promise<Job> {
+    return this.request(routes.cancelJob, { params: { id } });
+  }
+  /** The server-sent-event stream of one job (`job` events carrying the Job). */
+  jobEventsUrl(id: string): string {
+    return this.url(routes.jobEvents, { id });
   }
 
   // History

@@ -85,7 +85,20 @@ export function UtteranceRow({ utterance: u, onSeek, onSaved, onDeleted, onReloa
     }
   };
 
-  const classes = ['utterance-row', active ? 'active' : '', draft ? 'editing' : ''].filter(Boolean).join(' ');
+  const accept = async () => {
+    setBusy(true);
+    try {
+      onSaved(await api.updateUtterance(u.id, etagOf(u), { proposed: false }));
+    } catch (e) {
+      await handleFailure(e);
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const classes = ['utterance-row', active ? 'active' : '', draft ? 'editing' : '', u.proposed ? 'proposed' : '']
+    .filter(Boolean)
+    .join(' ');
 
   if (draft) {
     return (
@@ -152,6 +165,35 @@ export function UtteranceRow({ utterance: u, onSeek, onSaved, onDeleted, onReloa
         {u.speaker}
       </span>
       <span className="source badge">{u.source}</span>
+      {u.proposed ? (
+        <>
+          <span className="badge proposed" data-testid="utterance-proposed">
+            proposed
+          </span>
+          <button
+            type="button"
+            data-testid="accept-utterance"
+            disabled={busy}
+            onClick={(e) => {
+              e.stopPropagation();
+              void accept();
+            }}
+          >
+            Accept
+          </button>
+          <button
+            type="button"
+            data-testid="reject-utterance"
+            disabled={busy}
+            onClick={(e) => {
+              e.stopPropagation();
+              void remove();
+            }}
+          >
+            Reject
+          </button>
+        </>
+      ) : null}
       <button
         type="button"
         data-testid="edit-utterance"
@@ -163,6 +205,7 @@ export function UtteranceRow({ utterance: u, onSeek, onSaved, onDeleted, onReloa
       >
         Edit
       </button>
+      <ErrorMessage error={error} context="Changing the utterance" />
     </li>
   );
 }

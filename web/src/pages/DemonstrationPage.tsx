@@ -3,6 +3,7 @@ import { Link } from 'react-router-dom';
 import { api, type Demonstration, type Utterance } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { EventHistory } from '../components/EventHistory';
+import { SpeechJobs } from '../components/SpeechJobs';
 import { StreamList } from '../components/StreamList';
 import { TranscriptImport } from '../components/TranscriptImport';
 import { UtteranceList } from '../components/UtteranceList';
@@ -112,6 +113,15 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
           </div>
           <div className="demo-side">
             <StreamList streams={demo.streams} />
+            <SpeechJobs
+              demonstrationId={demo.id}
+              onFinished={() => {
+                reloadUtterances().catch((e: unknown) => {
+                  setError(e);
+                });
+                changed(true);
+              }}
+            />
             <TranscriptImport
               demonstrationId={demo.id}
               onImported={() => {
