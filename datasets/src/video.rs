@@ -1,5 +1,7 @@
-//! Encoding rendered RGB frames into a WebM (VP9) file with Debian's `ffmpeg`,
-//! which `make run` installs when it is missing.
+//! Media tools over Debian's `ffmpeg` and `ffprobe` (which `make run` installs
+//! when missing): encoding rendered RGB frames into a WebM (VP9), adding an
+//! audio track, probing a file's duration and frame rate, and the peaks a
+//! waveform view draws.
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -103,4 +105,201 @@ pub fn mux_audio(ffmpeg: &Path, video: &Path, audio: &Path, out: &Path) -> std::
         )));
     }
     Ok(())
+}
+
+/// `ffprobe` beside `ffmpeg`, from `TASKSTUDIO_FFPROBE`, or on the `PATH`.
+pub fn find_ffprobe() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("TASKSTUDIO_FFPROBE") {
+        return Some(PathBuf::from(p));
+    }
+    if let Some(beside) = find_ffmpeg().and_then(|f| f.parent().map(|d| d.join("ffprobe")))
+        && beside.is_file()
+    {
+        return Some(beside);
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|dir| dir.join("ffprobe"))
+        .find(|p| p.is_file())
+}
+
+/// What ffprobe says about a media file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Probe {
+    pub duration_ms: Option<i64>,
+    pub fps: Option<f64>,
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub has_video: bool,
+    pub has_audio: bool,
+}
+
+/// `"30000/1001"` → 29.97.
+fn rate(s: &str) -> Option<f64> {
+    let (n, d) = s.split_once('/').unwrap_or((s, "1"));
+    let (n, d): (f64, f64) = (n.parse().ok()?, d.parse().ok()?);
+    (d > 0.0 && n > 0.0).then_some(n / d)
+}
+
+/// Reads a file's duration, frame rate, size and tracks with `ffprobe`.
+pub fn probe(ffprobe: &Path, file: &Path) -> std::io::Result<Probe> {
+    let out = Command::new(ffprobe)
+        .args([
+            "-v",
+            "error",
+            "-print_format",
+            "json",
+            "-show_format",
+            "-show_streams",
+        ])
+        .arg(file)
+        .stdin(Stdio::null())
+        .output()?;
+    if !out.status.success() {
+        return Err(std::io::Error::other(format!(
+            "ffprobe cannot read the file: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        )));
+    }
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).map_err(std::io::Error::other)?;
+    let streams = v["streams"].as_array().cloned().unwrap_or_default();
+    let video = streams.iter().find(|s| s["codec_type"] == "video");
+    let seconds = |x: &serde_json::Value| x.as_str().and_then(|s| s.parse::<f64>().ok());
+    Ok(Probe {
+        duration_ms: seconds(&v["format"]["duration"])
+            .or_else(|| video.and_then(|s| seconds(&s["duration"])))
+            .map(|s| (s * 1000.0).round() as i64),
+        fps: video.and_then(|s| {
+            s["avg_frame_rate"]
+                .as_str()
+                .and_then(rate)
+                .or_else(|| s["r_frame_rate"].as_str().and_then(rate))
+        }),
+        width: video.and_then(|s| s["width"].as_u64()).map(|w| w as u32),
+        height: video.and_then(|s| s["height"].as_u64()).map(|h| h as u32),
+        has_video: video.is_some(),
+        has_audio: streams.iter().any(|s| s["codec_type"] == "audio"),
+    })
+}
+
+/// The audio's loudest absolute sample in each `1 / per_second` s bucket
+/// (0..1), decoded with ffmpeg at 8 kHz mono: what a waveform view draws,
+/// computed once by the server so long media never decodes in a browser.
+pub fn peaks(ffmpeg: &Path, file: &Path, per_second: u32) -> std::io::Result<Vec<f32>> {
+    const RATE: u32 = 8000;
+    let mut child = Command::new(ffmpeg)
+        .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-i"])
+        .arg(file)
+        .args([
+            "-vn",
+            "-ac",
+            "1",
+            "-ar",
+            &RATE.to_string(),
+            "-f",
+            "s16le",
+            "-",
+        ])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()?;
+    let bucket = (RATE / per_second.clamp(1, RATE)) as usize;
+    let mut out = Vec::new();
+    let (mut max, mut n) = (0i32, 0usize);
+    let mut stdout = child
+        .stdout
+        .take()
+        .ok_or_else(|| std::io::Error::other("no stdout"))?;
+    let mut buf = vec![0u8; 1 << 16];
+    // A read may end inside a sample: its first byte waits for the next read.
+    let mut pending: Vec<u8> = Vec::with_capacity(buf.len() + 1);
+    loop {
+        let read = stdout.read(&mut buf)?;
+        if read == 0 {
+            break;
+        }
+        pending.extend_from_slice(&buf[..read]);
+        let whole = pending.len() / 2 * 2;
+        for c in pending[..whole].chunks_exact(2) {
+            max = max.max((i16::from_le_bytes([c[0], c[1]]) as i32).abs());
+            n += 1;
+            if n == bucket {
+                out.push(max as f32 / 32768.0);
+                (max, n) = (0, 0);
+            }
+        }
+        pending.drain(..whole);
+    }
+    if n > 0 {
+        out.push(max as f32 / 32768.0);
+    }
+    let status = child.wait()?;
+    if !status.success() {
+        let mut err = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            let _ = e.read_to_string(&mut err);
+        }
+        return Err(std::io::Error::other(format!(
+            "ffmpeg cannot decode the audio: {}",
+            err.trim()
+        )));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_rates_read_as_ffprobe_writes_them() {
+        assert_eq!(rate("25/1"), Some(25.0));
+        assert!((rate("30000/1001").unwrap() - 29.97).abs() < 0.01);
+        assert_eq!(rate("0/0"), None);
+    }
+
+    #[test]
+    fn probe_and_peaks_of_a_generated_clip() {
+        let (Some(ffmpeg), Some(ffprobe)) = (find_ffmpeg(), find_ffprobe()) else {
+            eprintln!("ffmpeg is not installed; skipping");
+            return;
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let clip = dir.path().join("clip.webm");
+        // 2 s of 25 fps video; a tone only in the second second.
+        let status = Command::new(&ffmpeg)
+            .args([
+                "-loglevel",
+                "error",
+                "-y",
+                "-f",
+                "lavfi",
+                "-i",
+                "testsrc=duration=2:size=160x120:rate=25",
+            ])
+            .args([
+                "-f",
+                "lavfi",
+                "-i",
+                "aevalsrc=0.5*sin(2*PI*440*t)*gte(t\\,1):s=8000:d=2",
+            ])
+            .args(["-c:v", "libvpx-vp9", "-c:a", "libopus", "-shortest"])
+            .arg(&clip)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let p = probe(&ffprobe, &clip).unwrap();
+        assert_eq!(
+            (p.width, p.height, p.has_video, p.has_audio),
+            (Some(160), Some(120), true, true)
+        );
+        assert_eq!(p.fps, Some(25.0));
+        assert!((p.duration_ms.unwrap() - 2000).abs() < 100, "{p:?}");
+        let w = peaks(&ffmpeg, &clip, 10).unwrap();
+        assert!((19..=21).contains(&w.len()), "{}", w.len());
+        assert!(w[2..8].iter().all(|&x| x < 0.05), "{w:?}");
+        assert!(w[12..18].iter().all(|&x| x > 0.3), "{w:?}");
+    }
 }

@@ -57,6 +57,14 @@ impl BlobStore {
         })
     }
 
+    /// A directory beside the blobs for files derived from them (waveform
+    /// peaks, thumbnails) that can always be made again.
+    pub fn cache_dir(&self) -> PathBuf {
+        self.root
+            .parent()
+            .map_or_else(|| self.root.join("cache"), |p| p.join("cache"))
+    }
+
     /// Where a blob lives; fails for anything that is not a SHA-256 hex digest.
     pub fn path(&self, sha256: &str) -> Result<PathBuf> {
         if !is_sha256(sha256) {

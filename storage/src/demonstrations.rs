@@ -15,8 +15,8 @@ use sqlx::{QueryBuilder, Sqlite, SqliteConnection};
 const SELECT_DEMONSTRATION: &str =
     "SELECT d.id, d.project_id, d.name, d.teacher, d.notes, d.revision,
         d.created_at, d.updated_at,
-        d.video_sha256, d.video_type, vb.size_bytes AS video_size,
-        d.audio_sha256, d.audio_type, ab.size_bytes AS audio_size,
+        d.video_sha256, d.video_type, vb.size_bytes AS video_size, vb.probe AS video_probe,
+        d.audio_sha256, d.audio_type, ab.size_bytes AS audio_size, ab.probe AS audio_probe,
         (SELECT count(*) FROM utterance u WHERE u.demonstration_id = d.id) AS utterance_count
      FROM demonstration d
      JOIN project p ON p.id = d.project_id AND p.deleted_at IS NULL
@@ -37,9 +37,11 @@ struct DemonstrationRow {
     video_sha256: Option<String>,
     video_type: Option<String>,
     video_size: Option<i64>,
+    video_probe: Option<String>,
     audio_sha256: Option<String>,
     audio_type: Option<String>,
     audio_size: Option<i64>,
+    audio_probe: Option<String>,
     utterance_count: i64,
 }
 
@@ -49,8 +51,10 @@ fn media(
     sha: Option<String>,
     media_type: Option<String>,
     size: Option<i64>,
+    probe: Option<String>,
 ) -> Option<Media> {
     Some(Media {
+        probe: probe.and_then(|p| serde_json::from_str(&p).ok()),
         sha256: sha?,
         size_bytes: size.unwrap_or(0),
         media_type: media_type.unwrap_or_else(|| "application/octet-stream".into()),
@@ -67,6 +71,7 @@ impl DemonstrationRow {
                 self.video_sha256,
                 self.video_type,
                 self.video_size,
+                self.video_probe,
             ),
             audio: media(
                 &self.id,
@@ -74,6 +79,7 @@ impl DemonstrationRow {
                 self.audio_sha256,
                 self.audio_type,
                 self.audio_size,
+                self.audio_probe,
             ),
             id: self.id,
             project_id: self.project_id,
@@ -155,6 +161,29 @@ impl Store {
     }
 
     /// The stored file of a demonstration's media slot: (blob, media type).
+    /// Records what ffprobe read from a blob (derived data: no event).
+    pub async fn set_blob_probe(&self, sha256: &str, probe: &MediaProbe) -> Result<()> {
+        let json = serde_json::to_string(probe)
+            .map_err(|e| StorageError::invalid("probe", e.to_string()))?;
+        sqlx::query("UPDATE blob SET probe = ? WHERE sha256 = ?")
+            .bind(json)
+            .bind(sha256)
+            .execute(&self.write)
+            .await?;
+        Ok(())
+    }
+
+    /// Blobs of demonstrations' media that have not been probed yet.
+    pub async fn unprobed_media(&self) -> Result<Vec<String>> {
+        let rows: Vec<(String,)> = sqlx::query_as(
+            "SELECT sha256 FROM blob WHERE probe IS NULL AND sha256 IN
+               (SELECT video_sha256 FROM demonstration UNION SELECT audio_sha256 FROM demonstration)",
+        )
+        .fetch_all(&self.read)
+        .await?;
+        Ok(rows.into_iter().map(|(s,)| s).collect())
+    }
+
     pub async fn media(&self, demonstration_id: &str, kind: MediaKind) -> Result<Media> {
         let d = self.demonstration(demonstration_id).await?;
         match kind {

@@ -35,6 +35,18 @@ pub struct ProjectPatch {
     pub description: Option<String>,
 }
 
+/// What ffprobe read from a media file: the editor's frame clock comes from here.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct MediaProbe {
+    pub duration_ms: Option<i64>,
+    /// Frames per second of the video track (its average frame rate).
+    pub fps: Option<f64>,
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub has_video: bool,
+    pub has_audio: bool,
+}
+
 /// A media file of a demonstration, stored once by content hash.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Media {
@@ -43,6 +55,8 @@ pub struct Media {
     pub media_type: String,
     /// Where the API serves it (with `Range` support).
     pub url: String,
+    /// `None` until the server has probed the file.
+    pub probe: Option<MediaProbe>,
 }
 
 /// Which media slot of a demonstration.

@@ -187,6 +187,7 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
     }
     failpoint::hit("import.before_commit").await;
     tx.commit().await?;
+    crate::media_probe::probe_unprobed(store).await;
     Ok(ImportReport {
         project: store.project(&project.id).await?,
         demonstrations: m.demonstrations.len(),

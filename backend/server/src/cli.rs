@@ -221,6 +221,9 @@ async fn run(command: Command) -> anyhow::Result<()> {
                     .await
                     .context("loading the sample project")?;
             }
+            // Media stored by an older version has no probe yet.
+            let probing = db.clone();
+            tokio::spawn(async move { crate::media_probe::probe_unprobed(&probing).await });
             if !web_dir.join("index.html").is_file() {
                 tracing::warn!("no UI at {} (build it with `make web`)", web_dir.display());
             }

@@ -23,6 +23,7 @@ pub mod extract;
 pub mod failpoint;
 pub mod jobs;
 pub mod learning;
+pub mod media_probe;
 pub mod openapi;
 pub mod routes;
 pub mod sample;

@@ -1,5 +1,6 @@
 //! Jobs over HTTP: queue, progress, result, event stream, cancellation, and
-//! the speech detector's proposals on synthetic audio with known speech.
+//! the speech detector's proposals on synthetic audio with known speech (whose
+//! upload also checks the media probe and the waveform peaks).
 
 mod common;
 
@@ -90,6 +91,40 @@ async fn detect_speech_proposes_the_spoken_regions() {
         )
         .await;
     assert_eq!(put.status, 200, "{}", put.text());
+    // Probed at upload; the waveform comes from the server.
+    let probe = &put.json()["audio"]["probe"];
+    assert_eq!(
+        (probe["has_audio"].as_bool(), probe["has_video"].as_bool()),
+        (Some(true), Some(false)),
+        "{probe}"
+    );
+    assert!(
+        (probe["duration_ms"].as_i64().unwrap() - 5000).abs() <= 20,
+        "{probe}"
+    );
+    let peaks = s
+        .get(&format!(
+            "/api/v1/demonstrations/{did}/media/audio/peaks?per_second=10"
+        ))
+        .await
+        .json();
+    let peaks: Vec<f64> = peaks["peaks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_f64().unwrap())
+        .collect();
+    assert_eq!(peaks.len(), 50);
+    assert!(
+        peaks[2..8].iter().all(|&p| p < 0.01) && peaks[12..18].iter().all(|&p| p > 0.1),
+        "{peaks:?}"
+    );
+    assert_eq!(
+        s.get(&format!("/api/v1/demonstrations/{did}/media/video/peaks"))
+            .await
+            .status,
+        404
+    );
     let queued = s
         .post(
             "/api/v1/jobs",

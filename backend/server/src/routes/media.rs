@@ -18,7 +18,9 @@ use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 pub fn router() -> OpenApiRouter<AppState> {
-    OpenApiRouter::new().routes(routes!(put_media, get_media))
+    OpenApiRouter::new()
+        .routes(routes!(put_media, get_media))
+        .routes(routes!(get_peaks))
 }
 
 fn media_kind(kind: &str) -> ApiResult<MediaKind> {
@@ -103,6 +105,9 @@ async fn put_media(
         .attach_media(&id, kind, &blob, &media_type, revision)
         .await?;
     tx.commit().await?;
+    // Read the frame rate and duration now, so the editor has them at once.
+    crate::media_probe::probe_blob(&app.store, &blob.sha256).await;
+    let d = app.store.demonstration(&d.id).await?;
     Ok(versioned(StatusCode::OK, d.revision, d))
 }
 
@@ -138,4 +143,44 @@ async fn get_media(
         headers.insert(header::ETAG, etag);
     }
     Ok(response)
+}
+
+#[derive(Debug, serde::Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+struct PeaksQuery {
+    /// Buckets per second (1–1000, default 100).
+    per_second: Option<u32>,
+}
+
+/// Waveform peaks of a medium's audio.
+#[derive(Debug, serde::Serialize, utoipa::ToSchema)]
+pub struct Peaks {
+    pub per_second: u32,
+    /// The loudest absolute sample (0..1) of each bucket, in time order.
+    pub peaks: Vec<f32>,
+    pub duration_ms: i64,
+}
+
+/// The waveform of a demonstration's video or audio: computed by the server
+/// once per file (and cached), so the browser never decodes long media.
+#[utoipa::path(get, path = "/demonstrations/{id}/media/{kind}/peaks", tag = "media",
+    params(("id" = String, Path), ("kind" = String, Path, description = "video or audio"), PeaksQuery),
+    responses((status = 200, body = Peaks), (status = 404, body = Problem), (status = 422, body = Problem)))]
+async fn get_peaks(
+    State(app): State<AppState>,
+    Path((id, kind)): Path<(String, String)>,
+    crate::extract::ApiQuery(q): crate::extract::ApiQuery<PeaksQuery>,
+) -> ApiResult<axum::Json<Peaks>> {
+    let per_second = q.per_second.unwrap_or(100).clamp(1, 1000);
+    let media = app.store.media(&id, media_kind(&kind)?).await?;
+    let peaks = crate::media_probe::peaks(&app.store, &media.sha256, per_second).await?;
+    let duration_ms = media
+        .probe
+        .and_then(|p| p.duration_ms)
+        .unwrap_or(peaks.len() as i64 * 1000 / per_second as i64);
+    Ok(axum::Json(Peaks {
+        per_second,
+        peaks,
+        duration_ms,
+    }))
 }

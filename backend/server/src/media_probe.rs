@@ -1,0 +1,96 @@
+//! Derived facts about media: what ffprobe reads from a file (stored with
+//! its blob, so the editor knows the frame rate), and waveform peaks
+//! (computed once per file and rate, cached beside the blobs).
+
+use crate::error::ApiError;
+use std::path::PathBuf;
+use taskstudio_datasets::video;
+use taskstudio_storage::{MediaProbe, Store};
+
+/// Probes blob `sha256` with ffprobe and stores the result. Without ffprobe
+/// (or for a file it cannot read) the blob stays unprobed; that is logged,
+/// not an error, as the media still plays.
+pub async fn probe_blob(store: &Store, sha256: &str) {
+    let Some(ffprobe) = video::find_ffprobe() else {
+        tracing::warn!("no ffprobe: media {sha256} is not probed (make run installs ffmpeg)");
+        return;
+    };
+    let Ok(path) = store.blobs().path(sha256) else {
+        return;
+    };
+    let probed = tokio::task::spawn_blocking(move || video::probe(&ffprobe, &path)).await;
+    match probed {
+        Ok(Ok(p)) => {
+            let probe = MediaProbe {
+                duration_ms: p.duration_ms,
+                fps: p.fps,
+                width: p.width,
+                height: p.height,
+                has_video: p.has_video,
+                has_audio: p.has_audio,
+            };
+            if let Err(e) = store.set_blob_probe(sha256, &probe).await {
+                tracing::warn!("cannot store the probe of {sha256}: {e}");
+            }
+        }
+        Ok(Err(e)) => tracing::warn!("cannot probe media {sha256}: {e}"),
+        Err(e) => tracing::warn!("probing media {sha256} crashed: {e}"),
+    }
+}
+
+/// Probes every demonstration medium not probed yet (after an import, or
+/// at start for data from an older version).
+pub async fn probe_unprobed(store: &Store) {
+    match store.unprobed_media().await {
+        Ok(shas) => {
+            for sha in shas {
+                probe_blob(store, &sha).await;
+            }
+        }
+        Err(e) => tracing::warn!("cannot list unprobed media: {e}"),
+    }
+}
+
+/// The waveform peaks of blob `sha256` at `per_second` buckets a second,
+/// from the cache or decoded now (and cached).
+pub async fn peaks(store: &Store, sha256: &str, per_second: u32) -> Result<Vec<f32>, ApiError> {
+    let source = store.blobs().path(sha256)?;
+    let cache: PathBuf = store
+        .blobs()
+        .cache_dir()
+        .join("peaks")
+        .join(format!("{sha256}-{per_second}.json"));
+    if let Ok(bytes) = tokio::fs::read(&cache).await
+        && let Ok(p) = serde_json::from_slice::<Vec<f32>>(&bytes)
+    {
+        return Ok(p);
+    }
+    let ffmpeg = video::find_ffmpeg().ok_or_else(|| {
+        ApiError::new(
+            axum::http::StatusCode::SERVICE_UNAVAILABLE,
+            "no-ffmpeg",
+            "ffmpeg is not installed, so the server cannot read audio (make run installs it)",
+        )
+    })?;
+    let computed = tokio::task::spawn_blocking(move || video::peaks(&ffmpeg, &source, per_second))
+        .await
+        .map_err(|e| anyhow::anyhow!("decoding crashed: {e}"))?
+        .map_err(|e| {
+            ApiError::new(
+                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+                "no-audio",
+                e.to_string(),
+            )
+        })?;
+    // Written whole, then renamed, so a reader never sees half a file.
+    if let Some(dir) = cache.parent() {
+        let tmp = cache.with_extension("part");
+        let body = serde_json::to_vec(&computed).unwrap_or_default();
+        if tokio::fs::create_dir_all(dir).await.is_ok()
+            && tokio::fs::write(&tmp, body).await.is_ok()
+        {
+            let _ = tokio::fs::rename(&tmp, &cache).await;
+        }
+    }
+    Ok(computed)
+}
