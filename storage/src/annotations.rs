@@ -579,3 +579,120 @@ impl WriteTx {
             .await
     }
 }
+
+/// Puts back a deleted utterance, alignment or label (`before` is its JSON
+/// as the delete event kept it) with its id and the next revision, and
+/// records the re-creation. For undo.
+pub(crate) async fn restore_row(
+    tx: &mut WriteTx,
+    entity: &str,
+    before: serde_json::Value,
+) -> Result<()> {
+    let bad = |e: serde_json::Error| StorageError::invalid("event", e.to_string());
+    match entity {
+        "utterance" => {
+            let u: Utterance = serde_json::from_value(before).map_err(bad)?;
+            sqlx::query(
+                "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, revision, created_at, updated_at)
+                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            )
+            .bind(&u.id)
+            .bind(&u.demonstration_id)
+            .bind(u.start_ms)
+            .bind(u.end_ms)
+            .bind(&u.text)
+            .bind(&u.speaker)
+            .bind(u.source)
+            .bind(frame_json(&u.verb_frame))
+            .bind(u.proposed)
+            .bind(u.revision + 1)
+            .bind(u.created_at)
+            .bind(now())
+            .execute(&mut *tx.tx)
+            .await
+            .map_err(|e| restore_failed("utterance", &u.id, e))?;
+            let after = fetch_utterance(&mut tx.tx, &u.id).await?;
+            tx.record_child(
+                &u.demonstration_id,
+                "utterance",
+                &u.id,
+                EventAction::Create,
+                None,
+                Some(&after),
+            )
+            .await
+        }
+        "alignment" => {
+            let a: Alignment = serde_json::from_value(before).map_err(bad)?;
+            sqlx::query(
+                "INSERT INTO alignment (id, demonstration_id, utterance_id, stream, start_index, end_index, source, revision, created_at, updated_at)
+                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            )
+            .bind(&a.id)
+            .bind(&a.demonstration_id)
+            .bind(&a.utterance_id)
+            .bind(&a.stream)
+            .bind(a.start_index)
+            .bind(a.end_index)
+            .bind(&a.source)
+            .bind(a.revision + 1)
+            .bind(a.created_at)
+            .bind(now())
+            .execute(&mut *tx.tx)
+            .await
+            .map_err(|e| restore_failed("alignment", &a.id, e))?;
+            let after = fetch_alignment(&mut tx.tx, &a.id).await?;
+            tx.record_child(
+                &a.demonstration_id,
+                "alignment",
+                &a.id,
+                EventAction::Create,
+                None,
+                Some(&after),
+            )
+            .await
+        }
+        _ => {
+            let l: Label = serde_json::from_value(before).map_err(bad)?;
+            sqlx::query(
+                "INSERT INTO label (id, demonstration_id, tier, unit, start, end, value, source, revision, created_at, updated_at)
+                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            )
+            .bind(&l.id)
+            .bind(&l.demonstration_id)
+            .bind(&l.tier)
+            .bind(l.unit)
+            .bind(l.start)
+            .bind(l.end)
+            .bind(&l.value)
+            .bind(&l.source)
+            .bind(l.revision + 1)
+            .bind(l.created_at)
+            .bind(now())
+            .execute(&mut *tx.tx)
+            .await
+            .map_err(|e| restore_failed("label", &l.id, e))?;
+            let after = fetch_label(&mut tx.tx, &l.id).await?;
+            tx.record_child(
+                &l.demonstration_id,
+                "label",
+                &l.id,
+                EventAction::Create,
+                None,
+                Some(&after),
+            )
+            .await
+        }
+    }
+}
+
+/// A restore that SQLite refused: the id came back meanwhile, or what the
+/// row belonged to (its utterance, its demonstration) is gone.
+fn restore_failed(entity: &'static str, id: &str, e: sqlx::Error) -> StorageError {
+    StorageError::invalid(
+        entity,
+        format!(
+            "{entity} {id} cannot be put back (it exists again, or what it belonged to was deleted): {e}"
+        ),
+    )
+}

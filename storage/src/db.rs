@@ -29,6 +29,8 @@ pub struct Store {
 pub struct WriteTx {
     pub(crate) tx: Transaction<'static, Sqlite>,
     pub(crate) actor: String,
+    /// While an undo or redo runs: the event it reverses (recorded in each event).
+    pub(crate) undoes: Option<i64>,
 }
 
 impl Store {
@@ -87,6 +89,7 @@ impl Store {
         Ok(WriteTx {
             tx,
             actor: actor.to_string(),
+            undoes: None,
         })
     }
 

@@ -43,8 +43,8 @@ impl WriteTx {
                 .map_err(|e| StorageError::invalid(entity, e.to_string()))
         };
         sqlx::query(
-            "INSERT INTO event (at, actor, project_id, demonstration_id, entity, entity_id, action, before, after)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            "INSERT INTO event (at, actor, project_id, demonstration_id, entity, entity_id, action, before, after, undoes)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         )
         .bind(now())
         .bind(&self.actor)
@@ -55,6 +55,7 @@ impl WriteTx {
         .bind(action)
         .bind(json(before)?)
         .bind(json(after)?)
+        .bind(self.undoes)
         .execute(&mut *self.tx)
         .await?;
         Ok(())

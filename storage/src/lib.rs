@@ -32,6 +32,7 @@ mod page;
 mod projects;
 mod streams;
 mod types;
+mod undo;
 
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use db::{Store, WriteTx};
@@ -39,5 +40,6 @@ pub use error::StorageError;
 pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, NewJob};
 pub use page::{Page, PageRequest};
 pub use types::*;
+pub use undo::{UndoDirection, UndoReport};
 
 pub type Result<T, E = StorageError> = std::result::Result<T, E>;

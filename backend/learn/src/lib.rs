@@ -11,8 +11,12 @@
 //! AoG paper, §3), and [`Samples`], the timed numeric sequences every learner reads. The learners themselves (And-Or graphs, stochastic grammars,
 //! temporal AoGs, learned symbols, recurrent policies) arrive one module per
 //! method, as ARCHITECTURE.md lays out.
+//!
+//! - [`frames`]: Phoenix-style semantic frame grammars that parse teachers'
+//!   utterances into [`VerbFrame`]s, with the cloth task's default grammar.
 
 pub mod aog;
+pub mod frames;
 pub mod grammar;
 pub mod parse;
 pub mod samples;

@@ -27,6 +27,14 @@ export type TranscriptImport = Schemas['TranscriptImport'];
 export type Job = Schemas['Job'];
 export type JobRequest = Schemas['JobRequest'];
 export type JobList = Schemas['JobList'];
+export type Alignment = Schemas['Alignment'];
+export type NewAlignment = Schemas['NewAlignment'];
+export type AlignmentPatch = Schemas['AlignmentPatch'];
+export type AlignmentPage = Schemas['AlignmentPage'];
+export type Label = Schemas['Label'];
+export type LabelPage = Schemas['LabelPage'];
+export type Peaks = Schemas['Peaks'];
+export type UndoResult = Schemas['UndoResult'];
 export type TranscriptFormatName = 'auto' | 'vtt' | 'srt' | 'eaf' | 'textgrid';
 
 type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
@@ -69,6 +77,14 @@ export const routes = {
   updateUtterance: route('patch', '/api/v1/utterances/{id}'),
   deleteUtterance: route('delete', '/api/v1/utterances/{id}'),
   listEvents: route('get', '/api/v1/demonstrations/{id}/events'),
+  getStream: route('get', '/api/v1/demonstrations/{id}/streams/{name}'),
+  getPeaks: route('get', '/api/v1/demonstrations/{id}/media/{kind}/peaks'),
+  listAlignments: route('get', '/api/v1/demonstrations/{id}/alignments'),
+  createAlignment: route('post', '/api/v1/demonstrations/{id}/alignments'),
+  updateAlignment: route('patch', '/api/v1/alignments/{id}'),
+  listLabels: route('get', '/api/v1/demonstrations/{id}/labels'),
+  undo: route('post', '/api/v1/demonstrations/{id}/undo'),
+  redo: route('post', '/api/v1/demonstrations/{id}/redo'),
   importTranscript: route('post', '/api/v1/demonstrations/{id}/transcripts'),
   createJob: route('post', '/api/v1/jobs'),
   listJobs: route('get', '/api/v1/jobs'),
@@ -316,6 +332,54 @@ export class ApiClient {
       body: file,
       contentType: 'text/plain',
     });
+  }
+
+  /** A stream's samples (times and vectors). */
+  getStream(demonstrationId: string, name: string): Promise<StreamData> {
+    return this.request(routes.getStream, { params: { id: demonstrationId, name } });
+  }
+  /** Waveform peaks of a demonstration's video or audio, computed by the server. */
+  getPeaks(demonstrationId: string, kind: MediaKind, perSecond = 100): Promise<Peaks> {
+    return this.request(routes.getPeaks, { params: { id: demonstrationId, kind }, query: { per_second: perSecond } });
+  }
+  /** Every alignment of a demonstration. */
+  async listAllAlignments(demonstrationId: string): Promise<Alignment[]> {
+    const all: Alignment[] = [];
+    let cursor: string | null = null;
+    do {
+      const page: AlignmentPage = await this.request(routes.listAlignments, {
+        params: { id: demonstrationId },
+        query: { cursor, limit: 500 },
+      });
+      all.push(...page.items);
+      cursor = page.next_cursor ?? null;
+    } while (cursor);
+    return all;
+  }
+  createAlignment(demonstrationId: string, body: Body<NewAlignment>): Promise<Alignment> {
+    return this.request(routes.createAlignment, { params: { id: demonstrationId }, json: body });
+  }
+  updateAlignment(id: string, ifMatch: string, patch: Body<AlignmentPatch>): Promise<Alignment> {
+    return this.request(routes.updateAlignment, { params: { id }, json: patch, ifMatch });
+  }
+  /** Every label of a demonstration. */
+  async listAllLabels(demonstrationId: string): Promise<Label[]> {
+    const all: Label[] = [];
+    let cursor: string | null = null;
+    do {
+      const page: LabelPage = await this.request(routes.listLabels, {
+        params: { id: demonstrationId },
+        query: { cursor, limit: 500 },
+      });
+      all.push(...page.items);
+      cursor = page.next_cursor ?? null;
+    } while (cursor);
+    return all;
+  }
+
+  /** Undoes (or redoes) this client's actor's last edit on the demonstration's annotations. */
+  undo(demonstrationId: string, direction: 'undo' | 'redo'): Promise<UndoResult> {
+    return this.request(direction === 'undo' ? routes.undo : routes.redo, { params: { id: demonstrationId } });
   }
 
   // Jobs

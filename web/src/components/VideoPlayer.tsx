@@ -6,6 +6,9 @@ export interface PlayerHandle {
   step: (deltaMs: number) => void;
   togglePlay: () => void;
   currentMs: () => number;
+  /** The <video> itself (the waveform plays and seeks through it). */
+  element: () => HTMLVideoElement | null;
+  isPlaying: () => boolean;
 }
 
 const PLAYBACK_RATES = [0.25, 0.5, 0.75, 1, 1.5, 2] as const;
@@ -13,11 +16,13 @@ const PLAYBACK_RATES = [0.25, 0.5, 0.75, 1, 1.5, 2] as const;
 interface Props {
   src: string;
   ref?: Ref<PlayerHandle>;
+  /** Called once the <video> element exists, so the waveform can attach to it. */
+  onElement?: (v: HTMLVideoElement | null) => void;
   /** Called with the current time whenever it changes (time updates, seeks). */
   onTimeChange?: (ms: number) => void;
 }
 
-export function VideoPlayer({ src, ref, onTimeChange }: Props) {
+export function VideoPlayer({ src, ref, onTimeChange, onElement }: Props) {
   const video = useRef<HTMLVideoElement>(null);
   const [currentMs, setCurrentMs] = useState(0);
   const [durationMs, setDurationMs] = useState<number | null>(null);
@@ -55,6 +60,11 @@ export function VideoPlayer({ src, ref, onTimeChange }: Props) {
         } else v.pause();
       },
       currentMs: () => Math.round((video.current?.currentTime ?? 0) * 1000),
+      element: () => video.current,
+      isPlaying: () => {
+        const v = video.current;
+        return v !== null && !v.paused && !v.ended;
+      },
     }),
     [],
   );
@@ -62,7 +72,10 @@ export function VideoPlayer({ src, ref, onTimeChange }: Props) {
   return (
     <section className="card player" aria-label="Video">
       <video
-        ref={video}
+        ref={(el) => {
+          video.current = el;
+          onElement?.(el);
+        }}
         data-testid="video"
         controls
         preload="metadata"
@@ -104,7 +117,7 @@ export function VideoPlayer({ src, ref, onTimeChange }: Props) {
             </option>
           ))}
         </select>
-        <span className="muted hint">Space: play/pause · ←/→: 1 s</span>
+        <span className="muted hint">Space: play/pause · ←/→: 1 s · ,/.: 1 frame · ?: all keys</span>
       </div>
       {error ? (
         <p className="error" role="alert">

@@ -8,7 +8,8 @@ import { StreamList } from '../components/StreamList';
 import { TranscriptImport } from '../components/TranscriptImport';
 import { UtteranceList } from '../components/UtteranceList';
 import { VideoPlayer, type PlayerHandle } from '../components/VideoPlayer';
-import { usePlayerKeys } from '../hooks/usePlayerKeys';
+import { TimelineEditor } from '../timeline/TimelineEditor';
+import { useTimelineData } from '../timeline/useTimelineData';
 import { byStart } from '../utteranceDraft';
 
 export function DemonstrationPage({ demonstrationId }: { demonstrationId: string }) {
@@ -19,8 +20,8 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
   const [currentMs, setCurrentMs] = useState(0);
   // Bumped after every change so the history (when open) reloads.
   const [version, setVersion] = useState(0);
-
-  usePlayerKeys(player);
+  const [videoElement, setVideoElement] = useState<HTMLVideoElement | null>(null);
+  const timeline = useTimelineData(demo);
 
   const reloadDemo = useCallback(async () => {
     const d = await api.getDemonstration(demonstrationId);
@@ -83,10 +84,44 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
         <div className="demo-layout">
           <div className="demo-main">
             {demo.video ? (
-              <VideoPlayer ref={player} src={api.mediaUrl(demo.id, 'video')} onTimeChange={setCurrentMs} />
+              <VideoPlayer
+                ref={player}
+                src={api.mediaUrl(demo.id, 'video')}
+                onTimeChange={setCurrentMs}
+                onElement={setVideoElement}
+              />
             ) : (
               <p className="card muted">No video uploaded.</p>
             )}
+            {utterances && demo.video ? (
+              <TimelineEditor
+                demonstrationId={demo.id}
+                player={player}
+                media={videoElement}
+                durationMs={
+                  demo.video.probe?.duration_ms ?? Math.max(1000, ...timeline.stateTimes, ...utterances.map((u) => u.end_ms))
+                }
+                fps={demo.video.probe?.fps ?? null}
+                currentMs={currentMs}
+                utterances={utterances}
+                stateTimes={timeline.stateTimes}
+                alignments={timeline.alignments}
+                labels={timeline.labels}
+                peaks={timeline.peaks}
+                reload={async () => {
+                  await Promise.all([reloadUtterances(), timeline.reloadAlignments()]);
+                  changed(true);
+                }}
+                undo={async (direction) => {
+                  const r = await api.undo(demo.id, direction);
+                  await Promise.all([reloadUtterances(), timeline.reloadAlignments()]);
+                  changed(true);
+                  if (!r.report) return direction === 'undo' ? 'Nothing to undo.' : 'Nothing to redo.';
+                  return `${direction === 'undo' ? 'Undid' : 'Redid'}: ${r.report.entity} ${r.report.action === 'create' ? 'restored' : r.report.action === 'delete' ? 'removed' : 'changed back'}.`;
+                }}
+              />
+            ) : null}
+            <ErrorMessage error={timeline.error} context="Loading the timeline" />
             {utterances ? (
               <UtteranceList
                 demonstrationId={demo.id}

@@ -10,6 +10,7 @@ mod media;
 mod projects;
 mod streams;
 mod transcripts;
+mod undo;
 
 use crate::error::ApiError;
 use crate::openapi::ApiDoc;
@@ -33,6 +34,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(events::router())
         .merge(transcripts::router())
         .merge(jobs::router())
+        .merge(undo::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))

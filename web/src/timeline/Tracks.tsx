@@ -1,0 +1,212 @@
+// The tiers under one time axis: a ruler (time and frame), the key states,
+// the utterances (drag on empty space to create one, drag an edge to resize,
+// the body to move; edges snap to key states and to other boundaries unless
+// Alt is held), the alignment brackets, and every label tier.
+import { useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
+import type { Alignment, Label, Utterance } from '../api/client';
+import { msToX, snap, timeAndFrame, xToMs, type Scale } from './time';
+
+const SNAP_PX = 8;
+const MIN_LENGTH_MS = 100;
+
+interface Drag {
+  kind: 'create' | 'start' | 'end' | 'move';
+  id: string | null;
+  grabMs: number;
+  startMs: number;
+  endMs: number;
+  moved: boolean;
+}
+
+interface Props {
+  durationMs: number;
+  fps: number | null;
+  scale: Scale;
+  currentMs: number;
+  utterances: Utterance[];
+  stateTimes: number[];
+  alignments: Alignment[];
+  labels: Label[];
+  selectedId: string | null;
+  /** A segment being typed with the keyboard: where it started. */
+  segmentStartMs: number | null;
+  onSeek: (ms: number) => void;
+  onSelect: (id: string | null) => void;
+  onCreate: (startMs: number, endMs: number) => void;
+  onRetime: (u: Utterance, startMs: number, endMs: number) => void;
+}
+
+function rulerStep(pxPerSec: number): number {
+  const steps = [0.1, 0.2, 0.5, 1, 2, 5, 10, 15, 30, 60, 120, 300];
+  return steps.find((s) => s * pxPerSec >= 90) ?? 600;
+}
+
+export function Tracks(p: Props) {
+  const tier = useRef<HTMLDivElement>(null);
+  const [drag, setDrag] = useState<Drag | null>(null);
+  const width = Math.max(1, msToX(p.durationMs, p.scale));
+  const x = (ms: number) => `${String(msToX(ms, p.scale))}px`;
+  const w = (a: number, b: number) => `${String(Math.max(2, msToX(b, p.scale) - msToX(a, p.scale)))}px`;
+
+  const msAt = (e: ReactPointerEvent) => {
+    const rect = tier.current?.getBoundingClientRect();
+    return Math.min(p.durationMs, xToMs(e.clientX - (rect?.left ?? 0), p.scale));
+  };
+  const targets = (except: string | null) => [
+    ...p.stateTimes,
+    ...p.utterances.filter((u) => u.id !== except).flatMap((u) => [u.start_ms, u.end_ms]),
+  ];
+  const snapped = (ms: number, e: ReactPointerEvent, except: string | null) =>
+    e.altKey ? ms : snap(ms, targets(except), SNAP_PX, p.scale);
+
+  const begin = (e: ReactPointerEvent, kind: Drag['kind'], u: Utterance | null) => {
+    if (e.button !== 0) return;
+    e.stopPropagation();
+    e.preventDefault();
+    tier.current?.setPointerCapture(e.pointerId);
+    const at = msAt(e);
+    const startMs = u?.start_ms ?? snapped(at, e, null);
+    setDrag({ kind, id: u?.id ?? null, grabMs: at, startMs, endMs: u?.end_ms ?? startMs, moved: false });
+    if (u) p.onSelect(u.id);
+  };
+
+  const move = (e: ReactPointerEvent) => {
+    if (!drag) return;
+    const at = msAt(e);
+    const d = { ...drag, moved: drag.moved || Math.abs(at - drag.grabMs) > 0 };
+    const original = p.utterances.find((u) => u.id === drag.id);
+    if (drag.kind === 'create') d.endMs = snapped(at, e, null);
+    else if (drag.kind === 'start' && original) d.startMs = Math.min(snapped(at, e, drag.id), original.end_ms - MIN_LENGTH_MS);
+    else if (drag.kind === 'end' && original) d.endMs = Math.max(snapped(at, e, drag.id), original.start_ms + MIN_LENGTH_MS);
+    else if (drag.kind === 'move' && original) {
+      const length = original.end_ms - original.start_ms;
+      const start = Math.max(0, original.start_ms + at - drag.grabMs);
+      const snappedStart = snapped(start, e, drag.id);
+      d.startMs = snappedStart;
+      d.endMs = snappedStart + length;
+    }
+    setDrag(d);
+  };
+
+  const end = (e: ReactPointerEvent) => {
+    if (!drag) return;
+    tier.current?.releasePointerCapture(e.pointerId);
+    setDrag(null);
+    const [a, b] = drag.startMs <= drag.endMs ? [drag.startMs, drag.endMs] : [drag.endMs, drag.startMs];
+    if (drag.kind === 'create') {
+      if (b - a >= MIN_LENGTH_MS) p.onCreate(a, b);
+      else {
+        p.onSelect(null);
+        p.onSeek(drag.grabMs);
+      }
+      return;
+    }
+    const u = p.utterances.find((x) => x.id === drag.id);
+    if (!u) return;
+    if (!drag.moved) p.onSeek(u.start_ms);
+    else if (a !== u.start_ms || b !== u.end_ms) p.onRetime(u, a, b);
+  };
+
+  const shown = (u: Utterance): [number, number] =>
+    drag?.id === u.id ? [Math.min(drag.startMs, drag.endMs), Math.max(drag.startMs, drag.endMs)] : [u.start_ms, u.end_ms];
+  const stateMs = (i: number) => p.stateTimes[Math.min(Math.max(0, i), p.stateTimes.length - 1)] ?? 0;
+  const step = rulerStep(p.scale.pxPerSec);
+  const ticks = Array.from({ length: Math.floor(p.durationMs / 1000 / step) + 1 }, (_, i) => i * step * 1000);
+  const labelTiers = [...new Set(p.labels.map((l) => l.tier))].sort();
+  const byUtterance = new Map(p.utterances.map((u) => [u.id, u]));
+
+  return (
+    <div className="tracks" style={{ width: `${String(width)}px` }} data-testid="tracks">
+      <div className="tier ruler" aria-hidden="true">
+        {ticks.map((t) => (
+          <span key={t} className="tick" style={{ left: x(t) }}>
+            {timeAndFrame(t, p.fps)}
+          </span>
+        ))}
+      </div>
+      <div className="tier states" data-testid="tier-states" title="Key states">
+        {p.stateTimes.map((t, i) => (
+          <span key={i} className="key-state" data-testid="key-state" data-ms={t} style={{ left: x(t) }} title={`state ${String(i)} at ${timeAndFrame(t, p.fps)}`}>
+            {i}
+          </span>
+        ))}
+      </div>
+      <div
+        ref={tier}
+        className="tier utterances"
+        data-testid="tier-utterances"
+        title="Drag to create an utterance; drag edges to resize (Alt: no snapping)"
+        onPointerDown={(e) => {
+          begin(e, 'create', null);
+        }}
+        onPointerMove={move}
+        onPointerUp={end}
+      >
+        {p.utterances.map((u) => {
+          const [a, b] = shown(u);
+          const classes = ['block', u.id === p.selectedId ? 'selected' : '', u.proposed ? 'proposed' : ''].filter(Boolean).join(' ');
+          return (
+            <div
+              key={u.id}
+              className={classes}
+              data-testid="utterance-block"
+              data-utterance-id={u.id}
+              data-start-ms={a}
+              data-end-ms={b}
+              style={{ left: x(a), width: w(a, b) }}
+              title={`${u.text || '(no text yet)'} — ${timeAndFrame(a, p.fps)} to ${timeAndFrame(b, p.fps)}`}
+              onPointerDown={(e) => {
+                begin(e, 'move', u);
+              }}
+            >
+              <span className="edge start" data-testid="edge-start" onPointerDown={(e) => { begin(e, 'start', u); }} />
+              <span className="text">{u.text || '…'}</span>
+              <span className="edge end" data-testid="edge-end" onPointerDown={(e) => { begin(e, 'end', u); }} />
+            </div>
+          );
+        })}
+        {drag?.kind === 'create' ? (
+          <div className="block preview" style={{ left: x(Math.min(drag.startMs, drag.endMs)), width: w(Math.min(drag.startMs, drag.endMs), Math.max(drag.startMs, drag.endMs)) }} />
+        ) : null}
+        {p.segmentStartMs !== null ? (
+          <div className="block preview recording" data-testid="segment-recording" style={{ left: x(p.segmentStartMs), width: w(p.segmentStartMs, Math.max(p.segmentStartMs, p.currentMs)) }} />
+        ) : null}
+      </div>
+      <div className="tier alignments" data-testid="tier-alignments" title="Which states each utterance describes">
+        {p.alignments.map((al) => {
+          const a = stateMs(al.start_index);
+          const b = stateMs(al.end_index);
+          const u = byUtterance.get(al.utterance_id);
+          return (
+            <span
+              key={al.id}
+              className={`bracket${al.utterance_id === p.selectedId ? ' selected' : ''}`}
+              data-testid="alignment-bracket"
+              data-utterance-id={al.utterance_id}
+              data-start-index={al.start_index}
+              data-end-index={al.end_index}
+              style={{ left: x(a), width: w(a, b) }}
+              title={`${u?.text ?? ''}: states ${String(al.start_index)}–${String(al.end_index)}`}
+            />
+          );
+        })}
+      </div>
+      {labelTiers.map((name) => (
+        <div key={name} className="tier labels" data-testid="tier-labels" data-tier={name} title={`Labels: ${name}`}>
+          <span className="tier-name">{name}</span>
+          {p.labels
+            .filter((l) => l.tier === name)
+            .map((l) => {
+              const [a, b] = l.unit === 'state' ? [stateMs(l.start), stateMs(l.end)] : [l.start, l.end];
+              return (
+                <span key={l.id} className="label" style={{ left: x(a), width: w(a, b) }} title={`${l.value} (${l.source})`}>
+                  {l.value}
+                </span>
+              );
+            })}
+        </div>
+      ))}
+      <div className="playhead" style={{ left: x(p.currentMs) }} data-testid="playhead" />
+    </div>
+  );
+}
