@@ -153,3 +153,62 @@ impl WriteTx {
         .await
     }
 }
+
+/// A project's frame grammar as the history keeps it.
+#[derive(serde::Serialize)]
+struct GrammarText<'a> {
+    text: Option<&'a str>,
+}
+
+impl Store {
+    /// The project's frame grammar text; `None` means the default grammar.
+    pub async fn frame_grammar(&self, project_id: &str) -> Result<Option<String>> {
+        self.project(project_id).await?;
+        let (text,): (Option<String>,) =
+            sqlx::query_as("SELECT frame_grammar FROM project WHERE id = ?")
+                .bind(project_id)
+                .fetch_one(&self.read)
+                .await?;
+        Ok(text)
+    }
+}
+
+impl WriteTx {
+    /// Replaces the project's frame grammar (`None`: back to the default).
+    /// The caller has checked that the text parses.
+    pub async fn set_frame_grammar(&mut self, project_id: &str, text: Option<&str>) -> Result<()> {
+        fetch_project(&mut self.tx, project_id).await?;
+        if text.is_some_and(|t| t.len() > 1_000_000) {
+            return Err(StorageError::invalid(
+                "text",
+                "a frame grammar is limited to 1 MB",
+            ));
+        }
+        let (before,): (Option<String>,) =
+            sqlx::query_as("SELECT frame_grammar FROM project WHERE id = ?")
+                .bind(project_id)
+                .fetch_one(&mut *self.tx)
+                .await?;
+        sqlx::query("UPDATE project SET frame_grammar = ?, updated_at = ? WHERE id = ?")
+            .bind(text)
+            .bind(now())
+            .bind(project_id)
+            .execute(&mut *self.tx)
+            .await?;
+        let scope = Scope {
+            project_id: Some(project_id),
+            demonstration_id: None,
+        };
+        self.record(
+            scope,
+            "frame_grammar",
+            project_id,
+            EventAction::Update,
+            Some(&GrammarText {
+                text: before.as_deref(),
+            }),
+            Some(&GrammarText { text }),
+        )
+        .await
+    }
+}

@@ -21,6 +21,7 @@ pub mod commands;
 pub mod error;
 pub mod extract;
 pub mod failpoint;
+pub mod frame_grammar;
 pub mod jobs;
 pub mod learning;
 pub mod media_probe;

@@ -22,7 +22,8 @@ pub struct TranscriptImport {
     pub tiers: Vec<String>,
     /// The tier taken as the utterances, if any.
     pub utterance_tier: Option<String>,
-    /// Utterances given a verb frame from the file's frame tier.
+    /// Utterances given a verb frame from the file's frame tier (the others
+    /// get theirs from the project's frame grammar, where it parses them).
     pub frames: usize,
 }
 
@@ -62,6 +63,7 @@ pub async fn import(
         .and_then(|v| v.as_str().map(str::to_owned))
         .unwrap_or_default();
     let source = format!("imported:{format}");
+    let grammar = crate::frame_grammar::demonstration_grammar(store, demonstration_id).await?;
     let mut tx = store.write(actor).await?;
     let (mut utterances, mut labels, mut frames) = (0, 0, 0);
     if let Some(tier) = split.utterances {
@@ -74,6 +76,8 @@ pub async fn import(
                 .find(|f| s.start_ms <= f.start_ms && f.end_ms <= s.end_ms)
                 .and_then(|f| VerbFrame::parse(&f.text).ok());
             frames += usize::from(frame.is_some());
+            // Without a frame in the file, the project's grammar reads one.
+            let frame = frame.or_else(|| crate::frame_grammar::frame_of(&grammar, &s.text));
             tx.create_utterance(
                 demonstration_id,
                 NewUtterance {

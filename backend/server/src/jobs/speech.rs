@@ -135,12 +135,16 @@ async fn propose(
             None => break,
         }
     }
+    let grammar = crate::frame_grammar::demonstration_grammar(&ctx.store, id)
+        .await
+        .map_err(|e| JobError::Failed(e.message()))?;
     let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
     for u in stale {
         tx.delete_utterance(&u.id, u.revision).await?;
     }
     let mut ids = Vec::new();
     for (start_ms, end_ms, text) in proposals {
+        let verb_frame = crate::frame_grammar::frame_of(&grammar, &text);
         let u = tx
             .create_utterance(
                 id,
@@ -150,7 +154,7 @@ async fn propose(
                     text,
                     speaker: String::new(),
                     source,
-                    verb_frame: None,
+                    verb_frame,
                     proposed: true,
                 },
             )

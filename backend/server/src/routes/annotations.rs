@@ -58,7 +58,8 @@ async fn list_utterances(
     ))
 }
 
-/// Add an utterance.
+/// Add an utterance. Without a `verb_frame`, the project's frame grammar
+/// parses one from the text (none when it cannot).
 #[utoipa::path(post, path = "/demonstrations/{id}/utterances", tag = "utterances",
     params(("id" = String, Path)), request_body = NewUtterance,
     responses((status = 201, body = Utterance, headers(("ETag" = String))), (status = 400, body = Problem), (status = 404, body = Problem)))]
@@ -66,15 +67,21 @@ async fn create_utterance(
     State(app): State<AppState>,
     Path(id): Path<String>,
     Actor(actor): Actor,
-    ApiJson(new): ApiJson<NewUtterance>,
+    ApiJson(mut new): ApiJson<NewUtterance>,
 ) -> ApiResult<Response> {
+    // No frame given: the project's frame grammar reads one from the text.
+    if new.verb_frame.is_none() && !new.text.trim().is_empty() {
+        let grammar = crate::frame_grammar::demonstration_grammar(&app.store, &id).await?;
+        new.verb_frame = crate::frame_grammar::frame_of(&grammar, &new.text);
+    }
     let mut tx = app.store.write(&actor).await?;
     let u = tx.create_utterance(&id, new).await?;
     tx.commit().await?;
     Ok(versioned(StatusCode::CREATED, u.revision, u))
 }
 
-/// Change an utterance's times, text, speaker or verb frame.
+/// Change an utterance's times, text, speaker or verb frame. New text without
+/// a `verb_frame` is parsed again with the project's frame grammar.
 #[utoipa::path(patch, path = "/utterances/{id}", tag = "utterances", request_body = UtterancePatch,
     params(("id" = String, Path), ("If-Match" = String, Header)),
     responses((status = 200, body = Utterance), (status = 400, body = Problem), (status = 412, body = Problem), (status = 428, body = Problem)))]
@@ -83,8 +90,16 @@ async fn update_utterance(
     Path(id): Path<String>,
     IfMatch(revision): IfMatch,
     Actor(actor): Actor,
-    ApiJson(patch): ApiJson<UtterancePatch>,
+    ApiJson(mut patch): ApiJson<UtterancePatch>,
 ) -> ApiResult<Response> {
+    // New text without a frame: read the frame again from the new text.
+    if let (Some(text), None) = (&patch.text, &patch.verb_frame) {
+        let current = app.store.utterance(&id).await?;
+        let grammar =
+            crate::frame_grammar::demonstration_grammar(&app.store, &current.demonstration_id)
+                .await?;
+        patch.verb_frame = Some(crate::frame_grammar::frame_of(&grammar, text));
+    }
     let mut tx = app.store.write(&actor).await?;
     let u = tx.update_utterance(&id, revision, patch).await?;
     tx.commit().await?;

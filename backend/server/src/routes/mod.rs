@@ -5,6 +5,7 @@
 mod annotations;
 mod demonstrations;
 mod events;
+mod frame_grammar;
 mod jobs;
 mod media;
 mod projects;
@@ -35,6 +36,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(transcripts::router())
         .merge(jobs::router())
         .merge(undo::router())
+        .merge(frame_grammar::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))

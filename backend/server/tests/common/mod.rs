@@ -128,6 +128,10 @@ impl TestServer {
         self.send(req).await
     }
 
+    pub async fn put_json(&self, path: &str, body: serde_json::Value) -> Reply {
+        self.send(self.client.put(self.url(path)).json(&body)).await
+    }
+
     pub async fn put(&self, path: &str, content_type: &str, body: Vec<u8>) -> Reply {
         self.send(
             self.client
