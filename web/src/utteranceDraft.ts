@@ -1,4 +1,5 @@
 import type { Body, NewUtterance, Utterance } from './api/client';
+import { formatFrame, parseFrame, type VerbFrame } from './verbFrame';
 
 /** What the inline utterance form edits: strings, as the inputs hold them. */
 export interface UtteranceDraft {
@@ -6,19 +7,21 @@ export interface UtteranceDraft {
   end_ms: string;
   text: string;
   speaker: string;
+  /** The verb frame in its text form; empty for none (the server then parses the text). */
+  frame: string;
 }
 
-export function draftOf(u: Pick<Utterance, 'start_ms' | 'end_ms' | 'text' | 'speaker'>): UtteranceDraft {
-  return { start_ms: String(u.start_ms), end_ms: String(u.end_ms), text: u.text, speaker: u.speaker };
+export function draftOf(u: Pick<Utterance, 'start_ms' | 'end_ms' | 'text' | 'speaker' | 'verb_frame'>): UtteranceDraft {
+  return { start_ms: String(u.start_ms), end_ms: String(u.end_ms), text: u.text, speaker: u.speaker, frame: formatFrame(u.verb_frame) };
 }
 
 export function newDraftAt(ms: number): UtteranceDraft {
   const start = Math.max(0, Math.round(ms));
-  return { start_ms: String(start), end_ms: String(start + 1000), text: '', speaker: '' };
+  return { start_ms: String(start), end_ms: String(start + 1000), text: '', speaker: '', frame: '' };
 }
 
 export type DraftResult =
-  | { ok: true; value: { start_ms: number; end_ms: number; text: string; speaker: string } }
+  | { ok: true; value: { start_ms: number; end_ms: number; text: string; speaker: string; frame: VerbFrame | null } }
   | { ok: false; field: keyof UtteranceDraft; message: string };
 
 export function validateDraft(d: UtteranceDraft): DraftResult {
@@ -34,12 +37,26 @@ export function validateDraft(d: UtteranceDraft): DraftResult {
   if (end < start) return { ok: false, field: 'end_ms', message: 'End must not be before start' };
   const text = d.text.trim();
   if (text === '') return { ok: false, field: 'text', message: 'Text must not be empty' };
-  return { ok: true, value: { start_ms: start, end_ms: end, text, speaker: d.speaker.trim() } };
+  let frame: VerbFrame | null = null;
+  if (d.frame.trim() !== '') {
+    const parsed = parseFrame(d.frame);
+    if (!parsed.ok) return { ok: false, field: 'frame', message: `Verb frame: ${parsed.message}` };
+    frame = parsed.frame;
+  }
+  return { ok: true, value: { start_ms: start, end_ms: end, text, speaker: d.speaker.trim(), frame } };
 }
 
-export function newUtteranceOf(v: { start_ms: number; end_ms: number; text: string; speaker: string }): Body<NewUtterance> {
+export function newUtteranceOf(v: {
+  start_ms: number;
+  end_ms: number;
+  text: string;
+  speaker: string;
+  frame?: VerbFrame | null;
+}): Body<NewUtterance> {
   const body: Body<NewUtterance> = { start_ms: v.start_ms, end_ms: v.end_ms, text: v.text, source: 'typed' };
   if (v.speaker) body.speaker = v.speaker;
+  // No frame: the server reads one from the text with the project's grammar.
+  if (v.frame) body.verb_frame = v.frame;
   return body;
 }
 

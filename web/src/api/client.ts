@@ -35,6 +35,10 @@ export type Label = Schemas['Label'];
 export type LabelPage = Schemas['LabelPage'];
 export type Peaks = Schemas['Peaks'];
 export type UndoResult = Schemas['UndoResult'];
+export type GrammarView = Schemas['GrammarView'];
+export type GrammarCheck = Schemas['GrammarCheck'];
+export type TryResult = Schemas['TryResult'];
+export type ApplyResult = Schemas['ApplyResult'];
 export type TranscriptFormatName = 'auto' | 'vtt' | 'srt' | 'eaf' | 'textgrid';
 
 type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
@@ -84,6 +88,11 @@ export const routes = {
   updateAlignment: route('patch', '/api/v1/alignments/{id}'),
   listLabels: route('get', '/api/v1/demonstrations/{id}/labels'),
   undo: route('post', '/api/v1/demonstrations/{id}/undo'),
+  getFrameGrammar: route('get', '/api/v1/projects/{id}/frame-grammar'),
+  putFrameGrammar: route('put', '/api/v1/projects/{id}/frame-grammar'),
+  checkFrameGrammar: route('post', '/api/v1/frame-grammar/check'),
+  tryFrameGrammar: route('post', '/api/v1/projects/{id}/frame-grammar/try'),
+  applyFrameGrammar: route('post', '/api/v1/projects/{id}/frame-grammar/apply'),
   redo: route('post', '/api/v1/demonstrations/{id}/redo'),
   importTranscript: route('post', '/api/v1/demonstrations/{id}/transcripts'),
   createJob: route('post', '/api/v1/jobs'),
@@ -380,6 +389,24 @@ export class ApiClient {
   /** Undoes (or redoes) this client's actor's last edit on the demonstration's annotations. */
   undo(demonstrationId: string, direction: 'undo' | 'redo'): Promise<UndoResult> {
     return this.request(direction === 'undo' ? routes.undo : routes.redo, { params: { id: demonstrationId } });
+  }
+
+  // Frame grammars
+  getFrameGrammar(projectId: string): Promise<GrammarView> {
+    return this.request(routes.getFrameGrammar, { params: { id: projectId } });
+  }
+  /** Saves the grammar (`null`: back to the default); a bad one rejects with its line and column. */
+  putFrameGrammar(projectId: string, text: string | null): Promise<GrammarView> {
+    return this.request(routes.putFrameGrammar, { params: { id: projectId }, json: { text } });
+  }
+  checkFrameGrammar(text: string): Promise<GrammarCheck> {
+    return this.request(routes.checkFrameGrammar, { json: { text } });
+  }
+  tryFrameGrammar(projectId: string, sentence: string, grammar?: string): Promise<TryResult> {
+    return this.request(routes.tryFrameGrammar, { params: { id: projectId }, json: { sentence, grammar: grammar ?? null } });
+  }
+  applyFrameGrammar(projectId: string): Promise<ApplyResult> {
+    return this.request(routes.applyFrameGrammar, { params: { id: projectId } });
   }
 
   // Jobs

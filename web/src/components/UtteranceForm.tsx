@@ -13,7 +13,7 @@ interface Props {
   invalidField?: keyof UtteranceDraft | null;
 }
 
-/** The inline form of one utterance: start, end, text, speaker. */
+/** The inline form of one utterance: start, end, text, speaker, verb frame. */
 export function UtteranceForm({ idPrefix, draft, onChange, onSubmit, onCancel, onDelete, busy, submitLabel = 'Save', invalidField }: Props) {
   const field = (name: keyof UtteranceDraft, label: string, type: 'number' | 'text') => {
     const id = `${idPrefix}-${name}`;
@@ -45,6 +45,7 @@ export function UtteranceForm({ idPrefix, draft, onChange, onSubmit, onCancel, o
       {field('end_ms', 'End (ms)', 'number')}
       {field('text', 'Text', 'text')}
       {field('speaker', 'Speaker', 'text')}
+      {field('frame', 'Verb frame (empty: read from the text)', 'text')}
       <div className="actions">
         <button type="submit" disabled={busy} data-testid="save-utterance">
           {submitLabel}

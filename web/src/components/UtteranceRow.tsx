@@ -2,6 +2,7 @@ import { useState } from 'react';
 import { ApiError, api, etagOf, type Utterance } from '../api/client';
 import { formatClock } from '../format';
 import { draftOf, validateDraft, type UtteranceDraft } from '../utteranceDraft';
+import { formatFrame } from '../verbFrame';
 import { ErrorMessage } from './ErrorMessage';
 import { UtteranceForm } from './UtteranceForm';
 
@@ -63,7 +64,11 @@ export function UtteranceRow({ utterance: u, onSeek, onSaved, onDeleted, onReloa
     setInvalidField(null);
     setBusy(true);
     try {
-      const updated = await api.updateUtterance(u.id, etagOf(u), result.value);
+      const v = result.value;
+      const patch: Parameters<typeof api.updateUtterance>[2] = { start_ms: v.start_ms, end_ms: v.end_ms, text: v.text, speaker: v.speaker };
+      // A frame typed or changed by hand is sent; otherwise new text is parsed by the server.
+      if (draft.frame.trim() !== draftOf(u).frame) patch.verb_frame = v.frame;
+      const updated = await api.updateUtterance(u.id, etagOf(u), patch);
       close();
       onSaved(updated);
     } catch (e) {
@@ -164,6 +169,15 @@ export function UtteranceRow({ utterance: u, onSeek, onSaved, onDeleted, onReloa
       <span className="speaker" data-testid="utterance-speaker">
         {u.speaker}
       </span>
+      {u.verb_frame ? (
+        <span className="frame" data-testid="utterance-frame">
+          {formatFrame(u.verb_frame)}
+        </span>
+      ) : u.text.trim() ? (
+        <span className="badge unparsed" data-testid="utterance-unparsed" title="The project's frame grammar cannot parse this text; edit it or type a frame">
+          unparsed
+        </span>
+      ) : null}
       <span className="source badge">{u.source}</span>
       {u.proposed ? (
         <>

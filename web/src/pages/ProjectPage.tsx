@@ -3,6 +3,7 @@ import { Link } from 'react-router-dom';
 import { api, type Project } from '../api/client';
 import { DemonstrationList } from '../components/DemonstrationList';
 import { ErrorMessage } from '../components/ErrorMessage';
+import { FrameGrammarEditor } from '../components/FrameGrammarEditor';
 import { LoadMore } from '../components/LoadMore';
 import { UploadForm } from '../components/UploadForm';
 import { usePaged } from '../hooks/usePaged';
@@ -44,6 +45,7 @@ export function ProjectPage({ projectId }: { projectId: string }) {
         <LoadMore nextCursor={nextCursor} loading={loading} onLoadMore={loadMore} />
       </section>
       <UploadForm projectId={projectId} onUploaded={prepend} />
+      <FrameGrammarEditor projectId={projectId} />
     </div>
   );
 }
