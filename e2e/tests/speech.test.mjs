@@ -55,13 +55,14 @@ test('recognise the sample speech, then accept and reject proposals', { timeout:
     const acceptedId = await rows.nth(0).getAttribute('data-utterance-id');
     const rejectedId = await rows.nth(1).getAttribute('data-utterance-id');
     await rows.nth(0).getByTestId('accept-utterance').click();
-    await page.locator(`[data-utterance-id="${acceptedId}"]:not(:has([data-testid="utterance-proposed"]))`).waitFor();
-    await page.locator(`[data-utterance-id="${rejectedId}"]`).getByTestId('reject-utterance').click();
-    await page.locator(`[data-utterance-id="${rejectedId}"]`).waitFor({ state: 'detached' });
+    const row = (id) => `[data-testid="utterance-row"][data-utterance-id="${id}"]`;
+    await page.locator(`${row(acceptedId)}:not(:has([data-testid="utterance-proposed"]))`).waitFor();
+    await page.locator(row(rejectedId)).getByTestId('reject-utterance').click();
+    await page.locator(row(rejectedId)).waitFor({ state: 'detached' });
     await page.reload();
     await page.getByTestId('utterance-list').waitFor();
     assert.equal(await page.locator(`[data-utterance-id="${rejectedId}"]`).count(), 0);
-    assert.equal(await page.locator(`[data-utterance-id="${acceptedId}"] [data-testid="utterance-proposed"]`).count(), 0);
+    assert.equal(await page.locator(`${row(acceptedId)} [data-testid="utterance-proposed"]`).count(), 0);
     const after = (await apiJson(server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demo.id)}/utterances`)).items;
     assert.equal(after.find((x) => x.id === acceptedId)?.proposed, false);
     await page.close();

@@ -45,7 +45,7 @@ export function UtteranceForm({ idPrefix, draft, onChange, onSubmit, onCancel, o
       {field('end_ms', 'End (ms)', 'number')}
       {field('text', 'Text', 'text')}
       {field('speaker', 'Speaker', 'text')}
-      {field('frame', 'Verb frame (empty: read from the text)', 'text')}
+      {field('frame', 'Verb frame (blank: from the words)', 'text')}
       <div className="actions">
         <button type="submit" disabled={busy} data-testid="save-utterance">
           {submitLabel}
