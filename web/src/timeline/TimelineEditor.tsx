@@ -42,7 +42,20 @@ export function TimelineEditor(p: Props) {
   const [help, setHelp] = useState(false);
   const [notice, setNotice] = useState<string | null>(null);
   const [error, setError] = useState<unknown>(null);
+  // The scrolled view, in px: [left, width]; updated once per animation frame.
+  const [view, setView] = useState<[number, number]>([0, 1400]);
   const scale = { pxPerSec: pxPerSec ?? 100 };
+  const measure = useCallback(() => {
+    const el = scroller.current;
+    if (el) setView([el.scrollLeft, el.clientWidth]);
+  }, []);
+  useEffect(() => {
+    measure();
+    window.addEventListener('resize', measure);
+    return () => {
+      window.removeEventListener('resize', measure);
+    };
+  }, [measure, pxPerSec]);
 
   // Fit the whole demonstration into the view at first.
   useEffect(() => {
@@ -245,6 +258,9 @@ export function TimelineEditor(p: Props) {
       <div
         className="timeline-scroll"
         ref={scroller}
+        onScroll={() => {
+          requestAnimationFrame(measure);
+        }}
         onWheel={(e) => {
           if (!e.ctrlKey) return;
           e.preventDefault();
@@ -262,6 +278,11 @@ export function TimelineEditor(p: Props) {
           alignments={p.alignments}
           labels={p.labels}
           selectedId={selectedId}
+          visibleMs={[
+            Math.max(0, ((view[0] - view[1]) / scale.pxPerSec) * 1000),
+            ((view[0] + 2 * view[1]) / scale.pxPerSec) * 1000,
+          ]}
+          viewWidthPx={view[1]}
           segmentStartMs={segmentStart}
           onSeek={(ms) => p.player.current?.seekMs(ms)}
           onSelect={setSelectedId}

@@ -28,6 +28,10 @@ interface Props {
   alignments: Alignment[];
   labels: Label[];
   selectedId: string | null;
+  /** The time range in view (with a margin): only what overlaps it is drawn. */
+  visibleMs: [number, number];
+  /** The view's width in px, to thin out key-state marks that would overlap. */
+  viewWidthPx: number;
   /** A segment being typed with the keyboard: where it started. */
   segmentStartMs: number | null;
   onSeek: (ms: number) => void;
@@ -110,10 +114,20 @@ export function Tracks(p: Props) {
   const shown = (u: Utterance): [number, number] =>
     drag?.id === u.id ? [Math.min(drag.startMs, drag.endMs), Math.max(drag.startMs, drag.endMs)] : [u.start_ms, u.end_ms];
   const stateMs = (i: number) => p.stateTimes[Math.min(Math.max(0, i), p.stateTimes.length - 1)] ?? 0;
+  // Windowing: long demonstrations have thousands of items; draw the ones in view.
+  const [from, to] = p.visibleMs;
+  const inView = (a: number, b: number) => b >= from && a <= to;
   const step = rulerStep(p.scale.pxPerSec);
-  const ticks = Array.from({ length: Math.floor(p.durationMs / 1000 / step) + 1 }, (_, i) => i * step * 1000);
+  const firstTick = Math.max(0, Math.floor(from / 1000 / step));
+  const lastTick = Math.min(Math.floor(p.durationMs / 1000 / step), Math.ceil(to / 1000 / step));
+  const ticks = Array.from({ length: Math.max(0, lastTick - firstTick + 1) }, (_, i) => (firstTick + i) * step * 1000);
   const labelTiers = [...new Set(p.labels.map((l) => l.tier))].sort();
   const byUtterance = new Map(p.utterances.map((u) => [u.id, u]));
+  const visibleStates = p.stateTimes.flatMap((t, i) => (inView(t, t) ? [i] : []));
+  // At most one key-state mark per 8 px of view: thin out the rest.
+  const every = Math.max(1, Math.ceil(visibleStates.length / Math.max(1, p.viewWidthPx / 8)));
+  const shownStates = visibleStates.filter((_, k) => k % every === 0);
+  const shownUtterances = p.utterances.filter((u) => inView(u.start_ms, u.end_ms) || drag?.id === u.id || u.id === p.selectedId);
 
   return (
     <div className="tracks" style={{ width: `${String(width)}px` }} data-testid="tracks">
@@ -125,11 +139,14 @@ export function Tracks(p: Props) {
         ))}
       </div>
       <div className="tier states" data-testid="tier-states" title="Key states">
-        {p.stateTimes.map((t, i) => (
-          <span key={i} className="key-state" data-testid="key-state" data-ms={t} style={{ left: x(t) }} title={`state ${String(i)} at ${timeAndFrame(t, p.fps)}`}>
-            {i}
-          </span>
-        ))}
+        {shownStates.map((i) => {
+          const t = p.stateTimes[i] ?? 0;
+          return (
+            <span key={i} className="key-state" data-testid="key-state" data-ms={t} style={{ left: x(t) }} title={`state ${String(i)} at ${timeAndFrame(t, p.fps)}`}>
+              {i}
+            </span>
+          );
+        })}
       </div>
       <div
         ref={tier}
@@ -142,7 +159,7 @@ export function Tracks(p: Props) {
         onPointerMove={move}
         onPointerUp={end}
       >
-        {p.utterances.map((u) => {
+        {shownUtterances.map((u) => {
           const [a, b] = shown(u);
           const classes = ['block', u.id === p.selectedId ? 'selected' : '', u.proposed ? 'proposed' : ''].filter(Boolean).join(' ');
           return (
@@ -176,6 +193,7 @@ export function Tracks(p: Props) {
         {p.alignments.map((al) => {
           const a = stateMs(al.start_index);
           const b = stateMs(al.end_index);
+          if (!inView(a, b)) return null;
           const u = byUtterance.get(al.utterance_id);
           return (
             <span
@@ -198,6 +216,7 @@ export function Tracks(p: Props) {
             .filter((l) => l.tier === name)
             .map((l) => {
               const [a, b] = l.unit === 'state' ? [stateMs(l.start), stateMs(l.end)] : [l.start, l.end];
+              if (!inView(a, b)) return null;
               return (
                 <span key={l.id} className="label" style={{ left: x(a), width: w(a, b) }} title={`${l.value} (${l.source})`}>
                   {l.value}
