@@ -249,6 +249,28 @@ pub fn peaks(ffmpeg: &Path, file: &Path, per_second: u32) -> std::io::Result<Vec
     Ok(out)
 }
 
+/// One frame of `file` at `t_ms` as a JPEG `width` pixels wide (height to
+/// scale), for the editor's thumbnail strip.
+pub fn thumbnail(ffmpeg: &Path, file: &Path, t_ms: i64, width: u32) -> std::io::Result<Vec<u8>> {
+    let out = Command::new(ffmpeg)
+        .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-ss"])
+        .arg(format!("{:.3}", t_ms.max(0) as f64 / 1000.0))
+        .arg("-i")
+        .arg(file)
+        .args(["-frames:v", "1", "-vf"])
+        .arg(format!("scale={width}:-2"))
+        .args(["-f", "image2", "-c:v", "mjpeg", "-q:v", "5", "pipe:1"])
+        .stdin(Stdio::null())
+        .output()?;
+    if !out.status.success() || out.stdout.is_empty() {
+        return Err(std::io::Error::other(format!(
+            "ffmpeg made no frame at {t_ms} ms: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        )));
+    }
+    Ok(out.stdout)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -301,5 +323,8 @@ mod tests {
         assert!((19..=21).contains(&w.len()), "{}", w.len());
         assert!(w[2..8].iter().all(|&x| x < 0.05), "{w:?}");
         assert!(w[12..18].iter().all(|&x| x > 0.3), "{w:?}");
+        let jpeg = thumbnail(&ffmpeg, &clip, 1500, 64).unwrap();
+        assert_eq!(&jpeg[..2], &[0xFF, 0xD8], "a JPEG");
+        assert!(thumbnail(&ffmpeg, &dir.path().join("missing.webm"), 0, 64).is_err());
     }
 }

@@ -1,7 +1,7 @@
 // The timeline editor on a sample demonstration: a new utterance typed with
 // the keyboard while the video plays, its end edge dragged onto a key state
 // (it snaps), aligned to the states it covers, then undo and redo, also
-// after a reload.
+// after a reload; the help overlay and the thumbnail strip.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
 import { launchBrowser } from '../lib/browser.mjs';
@@ -105,5 +105,17 @@ test('keyboard segmentation, snapping, aligning, undo and redo', { timeout: 180_
     await page.keyboard.press('?');
     await page.getByTestId('help-overlay').getByText('undo your last edit').waitFor();
     await page.keyboard.press('Escape');
+    await page.getByTestId('help-overlay').waitFor({ state: 'detached' });
+    await page.locator('h1').click();
+
+    // Zoomed in, the key states get thumbnails of the video (made by the server).
+    await page.keyboard.press('+');
+    await page.keyboard.press('+');
+    const thumb = page.getByTestId('key-state-thumbnail').first();
+    await thumb.waitFor();
+    await page.waitForFunction(() => {
+      const img = document.querySelector('[data-testid="key-state-thumbnail"]');
+      return img && img.complete && img.naturalWidth > 0;
+    });
     await page.close();
   }));

@@ -1,6 +1,6 @@
 //! Derived facts about media: what ffprobe reads from a file (stored with
-//! its blob, so the editor knows the frame rate), and waveform peaks
-//! (computed once per file and rate, cached beside the blobs).
+//! its blob, so the editor knows the frame rate), waveform peaks and frame
+//! thumbnails (computed once, cached beside the blobs).
 
 use crate::error::ApiError;
 use std::path::PathBuf;
@@ -93,4 +93,48 @@ pub async fn peaks(store: &Store, sha256: &str, per_second: u32) -> Result<Vec<f
         }
     }
     Ok(computed)
+}
+
+/// A JPEG of the video's frame at `t_ms`, `width` px wide, from the cache or made now.
+pub async fn thumbnail(
+    store: &Store,
+    sha256: &str,
+    t_ms: i64,
+    width: u32,
+) -> Result<Vec<u8>, ApiError> {
+    let source = store.blobs().path(sha256)?;
+    let cache = store
+        .blobs()
+        .cache_dir()
+        .join("thumbnails")
+        .join(format!("{sha256}-{t_ms}-{width}.jpg"));
+    if let Ok(bytes) = tokio::fs::read(&cache).await {
+        return Ok(bytes);
+    }
+    let ffmpeg = video::find_ffmpeg().ok_or_else(|| {
+        ApiError::new(
+            axum::http::StatusCode::SERVICE_UNAVAILABLE,
+            "no-ffmpeg",
+            "ffmpeg is not installed, so the server cannot read frames (make run installs it)",
+        )
+    })?;
+    let jpeg = tokio::task::spawn_blocking(move || video::thumbnail(&ffmpeg, &source, t_ms, width))
+        .await
+        .map_err(|e| anyhow::anyhow!("thumbnailing crashed: {e}"))?
+        .map_err(|e| {
+            ApiError::new(
+                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+                "no-frame",
+                e.to_string(),
+            )
+        })?;
+    if let Some(dir) = cache.parent() {
+        let tmp = cache.with_extension("part");
+        if tokio::fs::create_dir_all(dir).await.is_ok()
+            && tokio::fs::write(&tmp, &jpeg).await.is_ok()
+        {
+            let _ = tokio::fs::rename(&tmp, &cache).await;
+        }
+    }
+    Ok(jpeg)
 }

@@ -83,6 +83,7 @@ export const routes = {
   listEvents: route('get', '/api/v1/demonstrations/{id}/events'),
   getStream: route('get', '/api/v1/demonstrations/{id}/streams/{name}'),
   getPeaks: route('get', '/api/v1/demonstrations/{id}/media/{kind}/peaks'),
+  getThumbnail: route('get', '/api/v1/demonstrations/{id}/media/video/thumbnail'),
   listAlignments: route('get', '/api/v1/demonstrations/{id}/alignments'),
   createAlignment: route('post', '/api/v1/demonstrations/{id}/alignments'),
   updateAlignment: route('patch', '/api/v1/alignments/{id}'),
@@ -350,6 +351,10 @@ export class ApiClient {
   /** Waveform peaks of a demonstration's video or audio, computed by the server. */
   getPeaks(demonstrationId: string, kind: MediaKind, perSecond = 100): Promise<Peaks> {
     return this.request(routes.getPeaks, { params: { id: demonstrationId, kind }, query: { per_second: perSecond } });
+  }
+  /** The URL of a JPEG of the video at `tMs` (made and cached by the server). */
+  thumbnailUrl(demonstrationId: string, tMs: number, width = 96): string {
+    return this.url(routes.getThumbnail, { id: demonstrationId }, { t_ms: Math.round(tMs), width });
   }
   /** Every alignment of a demonstration. */
   async listAllAlignments(demonstrationId: string): Promise<Alignment[]> {

@@ -1,7 +1,17 @@
-// The list of every shortcut, opened with `?`.
+// The list of every shortcut, opened with `?`, closed with Escape.
+import { useEffect } from 'react';
 import { SHORTCUTS } from './shortcuts';
 
 export function HelpOverlay({ onClose }: { onClose: () => void }) {
+  useEffect(() => {
+    const onKey = (e: KeyboardEvent) => {
+      if (e.key === 'Escape') onClose();
+    };
+    window.addEventListener('keydown', onKey);
+    return () => {
+      window.removeEventListener('keydown', onKey);
+    };
+  }, [onClose]);
   return (
     <div className="overlay" role="dialog" aria-modal="true" aria-labelledby="help-heading" data-testid="help-overlay" onClick={onClose}>
       <div

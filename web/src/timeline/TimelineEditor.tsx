@@ -283,6 +283,7 @@ export function TimelineEditor(p: Props) {
             ((view[0] + 2 * view[1]) / scale.pxPerSec) * 1000,
           ]}
           viewWidthPx={view[1]}
+          thumbnail={(ms) => api.thumbnailUrl(p.demonstrationId, ms, 128)}
           segmentStartMs={segmentStart}
           onSeek={(ms) => p.player.current?.seekMs(ms)}
           onSelect={setSelectedId}

@@ -32,12 +32,23 @@ interface Props {
   visibleMs: [number, number];
   /** The view's width in px, to thin out key-state marks that would overlap. */
   viewWidthPx: number;
+  /** The URL of a thumbnail of the video at a time (none: no thumbnail strip). */
+  thumbnail?: (ms: number) => string;
   /** A segment being typed with the keyboard: where it started. */
   segmentStartMs: number | null;
   onSeek: (ms: number) => void;
   onSelect: (id: string | null) => void;
   onCreate: (startMs: number, endMs: number) => void;
   onRetime: (u: Utterance, startMs: number, endMs: number) => void;
+}
+
+const THUMB_PX = 64;
+
+/** The smallest distance on screen between consecutive times. */
+function minGapPx(times: number[], s: Scale): number {
+  let gap = Infinity;
+  for (let i = 1; i < times.length; i++) gap = Math.min(gap, msToX((times[i] ?? 0) - (times[i - 1] ?? 0), s));
+  return gap;
 }
 
 function rulerStep(pxPerSec: number): number {
@@ -148,6 +159,25 @@ export function Tracks(p: Props) {
           );
         })}
       </div>
+      {p.thumbnail && shownStates.length > 0 && minGapPx(shownStates.map((i) => p.stateTimes[i] ?? 0), p.scale) >= THUMB_PX + 4 ? (
+        <div className="tier thumbnails" data-testid="tier-thumbnails" aria-hidden="true">
+          {shownStates.map((i) => {
+            const t = p.stateTimes[i] ?? 0;
+            return (
+              <img
+                key={i}
+                className="thumbnail"
+                data-testid="key-state-thumbnail"
+                loading="lazy"
+                alt=""
+                width={THUMB_PX}
+                src={p.thumbnail?.(t)}
+                style={{ left: `${String(msToX(t, p.scale) - THUMB_PX / 2)}px` }}
+              />
+            );
+          })}
+        </div>
+      ) : null}
       <div
         ref={tier}
         className="tier utterances"

@@ -43,7 +43,7 @@ export const SHORTCUTS: readonly Shortcut[] = [
   { action: 'redo', keys: 'Ctrl+Shift+Z or Ctrl+Y', what: 'redo' },
   { action: 'zoom-in', keys: '+', what: 'zoom in' },
   { action: 'zoom-out', keys: '-', what: 'zoom out' },
-  { action: 'help', keys: '?', what: 'show or hide this list' },
+  { action: 'help', keys: '? (Escape closes)', what: 'show or hide this list' },
 ];
 
 type KeyLike = Pick<KeyboardEvent, 'key' | 'shiftKey' | 'altKey' | 'ctrlKey' | 'metaKey'>;

@@ -21,6 +21,7 @@ pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(put_media, get_media))
         .routes(routes!(get_peaks))
+        .routes(routes!(get_thumbnail))
 }
 
 fn media_kind(kind: &str) -> ApiResult<MediaKind> {
@@ -183,4 +184,38 @@ async fn get_peaks(
         peaks,
         duration_ms,
     }))
+}
+
+#[derive(Debug, serde::Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+struct ThumbnailQuery {
+    /// The time of the frame, in ms.
+    t_ms: i64,
+    /// Width in px (16–640, default 96).
+    width: Option<u32>,
+}
+
+/// A JPEG of the demonstration's video at a time (cached by the server): the
+/// thumbnails the editor shows at key states.
+#[utoipa::path(get, path = "/demonstrations/{id}/media/video/thumbnail", tag = "media",
+    params(("id" = String, Path), ThumbnailQuery),
+    responses((status = 200, content_type = "image/jpeg", body = Vec<u8>), (status = 404, body = Problem), (status = 422, body = Problem)))]
+async fn get_thumbnail(
+    State(app): State<AppState>,
+    Path(id): Path<String>,
+    crate::extract::ApiQuery(q): crate::extract::ApiQuery<ThumbnailQuery>,
+) -> ApiResult<Response> {
+    let media = app.store.media(&id, MediaKind::Video).await?;
+    let width = q.width.unwrap_or(96).clamp(16, 640);
+    let jpeg =
+        crate::media_probe::thumbnail(&app.store, &media.sha256, q.t_ms.max(0), width).await?;
+    Ok((
+        [
+            (header::CONTENT_TYPE, "image/jpeg"),
+            // The slot's file can be replaced, so the browser asks again (the server's cache is cheap).
+            (header::CACHE_CONTROL, "no-cache"),
+        ],
+        jpeg,
+    )
+        .into_response())
 }
