@@ -1,6 +1,7 @@
 // The timeline editor on a sample demonstration: a new utterance typed with
 // the keyboard while the video plays, its end edge dragged onto a key state
-// (it snaps), aligned to the states it covers, then undo and redo, also
+// (it snaps), aligned to the states it covers and the bracket's end dragged,
+// then undo and redo, also
 // after a reload; the help overlay and the thumbnail strip.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
@@ -84,7 +85,24 @@ test('keyboard segmentation, snapping, aligning, undo and redo', { timeout: 180_
     const end = states.indexOf(target);
     assert.equal(Number(await bracket.getAttribute('data-end-index')), end);
 
-    // Undo the alignment, then the drag; redo the drag.
+    // Drag the bracket's end one state further.
+    const endHandle = await bracket.getByTestId('bracket-end').boundingBox();
+    const next = await page.locator(`[data-testid="key-state"][data-ms="${states[end + 1]}"]`).boundingBox();
+    await page.mouse.move(endHandle.x + endHandle.width / 2, endHandle.y + endHandle.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(next.x + next.width / 2, endHandle.y + endHandle.height / 2, { steps: 6 });
+    await page.mouse.up();
+    await page.locator(`[data-testid="alignment-bracket"][data-utterance-id="${created.id}"][data-end-index="${end + 1}"]`).waitFor();
+    let aligned;
+    for (let i = 0; i < 30 && aligned?.end_index !== end + 1; i++) {
+      await sleep(100);
+      aligned = (await apiJson(server, 'GET', `${base}/alignments`)).items.find((a) => a.utterance_id === created.id);
+    }
+    assert.equal(aligned.end_index, end + 1, 'the bracket end moved on the server');
+
+    // Undo the bracket move, the alignment, then the drag; redo the drag.
+    await page.keyboard.press('Control+z');
+    await page.locator(`[data-testid="alignment-bracket"][data-utterance-id="${created.id}"][data-end-index="${end}"]`).waitFor();
     await page.keyboard.press('Control+z');
     await bracket.waitFor({ state: 'detached' });
     await page.keyboard.press('Control+z');

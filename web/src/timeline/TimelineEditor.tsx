@@ -289,6 +289,9 @@ export function TimelineEditor(p: Props) {
           onSelect={setSelectedId}
           onCreate={(a, b) => void create(a, b)}
           onRetime={(u, a, b) => void retime(u, a, b)}
+          onRealign={(al, start_index, end_index) =>
+            void run('Changing the alignment', () => api.updateAlignment(al.id, etagOf(al), { start_index, end_index }))
+          }
         />
       </div>
       {notice ? (

@@ -40,6 +40,15 @@ interface Props {
   onSelect: (id: string | null) => void;
   onCreate: (startMs: number, endMs: number) => void;
   onRetime: (u: Utterance, startMs: number, endMs: number) => void;
+  /** A bracket end was dragged to another state. */
+  onRealign: (a: Alignment, startIndex: number, endIndex: number) => void;
+}
+
+interface BracketDrag {
+  id: string;
+  end: 'start' | 'end';
+  startIndex: number;
+  endIndex: number;
 }
 
 const THUMB_PX = 64;
@@ -58,7 +67,9 @@ function rulerStep(pxPerSec: number): number {
 
 export function Tracks(p: Props) {
   const tier = useRef<HTMLDivElement>(null);
+  const bracketTier = useRef<HTMLDivElement>(null);
   const [drag, setDrag] = useState<Drag | null>(null);
+  const [bracketDrag, setBracketDrag] = useState<BracketDrag | null>(null);
   const width = Math.max(1, msToX(p.durationMs, p.scale));
   const x = (ms: number) => `${String(msToX(ms, p.scale))}px`;
   const w = (a: number, b: number) => `${String(Math.max(2, msToX(b, p.scale) - msToX(a, p.scale)))}px`;
@@ -120,6 +131,43 @@ export function Tracks(p: Props) {
     if (!u) return;
     if (!drag.moved) p.onSeek(u.start_ms);
     else if (a !== u.start_ms || b !== u.end_ms) p.onRetime(u, a, b);
+  };
+
+  // Bracket ends move between states: the nearest state to the pointer.
+  const nearestState = (e: ReactPointerEvent) => {
+    const rect = bracketTier.current?.getBoundingClientRect();
+    const ms = xToMs(e.clientX - (rect?.left ?? 0), p.scale);
+    let best = 0;
+    p.stateTimes.forEach((t, i) => {
+      if (Math.abs(t - ms) < Math.abs((p.stateTimes[best] ?? 0) - ms)) best = i;
+    });
+    return best;
+  };
+  const beginBracket = (e: ReactPointerEvent, a: Alignment, end: BracketDrag['end']) => {
+    if (e.button !== 0) return;
+    e.stopPropagation();
+    e.preventDefault();
+    bracketTier.current?.setPointerCapture(e.pointerId);
+    setBracketDrag({ id: a.id, end, startIndex: a.start_index, endIndex: a.end_index });
+    p.onSelect(a.utterance_id);
+  };
+  const moveBracket = (e: ReactPointerEvent) => {
+    if (!bracketDrag) return;
+    const i = nearestState(e);
+    setBracketDrag(
+      bracketDrag.end === 'start'
+        ? { ...bracketDrag, startIndex: Math.min(i, bracketDrag.endIndex) }
+        : { ...bracketDrag, endIndex: Math.max(i, bracketDrag.startIndex) },
+    );
+  };
+  const endBracket = (e: ReactPointerEvent) => {
+    if (!bracketDrag) return;
+    bracketTier.current?.releasePointerCapture(e.pointerId);
+    setBracketDrag(null);
+    const a = p.alignments.find((x) => x.id === bracketDrag.id);
+    if (a && (a.start_index !== bracketDrag.startIndex || a.end_index !== bracketDrag.endIndex)) {
+      p.onRealign(a, bracketDrag.startIndex, bracketDrag.endIndex);
+    }
   };
 
   const shown = (u: Utterance): [number, number] =>
@@ -219,11 +267,20 @@ export function Tracks(p: Props) {
           <div className="block preview recording" data-testid="segment-recording" style={{ left: x(p.segmentStartMs), width: w(p.segmentStartMs, Math.max(p.segmentStartMs, p.currentMs)) }} />
         ) : null}
       </div>
-      <div className="tier alignments" data-testid="tier-alignments" title="Which states each utterance describes">
+      <div
+        ref={bracketTier}
+        className="tier alignments"
+        data-testid="tier-alignments"
+        title="Which states each utterance describes (drag a bracket's ends)"
+        onPointerMove={moveBracket}
+        onPointerUp={endBracket}
+      >
         {p.alignments.map((al) => {
-          const a = stateMs(al.start_index);
-          const b = stateMs(al.end_index);
-          if (!inView(a, b)) return null;
+          const dragged = bracketDrag?.id === al.id ? bracketDrag : null;
+          const [si, ei] = dragged ? [dragged.startIndex, dragged.endIndex] : [al.start_index, al.end_index];
+          const a = stateMs(si);
+          const b = stateMs(ei);
+          if (!inView(a, b) && !dragged) return null;
           const u = byUtterance.get(al.utterance_id);
           return (
             <span
@@ -231,11 +288,14 @@ export function Tracks(p: Props) {
               className={`bracket${al.utterance_id === p.selectedId ? ' selected' : ''}`}
               data-testid="alignment-bracket"
               data-utterance-id={al.utterance_id}
-              data-start-index={al.start_index}
-              data-end-index={al.end_index}
+              data-start-index={si}
+              data-end-index={ei}
               style={{ left: x(a), width: w(a, b) }}
-              title={`${u?.text ?? ''}: states ${String(al.start_index)}–${String(al.end_index)}`}
-            />
+              title={`${u?.text ?? ''}: states ${String(si)}–${String(ei)}`}
+            >
+              <span className="bracket-end start" data-testid="bracket-start" onPointerDown={(e) => { beginBracket(e, al, 'start'); }} />
+              <span className="bracket-end end" data-testid="bracket-end" onPointerDown={(e) => { beginBracket(e, al, 'end'); }} />
+            </span>
           );
         })}
       </div>
