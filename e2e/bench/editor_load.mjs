@@ -74,6 +74,8 @@ try {
     await page.keyboard.press('+');
     await page.waitForTimeout(100);
   }
+  await page.waitForTimeout(300);
+  const zoomTasks = await page.evaluate(() => window.__longTasks.splice(0));
   const width = await page.evaluate(() => document.querySelector('.timeline-scroll').scrollWidth);
   for (let i = 1; i <= 20; i++) {
     await page.evaluate((x) => {
@@ -82,7 +84,8 @@ try {
     await page.waitForTimeout(50);
   }
   await page.waitForTimeout(300);
-  const interactTasks = await page.evaluate(() => window.__longTasks.splice(0));
+  const scrollTasks = await page.evaluate(() => window.__longTasks.splice(0));
+  const interactTasks = [...zoomTasks, ...scrollTasks];
   const longest = (tasks) => (tasks.length ? Math.max(...tasks.map((t) => t.duration)) : 0);
   console.log(`\n## Timeline editor on a long demonstration (headless Chromium)\n`);
   console.log(`${MINUTES}-minute video, ${UTTERANCES} utterances, ${STATES} key states.\n`);
@@ -91,6 +94,8 @@ try {
   console.log(`| open: navigation until all utterances are listed and the timeline is drawn | ${openMs} ms | < 1000 ms |`);
   console.log(`| long tasks while opening (count, longest) | ${loadTasks.length}, ${longest(loadTasks).toFixed(0)} ms | — |`);
   console.log(`| longest task during zoom ×5 and scroll ×20 | ${longest(interactTasks).toFixed(0)} ms (${interactTasks.length} over 50 ms) | ≤ 50 ms |`);
+  console.log(`| … of which zooming: longest, count over 50 ms | ${longest(zoomTasks).toFixed(0)} ms, ${zoomTasks.length} | — |`);
+  console.log(`| … of which scrolling: longest, count over 50 ms | ${longest(scrollTasks).toFixed(0)} ms, ${scrollTasks.length} | — |`);
   await page.close();
 } finally {
   await browser.close();

@@ -225,7 +225,6 @@ export function TimelineEditor(p: Props) {
     };
   });
 
-  const width = Math.max(1, msToX(p.durationMs, scale));
   return (
     <section className="card timeline" aria-label="Timeline" data-testid="timeline">
       <div className="timeline-bar">
@@ -255,6 +254,17 @@ export function TimelineEditor(p: Props) {
         <button type="button" data-testid="redo" onClick={() => { act('redo'); }}>Redo</button>
         <button type="button" aria-label="Keyboard shortcuts" onClick={() => { setHelp(true); }}>?</button>
       </div>
+      <Waveform
+        media={p.media}
+        peaks={p.peaks}
+        durationMs={p.durationMs}
+        pxPerSec={scale.pxPerSec}
+        scrollLeft={view[0]}
+        onScroll={(left) => {
+          const el = scroller.current;
+          if (el && Math.abs(el.scrollLeft - left) > 1) el.scrollLeft = left;
+        }}
+      />
       <div
         className="timeline-scroll"
         ref={scroller}
@@ -267,7 +277,6 @@ export function TimelineEditor(p: Props) {
           setPxPerSec((z) => clampZoom((z ?? 100) * (e.deltaY < 0 ? 1.2 : 1 / 1.2)));
         }}
       >
-        <Waveform media={p.media} peaks={p.peaks} durationMs={p.durationMs} widthPx={width} />
         <Tracks
           durationMs={p.durationMs}
           fps={p.fps}
@@ -279,8 +288,8 @@ export function TimelineEditor(p: Props) {
           labels={p.labels}
           selectedId={selectedId}
           visibleMs={[
-            Math.max(0, ((view[0] - view[1]) / scale.pxPerSec) * 1000),
-            ((view[0] + 2 * view[1]) / scale.pxPerSec) * 1000,
+            Math.max(0, ((view[0] - view[1] / 2) / scale.pxPerSec) * 1000),
+            ((view[0] + 1.5 * view[1]) / scale.pxPerSec) * 1000,
           ]}
           viewWidthPx={view[1]}
           thumbnail={(ms) => api.thumbnailUrl(p.demonstrationId, ms, 128)}

@@ -255,7 +255,7 @@ export function Tracks(p: Props) {
               }}
             >
               <span className="edge start" data-testid="edge-start" onPointerDown={(e) => { begin(e, 'start', u); }} />
-              <span className="text">{u.text || '…'}</span>
+              {msToX(b - a, p.scale) >= 24 ? <span className="text">{u.text || '…'}</span> : null}
               <span className="edge end" data-testid="edge-end" onPointerDown={(e) => { begin(e, 'end', u); }} />
             </div>
           );
