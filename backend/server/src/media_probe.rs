@@ -51,6 +51,9 @@ pub async fn probe_unprobed(store: &Store) {
     }
 }
 
+/// The rate the editor asks for (and the `compute-peaks` job caches).
+pub const EDITOR_PEAKS_PER_SECOND: u32 = 100;
+
 /// The waveform peaks of blob `sha256` at `per_second` buckets a second,
 /// from the cache or decoded now (and cached).
 pub async fn peaks(store: &Store, sha256: &str, per_second: u32) -> Result<Vec<f32>, ApiError> {

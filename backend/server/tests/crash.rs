@@ -359,35 +359,53 @@ async fn kill_9_while_a_job_runs_loses_no_job() {
     .unwrap();
     assert!(reached, "the job never started");
     server.kill9();
+    // The upload queued a compute-peaks job before the detect-speech job; the
+    // workers (two by default) have claimed both and stall at the failpoint.
     let store = check_database(&data).await;
-    assert_eq!(
-        store.job(&id).await.unwrap().status,
-        taskstudio_storage::JobStatus::Running
+    let running = store
+        .jobs(
+            &taskstudio_storage::JobFilter {
+                status: Some(taskstudio_storage::JobStatus::Running),
+                ..Default::default()
+            },
+            10,
+        )
+        .await
+        .unwrap();
+    assert!(
+        !running.is_empty(),
+        "a job was running when the server died"
     );
+    let interrupted: Vec<String> = running.iter().map(|j| j.id.clone()).collect();
     store.close().await;
 
     let server = Server::start(&data).await;
     let deadline = Instant::now() + Duration::from_secs(60);
-    let done = loop {
-        let j = json(
-            reqwest::get(format!("{}/api/v1/jobs/{id}", server.base))
-                .await
-                .unwrap(),
-        )
-        .await;
-        if j["status"] != "queued" && j["status"] != "running" {
-            break j;
+    let mut all = interrupted.clone();
+    if !all.contains(&id) {
+        all.push(id.clone());
+    }
+    for job in &all {
+        let done = loop {
+            let j = json(
+                reqwest::get(format!("{}/api/v1/jobs/{job}", server.base))
+                    .await
+                    .unwrap(),
+            )
+            .await;
+            if j["status"] != "queued" && j["status"] != "running" {
+                break j;
+            }
+            assert!(Instant::now() < deadline, "job {job} did not finish: {j}");
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        };
+        assert_eq!(done["status"], "succeeded", "{done}");
+        if interrupted.contains(job) {
+            assert!(
+                done["log"].as_str().unwrap().contains("re-queued"),
+                "{done}"
+            );
         }
-        assert!(
-            Instant::now() < deadline,
-            "the re-queued job did not finish: {j}"
-        );
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    };
-    assert_eq!(done["status"], "succeeded", "{done}");
-    assert!(
-        done["log"].as_str().unwrap().contains("re-queued"),
-        "{done}"
-    );
+    }
     server.stop();
 }

@@ -204,7 +204,22 @@ async fn detect_speech_proposes_the_spoken_regions() {
         .get(&format!("/api/v1/jobs?demonstration_id={did}"))
         .await
         .json();
-    assert_eq!(listed["items"].as_array().unwrap().len(), 3);
+    let kinds: Vec<&str> = listed["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        kinds.iter().filter(|k| **k == "detect-speech").count(),
+        3,
+        "{kinds:?}"
+    );
+    assert_eq!(
+        kinds.iter().filter(|k| **k == "compute-peaks").count(),
+        1,
+        "the upload queued the waveform: {kinds:?}"
+    );
 }
 
 #[tokio::test]

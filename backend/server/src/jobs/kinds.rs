@@ -7,13 +7,17 @@
 //!   region, with a word-loop grammar of the project's vocabulary; each
 //!   region's words become a proposed utterance with source `recogniser`.
 //!
-//! A new run of either replaces the proposals its previous run left that no
-//! teacher has accepted yet.
+//! - `compute-peaks` (a demonstration): the waveform peaks of its media,
+//!   cached for the editor; queued on every media upload so long media is
+//!   decoded once, in the background.
+//!
+//! A new run of a speech job replaces the proposals its previous run left
+//! that no teacher has accepted yet.
 
 use super::{JobContext, JobError, JobSuccess, speech};
 
 /// (kind, what it does) of every kind.
-pub const KINDS: [(&str, &str); 2] = [
+pub const KINDS: [(&str, &str); 3] = [
     (
         "detect-speech",
         "propose utterances where the demonstration's audio has speech",
@@ -21,6 +25,10 @@ pub const KINDS: [(&str, &str); 2] = [
     (
         "recognise-speech",
         "propose utterances with the words PocketSphinx recognises",
+    ),
+    (
+        "compute-peaks",
+        "compute and cache the waveform of the demonstration's media",
     ),
 ];
 
@@ -44,8 +52,39 @@ pub async fn run(ctx: JobContext) -> Result<JobSuccess, JobError> {
     match ctx.job.kind.as_str() {
         "detect-speech" => speech::detect(&ctx).await,
         "recognise-speech" => speech::recognise(&ctx).await,
+        "compute-peaks" => compute_peaks(&ctx).await,
         other => Err(JobError::Failed(format!(
             "no runner for job kind {other:?}"
         ))),
     }
+}
+
+/// `compute-peaks`: every medium of the demonstration, at the editor's rate.
+async fn compute_peaks(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let id = ctx.job.demonstration_id.as_deref().unwrap_or_default();
+    let demo = ctx.store.demonstration(id).await?;
+    let media: Vec<_> = [demo.video, demo.audio].into_iter().flatten().collect();
+    let mut done = Vec::new();
+    for (i, m) in media.iter().enumerate() {
+        ctx.check()?;
+        ctx.progress(i as f64 / media.len().max(1) as f64, "decoding the audio")
+            .await;
+        let has_audio = m.probe.as_ref().is_none_or(|p| p.has_audio);
+        if !has_audio {
+            continue;
+        }
+        let peaks = crate::media_probe::peaks(
+            &ctx.store,
+            &m.sha256,
+            crate::media_probe::EDITOR_PEAKS_PER_SECOND,
+        )
+        .await
+        .map_err(|e| JobError::Failed(e.message()))?;
+        done.push(serde_json::json!({"sha256": m.sha256, "peaks": peaks.len()}));
+    }
+    Ok(JobSuccess {
+        message: format!("{} waveform(s) cached", done.len()),
+        result: serde_json::json!({"media": done}),
+        model_id: None,
+    })
 }

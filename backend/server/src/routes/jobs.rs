@@ -35,7 +35,7 @@ pub fn streaming_router() -> OpenApiRouter<AppState> {
 #[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct JobRequest {
-    /// `detect-speech` or `recognise-speech`.
+    /// `detect-speech`, `recognise-speech` or `compute-peaks`.
     pub kind: String,
     pub project_id: Option<String>,
     pub demonstration_id: Option<String>,

@@ -106,9 +106,20 @@ async fn put_media(
         .attach_media(&id, kind, &blob, &media_type, revision)
         .await?;
     tx.commit().await?;
-    // Read the frame rate and duration now, so the editor has them at once.
+    // Read the frame rate and duration now, so the editor has them at once;
+    // decode the waveform in the background.
     crate::media_probe::probe_blob(&app.store, &blob.sha256).await;
     let d = app.store.demonstration(&d.id).await?;
+    let peaks_job = app
+        .store
+        .create_job(taskstudio_storage::NewJob {
+            kind: "compute-peaks".into(),
+            demonstration_id: Some(d.id.clone()),
+            ..Default::default()
+        })
+        .await?;
+    app.jobs.announce(&peaks_job);
+    app.jobs.wake();
     Ok(versioned(StatusCode::OK, d.revision, d))
 }
 
@@ -149,7 +160,8 @@ async fn get_media(
 #[derive(Debug, serde::Deserialize, utoipa::IntoParams)]
 #[into_params(parameter_in = Query)]
 struct PeaksQuery {
-    /// Buckets per second (1–1000, default 100).
+    /// Buckets per second (1–1000, default 100, the rate the upload's
+    /// `compute-peaks` job caches; other rates are computed on first request).
     per_second: Option<u32>,
 }
 
@@ -172,7 +184,10 @@ async fn get_peaks(
     Path((id, kind)): Path<(String, String)>,
     crate::extract::ApiQuery(q): crate::extract::ApiQuery<PeaksQuery>,
 ) -> ApiResult<axum::Json<Peaks>> {
-    let per_second = q.per_second.unwrap_or(100).clamp(1, 1000);
+    let per_second = q
+        .per_second
+        .unwrap_or(crate::media_probe::EDITOR_PEAKS_PER_SECOND)
+        .clamp(1, 1000);
     let media = app.store.media(&id, media_kind(&kind)?).await?;
     let peaks = crate::media_probe::peaks(&app.store, &media.sha256, per_second).await?;
     let duration_ms = media
