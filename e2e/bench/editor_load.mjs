@@ -62,11 +62,19 @@ try {
   await page.goto(`${server.baseUrl}/demonstrations/${demo.id}`);
   // Open: the list holds every utterance and the timeline has drawn its view.
   await page.waitForFunction(
-    (n) => document.querySelectorAll('[data-testid="utterance-row"]').length >= n && document.querySelectorAll('[data-testid="utterance-block"]').length > 0,
+    (n) => document.querySelectorAll('[data-testid="utterance-row"]').length >= n && document.querySelectorAll('[data-testid="utterance-block"], [data-testid="utterance-coverage"]').length > 0,
     UTTERANCES,
     { timeout: 60_000 },
   );
   const openMs = Date.now() - opened;
+  // The waveform arrives after: its peaks are fetched, then wavesurfer draws them.
+  await page.waitForFunction(
+    () => [...document.querySelectorAll('[data-testid="waveform"] *')].some((el) => el.shadowRoot?.querySelector('canvas')),
+    null,
+    { timeout: 60_000 },
+  );
+  const waveformMs = Date.now() - opened;
+  await page.waitForTimeout(500);
   const loadTasks = await page.evaluate(() => window.__longTasks.splice(0));
   // Zoom in five times, then scroll along the whole recording in 20 steps.
   await page.locator('h1').click();
@@ -86,13 +94,24 @@ try {
   await page.waitForTimeout(300);
   const scrollTasks = await page.evaluate(() => window.__longTasks.splice(0));
   const interactTasks = [...zoomTasks, ...scrollTasks];
+  // Open again: now the waveform comes from the server's cache.
+  const reopened = Date.now();
+  await page.reload();
+  await page.waitForFunction(
+    () => [...document.querySelectorAll('[data-testid="waveform"] *')].some((el) => el.shadowRoot?.querySelector('canvas')),
+    null,
+    { timeout: 60_000 },
+  );
+  const cachedWaveformMs = Date.now() - reopened;
   const longest = (tasks) => (tasks.length ? Math.max(...tasks.map((t) => t.duration)) : 0);
   console.log(`\n## Timeline editor on a long demonstration (headless Chromium)\n`);
   console.log(`${MINUTES}-minute video, ${UTTERANCES} utterances, ${STATES} key states.\n`);
   console.log('| measurement | value | goal |');
   console.log('|---|---|---|');
   console.log(`| open: navigation until all utterances are listed and the timeline is drawn | ${openMs} ms | < 1000 ms |`);
-  console.log(`| long tasks while opening (count, longest) | ${loadTasks.length}, ${longest(loadTasks).toFixed(0)} ms | — |`);
+  console.log(`| … until the waveform is drawn too (first open, audio decoded now) | ${waveformMs} ms | — |`);
+  console.log(`| … the same on a second open (peaks cached) | ${cachedWaveformMs} ms | — |`);
+  console.log(`| long tasks while opening, waveform included (count, longest) | ${loadTasks.length}, ${longest(loadTasks).toFixed(0)} ms | — |`);
   console.log(`| longest task during zoom ×5 and scroll ×20 | ${longest(interactTasks).toFixed(0)} ms (${interactTasks.length} over 50 ms) | ≤ 50 ms |`);
   console.log(`| … of which zooming: longest, count over 50 ms | ${longest(zoomTasks).toFixed(0)} ms, ${zoomTasks.length} | — |`);
   console.log(`| … of which scrolling: longest, count over 50 ms | ${longest(scrollTasks).toFixed(0)} ms, ${scrollTasks.length} | — |`);

@@ -187,6 +187,18 @@ export function Tracks(p: Props) {
   const every = Math.max(1, Math.ceil(visibleStates.length / Math.max(1, p.viewWidthPx / 8)));
   const shownStates = visibleStates.filter((_, k) => k % every === 0);
   const shownUtterances = p.utterances.filter((u) => inView(u.start_ms, u.end_ms) || drag?.id === u.id || u.id === p.selectedId);
+  // Zoomed out over many utterances (more than one per 6 px), blocks would be
+  // slivers: draw where speech is instead, as merged spans, until zoomed in.
+  const overview = shownUtterances.length > p.viewWidthPx / 6;
+  const coverage: [number, number][] = [];
+  if (overview) {
+    const gapMs = xToMs(3, p.scale);
+    for (const u of [...shownUtterances].sort((a, b) => a.start_ms - b.start_ms)) {
+      const last = coverage[coverage.length - 1];
+      if (last && u.start_ms - last[1] <= gapMs) last[1] = Math.max(last[1], u.end_ms);
+      else coverage.push([u.start_ms, u.end_ms]);
+    }
+  }
 
   return (
     <div className="tracks" style={{ width: `${String(width)}px` }} data-testid="tracks">
@@ -237,7 +249,12 @@ export function Tracks(p: Props) {
         onPointerMove={move}
         onPointerUp={end}
       >
-        {shownUtterances.map((u) => {
+        {overview
+          ? coverage.map(([a, b]) => (
+              <div key={a} className="coverage" data-testid="utterance-coverage" style={{ left: x(a), width: w(a, b) }} title="Zoom in to edit these utterances" />
+            ))
+          : null}
+        {(overview ? [] : shownUtterances).map((u) => {
           const [a, b] = shown(u);
           const classes = ['block', u.id === p.selectedId ? 'selected' : '', u.proposed ? 'proposed' : ''].filter(Boolean).join(' ');
           return (
