@@ -10,7 +10,7 @@ use taskstudio_learn::aog::{
 use taskstudio_learn::grammar::Pcfg;
 use taskstudio_learn::parse::viterbi::viterbi;
 use taskstudio_learn::parse::{Lattice, ParseConfig};
-use taskstudio_storage::{NewModel, Store};
+use taskstudio_storage::Store;
 
 #[derive(Debug, Subcommand)]
 pub enum LearnCommand {
@@ -161,26 +161,10 @@ pub async fn learn(cmd: LearnCommand, store: Option<&Store>) -> anyhow::Result<(
         println!("wrote {}", out.display());
     }
     if let (Some(project), Some(store)) = (&a.project, store) {
-        let training_data: Vec<serde_json::Value> = training
-            .provenance
-            .iter()
-            .map(|(id, rev)| serde_json::json!({"demonstration_id": id, "revision": rev}))
-            .collect();
-        let mut tx = store.write("cli").await?;
-        let m = tx
-            .create_model(
-                project,
-                NewModel {
-                    kind: "aog".into(),
-                    parent_id: None,
-                    config: serde_json::json!({"similarity": similarity, "aog": config}),
-                    body,
-                    metrics: serde_json::json!({"states": g.states.len(), "nodes": g.nodes.len()}),
-                    training_data: serde_json::Value::Array(training_data),
-                },
-            )
-            .await?;
-        tx.commit().await?;
+        let config = serde_json::json!({"similarity": similarity, "aog": config});
+        let m =
+            crate::learning::store_aog_model(store, "cli", project, &training, config, &g, None)
+                .await?;
         println!("stored model {} (aog v{})", m.id, m.version);
     } else if a.out.is_none() {
         bail!("nothing kept the model: give --out (or learn from --project)");

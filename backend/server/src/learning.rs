@@ -30,6 +30,24 @@ pub struct LearnInput {
     pub provenance: Vec<(String, i64)>,
 }
 
+impl LearnInput {
+    /// Keeps only the demonstrations whose id passes `keep`.
+    pub fn retain(&mut self, keep: impl Fn(&str) -> bool) {
+        let kept: Vec<bool> = self.provenance.iter().map(|(id, _)| keep(id)).collect();
+        let mut i = 0;
+        self.demonstrations.retain(|_| {
+            i += 1;
+            kept[i - 1]
+        });
+        let mut i = 0;
+        self.statuses.retain(|_| {
+            i += 1;
+            kept[i - 1]
+        });
+        self.provenance.retain(|(id, _)| keep(id));
+    }
+}
+
 /// The samples as one vector per state.
 pub(crate) fn rows(samples: &Samples) -> Vec<Vec<f32>> {
     (0..samples.len())
@@ -282,4 +300,50 @@ pub fn describe_parse(g: &AndOrGraph, result: &ParseResult, t_ms: &[i64]) -> ser
             .map(|(f, span)| serde_json::json!({"frame": f.to_string(), "state_span": [span.0, span.1]}))
             .collect::<Vec<_>>(),
     })
+}
+
+/// Stores a learned AoG as the project's next `aog` model, with the exact
+/// training data (demonstration ids and revisions) it came from.
+pub async fn store_aog_model(
+    store: &Store,
+    actor: &str,
+    project_id: &str,
+    training: &LearnInput,
+    config: serde_json::Value,
+    g: &AndOrGraph,
+    parent_id: Option<String>,
+) -> anyhow::Result<taskstudio_storage::ModelSummary> {
+    let training_data: Vec<serde_json::Value> = training
+        .provenance
+        .iter()
+        .map(|(id, rev)| serde_json::json!({"demonstration_id": id, "revision": rev}))
+        .collect();
+    let labelled = g
+        .nodes
+        .iter()
+        .filter(|n| !n.is_terminal() && !n.labels.is_empty())
+        .count();
+    let non_terminals = g.nodes.iter().filter(|n| !n.is_terminal()).count();
+    let mut tx = store.write(actor).await?;
+    let m = tx
+        .create_model(
+            project_id,
+            taskstudio_storage::NewModel {
+                kind: "aog".into(),
+                parent_id,
+                config,
+                body: serde_json::to_value(g)?,
+                metrics: serde_json::json!({
+                    "states": g.states.len(),
+                    "nodes": g.nodes.len(),
+                    "labelled_nonterminals": labelled,
+                    "nonterminals": non_terminals,
+                    "demonstrations": training.demonstrations.len(),
+                }),
+                training_data: serde_json::Value::Array(training_data),
+            },
+        )
+        .await?;
+    tx.commit().await?;
+    Ok(m)
 }

@@ -4,7 +4,9 @@
 //! client's types are generated.
 
 use serde::Serialize;
-use taskstudio_storage::{Alignment, Demonstration, Event, Label, Project, Utterance};
+use taskstudio_storage::{
+    Alignment, Demonstration, Event, Label, ModelSummary, Project, Utterance,
+};
 use utoipa::{OpenApi, ToSchema};
 
 #[derive(Debug, OpenApi)]
@@ -55,6 +57,7 @@ page_schema!(
     AlignmentPage of Alignment,
     LabelPage of Label,
     EventPage of Event,
+    ModelPage of ModelSummary,
 );
 
 /// The document as pretty JSON, the form the snapshot is kept in.

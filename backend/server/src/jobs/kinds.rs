@@ -7,6 +7,9 @@
 //!   region, with a word-loop grammar of the project's vocabulary; each
 //!   region's words become a proposed utterance with source `recogniser`.
 //!
+//! - `learn-aog` (a project): an And-Or graph from its demonstrations (config:
+//!   λ, threshold, min support, beam, a similarity project, a selection),
+//!   stored as the project's next model; the job's `model_id` names it.
 //! - `compute-peaks` (a demonstration): the waveform peaks of its media,
 //!   cached for the editor; queued on every media upload so long media is
 //!   decoded once, in the background.
@@ -14,10 +17,10 @@
 //! A new run of a speech job replaces the proposals its previous run left
 //! that no teacher has accepted yet.
 
-use super::{JobContext, JobError, JobSuccess, speech};
+use super::{JobContext, JobError, JobSuccess, learn, speech};
 
 /// (kind, what it does) of every kind.
-pub const KINDS: [(&str, &str); 3] = [
+pub const KINDS: [(&str, &str); 4] = [
     (
         "detect-speech",
         "propose utterances where the demonstration's audio has speech",
@@ -30,10 +33,18 @@ pub const KINDS: [(&str, &str); 3] = [
         "compute-peaks",
         "compute and cache the waveform of the demonstration's media",
     ),
+    (
+        "learn-aog",
+        "learn an And-Or graph from the project's demonstrations and store it as a model",
+    ),
 ];
 
 /// Checks a job request before it is queued.
-pub fn validate(kind: &str, demonstration_id: Option<&str>) -> Result<(), String> {
+pub fn validate(
+    kind: &str,
+    project_id: Option<&str>,
+    demonstration_id: Option<&str>,
+) -> Result<(), String> {
     if !KINDS.iter().any(|(k, _)| *k == kind) {
         let known: Vec<&str> = KINDS.iter().map(|(k, _)| *k).collect();
         return Err(format!(
@@ -41,7 +52,11 @@ pub fn validate(kind: &str, demonstration_id: Option<&str>) -> Result<(), String
             known.join(", ")
         ));
     }
-    if demonstration_id.is_none() {
+    if kind == "learn-aog" {
+        if project_id.is_none() {
+            return Err("a learn-aog job needs a project_id".into());
+        }
+    } else if demonstration_id.is_none() {
         return Err(format!("a {kind} job needs a demonstration_id"));
     }
     Ok(())
@@ -53,6 +68,7 @@ pub async fn run(ctx: JobContext) -> Result<JobSuccess, JobError> {
         "detect-speech" => speech::detect(&ctx).await,
         "recognise-speech" => speech::recognise(&ctx).await,
         "compute-peaks" => compute_peaks(&ctx).await,
+        "learn-aog" => learn::learn(&ctx).await,
         other => Err(JobError::Failed(format!(
             "no runner for job kind {other:?}"
         ))),

@@ -8,6 +8,7 @@
 //! The kinds of job, and what each does, are in [`kinds`].
 
 pub mod kinds;
+mod learn;
 mod speech;
 
 use std::collections::HashMap;

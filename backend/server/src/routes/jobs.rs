@@ -35,7 +35,8 @@ pub fn streaming_router() -> OpenApiRouter<AppState> {
 #[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct JobRequest {
-    /// `detect-speech`, `recognise-speech` or `compute-peaks`.
+    /// `learn-aog` (needs `project_id`), or `detect-speech`, `recognise-speech`,
+    /// `compute-peaks` (need `demonstration_id`).
     pub kind: String,
     pub project_id: Option<String>,
     pub demonstration_id: Option<String>,
@@ -67,8 +68,12 @@ async fn create_job(
     State(app): State<AppState>,
     ApiJson(request): ApiJson<JobRequest>,
 ) -> ApiResult<(StatusCode, Json<Job>)> {
-    kinds::validate(&request.kind, request.demonstration_id.as_deref())
-        .map_err(|e| ApiError::bad_request(e).with_field("kind"))?;
+    kinds::validate(
+        &request.kind,
+        request.project_id.as_deref(),
+        request.demonstration_id.as_deref(),
+    )
+    .map_err(|e| ApiError::bad_request(e).with_field("kind"))?;
     let job = app
         .store
         .create_job(NewJob {

@@ -8,6 +8,7 @@ mod events;
 mod frame_grammar;
 mod jobs;
 mod media;
+mod models;
 mod projects;
 mod streams;
 mod transcripts;
@@ -37,6 +38,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(jobs::router())
         .merge(undo::router())
         .merge(frame_grammar::router())
+        .merge(models::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))
