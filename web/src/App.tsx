@@ -1,4 +1,5 @@
 import { BrowserRouter, Link, Route, Routes, useParams } from 'react-router-dom';
+import { TeacherName } from './components/TeacherName';
 import { DemonstrationPage } from './pages/DemonstrationPage';
 import { NotFoundPage } from './pages/NotFoundPage';
 import { ProjectPage } from './pages/ProjectPage';
@@ -23,6 +24,7 @@ export function App() {
         <Link to="/" className="brand">
           taskstudio
         </Link>
+        <TeacherName />
       </header>
       <main>
         <Routes>
