@@ -42,8 +42,11 @@ test('keyboard segmentation, snapping, aligning, undo and redo', { timeout: 180_
     await videoDuration(page);
     await page.getByTestId('key-state').nth(states.length - 1).waitFor();
 
-    // Segmentation: S starts playback and a segment, S again ends it.
+    // Segmentation while playing: S starts a segment, S again ends it (both
+    // ends moved back by the reaction lag, so the length is the time between).
     await page.locator('h1').click();
+    await page.keyboard.press(' ');
+    await page.waitForFunction(() => document.querySelector('[data-testid="video"]').currentTime > 1.0, null, { timeout: 20_000 });
     await page.keyboard.press('s');
     await page.getByTestId('segment-recording').waitFor();
     await sleep(1500);
@@ -56,7 +59,8 @@ test('keyboard segmentation, snapping, aligning, undo and redo', { timeout: 180_
     }
     assert.ok(created, 'the keyboard made an utterance');
     const length = created.end_ms - created.start_ms;
-    assert.ok(length > 900 && length < 2500, `a segment of about 1.5 s, got ${length} ms`);
+    assert.ok(length > 1000 && length < 2200, `a segment of about 1.5 s, got ${length} ms`);
+    assert.ok(created.start_ms >= 700, `it started after a second of playback, less the lag: ${created.start_ms}`);
     assert.equal(created.text, '');
 
     // Drag its end edge to a few pixels past a key state beyond it: it snaps there.
