@@ -7,9 +7,9 @@
 
 use crate::error::ApiError;
 use crate::failpoint;
+use crate::listing::all;
 use anyhow::Context;
 use std::collections::HashMap;
-use std::future::Future;
 use std::path::Path;
 use taskstudio_datasets::bundle::{
     self, AlignmentEntry, BundleWriter, DemonstrationEntry, LabelEntry, Manifest, MediaEntry,
@@ -203,28 +203,6 @@ fn rejected(location: &str, problem: StorageError) -> ImportError {
             problem,
         },
         other => ImportError::Storage(other),
-    }
-}
-
-/// Reads every page of a list.
-async fn all<T, F, Fut>(mut fetch: F) -> Result<Vec<T>, StorageError>
-where
-    F: FnMut(PageRequest) -> Fut,
-    Fut: Future<Output = Result<Page<T>, StorageError>>,
-{
-    let mut out = Vec::new();
-    let mut cursor = None;
-    loop {
-        let page = fetch(PageRequest {
-            cursor: cursor.take(),
-            limit: Some(500),
-        })
-        .await?;
-        out.extend(page.items);
-        match page.next_cursor {
-            Some(c) => cursor = Some(c),
-            None => return Ok(out),
-        }
     }
 }
 

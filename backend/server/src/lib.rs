@@ -24,6 +24,7 @@ pub mod failpoint;
 pub mod frame_grammar;
 pub mod jobs;
 pub mod learning;
+pub mod listing;
 pub mod media_probe;
 pub mod openapi;
 pub mod routes;

@@ -6,7 +6,7 @@ use serde::Deserialize;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use taskstudio_datasets::audio::{self, SpeechRegion, VadConfig};
-use taskstudio_storage::{NewUtterance, PageRequest, UtteranceFilter, UtteranceSource};
+use taskstudio_storage::{NewUtterance, UtteranceSource};
 use tokio::io::{AsyncBufReadExt, BufReader};
 
 /// Job config fields that override the detector's defaults.
@@ -115,26 +115,11 @@ async fn propose(
     proposals: Vec<(i64, i64, String)>,
 ) -> Result<Vec<String>, JobError> {
     let id = ctx.job.demonstration_id.as_deref().unwrap_or_default();
-    let mut stale = Vec::new();
-    let mut page = PageRequest {
-        cursor: None,
-        limit: Some(500),
-    };
-    loop {
-        let p = ctx
-            .store
-            .utterances(id, &UtteranceFilter::default(), &page)
-            .await?;
-        stale.extend(
-            p.items
-                .into_iter()
-                .filter(|u| u.proposed && u.source == source),
-        );
-        match p.next_cursor {
-            Some(c) => page.cursor = Some(c),
-            None => break,
-        }
-    }
+    let stale: Vec<_> = crate::listing::demonstration_utterances(&ctx.store, id)
+        .await?
+        .into_iter()
+        .filter(|u| u.proposed && u.source == source)
+        .collect();
     let grammar = crate::frame_grammar::demonstration_grammar(&ctx.store, id)
         .await
         .map_err(|e| JobError::Failed(e.message()))?;
@@ -194,43 +179,13 @@ async fn vocabulary(ctx: &JobContext, extra: &[String]) -> Result<Vec<String>, J
     let mut words: std::collections::BTreeSet<String> =
         extra.iter().map(|w| w.to_lowercase()).collect();
     if let Some(project) = &ctx.job.project_id {
-        let mut page = PageRequest {
-            cursor: None,
-            limit: Some(500),
-        };
-        loop {
-            let demos = ctx
-                .store
-                .demonstrations(project, &Default::default(), &page)
-                .await?;
-            for d in &demos.items {
-                let mut upage = PageRequest {
-                    cursor: None,
-                    limit: Some(500),
-                };
-                loop {
-                    let us = ctx
-                        .store
-                        .utterances(&d.id, &UtteranceFilter::default(), &upage)
-                        .await?;
-                    for u in &us.items {
-                        words.extend(
-                            u.text
-                                .split(|c: char| !c.is_alphabetic() && c != '\'')
-                                .filter(|w| !w.is_empty())
-                                .map(str::to_lowercase),
-                        );
-                    }
-                    match us.next_cursor {
-                        Some(c) => upage.cursor = Some(c),
-                        None => break,
-                    }
-                }
-            }
-            match demos.next_cursor {
-                Some(c) => page.cursor = Some(c),
-                None => break,
-            }
+        for u in crate::listing::project_utterances(&ctx.store, project).await? {
+            words.extend(
+                u.text
+                    .split(|c: char| !c.is_alphabetic() && c != '\'')
+                    .filter(|w| !w.is_empty())
+                    .map(str::to_lowercase),
+            );
         }
     }
     Ok(words.into_iter().collect())

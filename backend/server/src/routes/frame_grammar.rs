@@ -10,7 +10,7 @@ use axum::extract::{Path, State};
 use serde::{Deserialize, Serialize};
 use taskstudio_learn::VerbFrame;
 use taskstudio_learn::frames::{FrameGrammar, default_cloth_grammar};
-use taskstudio_storage::{PageRequest, UtteranceFilter, UtterancePatch};
+use taskstudio_storage::UtterancePatch;
 use utoipa::ToSchema;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -187,38 +187,7 @@ async fn apply_grammar(
     Actor(actor): Actor,
 ) -> ApiResult<Json<ApplyResult>> {
     let grammar = project_grammar(&app.store, &id).await?;
-    let mut all = Vec::new();
-    let mut page = PageRequest {
-        cursor: None,
-        limit: Some(500),
-    };
-    loop {
-        let demos = app
-            .store
-            .demonstrations(&id, &Default::default(), &page)
-            .await?;
-        for d in &demos.items {
-            let mut upage = PageRequest {
-                cursor: None,
-                limit: Some(500),
-            };
-            loop {
-                let us = app
-                    .store
-                    .utterances(&d.id, &UtteranceFilter::default(), &upage)
-                    .await?;
-                all.extend(us.items);
-                match us.next_cursor {
-                    Some(c) => upage.cursor = Some(c),
-                    None => break,
-                }
-            }
-        }
-        match demos.next_cursor {
-            Some(c) => page.cursor = Some(c),
-            None => break,
-        }
-    }
+    let all = crate::listing::project_utterances(&app.store, &id).await?;
     let mut result = ApplyResult {
         utterances: all.len(),
         parsed: 0,
