@@ -181,6 +181,18 @@ export interface ClientOptions {
   fetch?: typeof fetch;
 }
 
+/** Every item of a paged list, following `next_cursor` to the end. */
+async function allPages<T>(fetchPage: (cursor: string | null) => Promise<{ items: T[]; next_cursor?: string | null }>): Promise<T[]> {
+  const all: T[] = [];
+  let cursor: string | null = null;
+  do {
+    const page = await fetchPage(cursor);
+    all.push(...page.items);
+    cursor = page.next_cursor ?? null;
+  } while (cursor);
+  return all;
+}
+
 export type UploadProgress = (loaded: number, total: number) => void;
 
 export class ApiClient {
@@ -306,15 +318,8 @@ export class ApiClient {
     return this.request(routes.listUtterances, { params: { id: demonstrationId }, query });
   }
   /** All utterances of a demonstration, following the cursor to the end. */
-  async listAllUtterances(demonstrationId: string): Promise<Utterance[]> {
-    const all: Utterance[] = [];
-    let cursor: string | null = null;
-    do {
-      const page: UtterancePage = await this.listUtterances(demonstrationId, { cursor, limit: 500 });
-      all.push(...page.items);
-      cursor = page.next_cursor ?? null;
-    } while (cursor);
-    return all;
+  listAllUtterances(demonstrationId: string): Promise<Utterance[]> {
+    return allPages((cursor) => this.listUtterances(demonstrationId, { cursor, limit: 500 }));
   }
   createUtterance(demonstrationId: string, body: Body<NewUtterance>): Promise<Utterance> {
     return this.request(routes.createUtterance, { params: { id: demonstrationId }, json: body });
@@ -357,18 +362,10 @@ export class ApiClient {
     return this.url(routes.getThumbnail, { id: demonstrationId }, { t_ms: Math.round(tMs), width });
   }
   /** Every alignment of a demonstration. */
-  async listAllAlignments(demonstrationId: string): Promise<Alignment[]> {
-    const all: Alignment[] = [];
-    let cursor: string | null = null;
-    do {
-      const page: AlignmentPage = await this.request(routes.listAlignments, {
-        params: { id: demonstrationId },
-        query: { cursor, limit: 500 },
-      });
-      all.push(...page.items);
-      cursor = page.next_cursor ?? null;
-    } while (cursor);
-    return all;
+  listAllAlignments(demonstrationId: string): Promise<Alignment[]> {
+    return allPages((cursor) =>
+      this.request<AlignmentPage>(routes.listAlignments, { params: { id: demonstrationId }, query: { cursor, limit: 500 } }),
+    );
   }
   createAlignment(demonstrationId: string, body: Body<NewAlignment>): Promise<Alignment> {
     return this.request(routes.createAlignment, { params: { id: demonstrationId }, json: body });
@@ -377,18 +374,10 @@ export class ApiClient {
     return this.request(routes.updateAlignment, { params: { id }, json: patch, ifMatch });
   }
   /** Every label of a demonstration. */
-  async listAllLabels(demonstrationId: string): Promise<Label[]> {
-    const all: Label[] = [];
-    let cursor: string | null = null;
-    do {
-      const page: LabelPage = await this.request(routes.listLabels, {
-        params: { id: demonstrationId },
-        query: { cursor, limit: 500 },
-      });
-      all.push(...page.items);
-      cursor = page.next_cursor ?? null;
-    } while (cursor);
-    return all;
+  listAllLabels(demonstrationId: string): Promise<Label[]> {
+    return allPages((cursor) =>
+      this.request<LabelPage>(routes.listLabels, { params: { id: demonstrationId }, query: { cursor, limit: 500 } }),
+    );
   }
 
   /** Undoes (or redoes) this client's actor's last edit on the demonstration's annotations. */
