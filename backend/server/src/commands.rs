@@ -1,4 +1,5 @@
-//! The learning commands of the CLI: `learn aog`, `model export`, `parse pcfg`.
+//! The learning commands of the CLI: `learn aog`, `model export`, `parse pcfg`,
+//! `parse aog` and `parse scfg`.
 
 use crate::learning::{LearnInput, learn_aog};
 use anyhow::{Context, bail};
@@ -98,6 +99,10 @@ pub enum ParseCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Parse detector probabilities (or a token string) with a stochastic
+    /// action grammar (Earley–Stolcke) and print the action, the terminal
+    /// path, the Viterbi and inside log probabilities and the tree.
+    Scfg(crate::scfg::ParseScfg),
     /// Parse a demonstration of a bundle with a learned AoG (§5.3) and print
     /// the tree (node ids, state and time spans, labels, confidence) and the
     /// primitive and complex label sequences as JSON.
@@ -232,6 +237,7 @@ pub fn parse(cmd: ParseCommand) -> anyhow::Result<()> {
             demonstration,
             k,
         } => return parse_aog(&model, &bundle, demonstration.as_deref(), k),
+        ParseCommand::Scfg(args) => return crate::scfg::run_cli(&args),
     };
     let text = std::fs::read_to_string(&grammar)
         .with_context(|| format!("cannot read {}", grammar.display()))?;

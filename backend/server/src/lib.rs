@@ -38,6 +38,7 @@ pub mod media_probe;
 pub mod openapi;
 pub mod routes;
 pub mod sample;
+pub mod scfg;
 pub mod state;
 pub mod transcript_import;
 

@@ -173,7 +173,35 @@ pub struct EarleyParse {
     pub prefix: Vec<StepPrefix>,
 }
 
+/// When a parse counts as recognising its action. The paper fails a
+/// demonstration ("X") when its probability is extremely low; it gives no
+/// number, so the default here is stated per step, not tuned: a
+/// demonstration is not recognised when its best derivation explains the
+/// average time step with less than e⁻³ ≈ 1/20.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct RecognitionConfig {
+    /// The least mean ln probability per time step of the Viterbi derivation (default −3).
+    pub min_logprob_per_step: f64,
+}
+
+impl Default for RecognitionConfig {
+    fn default() -> Self {
+        RecognitionConfig {
+            min_logprob_per_step: -3.0,
+        }
+    }
+}
+
 impl EarleyParse {
+    /// Whether the best derivation is probable enough to name the action.
+    pub fn recognised(&self, config: &RecognitionConfig) -> bool {
+        match self.viterbi_logprob {
+            Some(v) if self.steps > 0 => v / self.steps as f64 >= config.min_logprob_per_step,
+            _ => false,
+        }
+    }
+
     /// The terminal the best derivation reads at each step (`SKIP` where the
     /// wildcard absorbed it): the paper's "parsed action sequence".
     pub fn path(&self) -> Vec<String> {

@@ -21,8 +21,8 @@ pub mod viterbi;
 mod earley_tests;
 
 pub use earley::{
-    ActionScore, EarleyParse, EarleyParser, ScfgTree, Step, StepPrefix, parse_steps, parse_tokens,
-    parse_weights,
+    ActionScore, EarleyParse, EarleyParser, RecognitionConfig, ScfgTree, Step, StepPrefix,
+    parse_steps, parse_tokens, parse_weights,
 };
 pub use earley_em::{EmConfig, EmResult, Observations, estimate, expected_counts};
 pub use earley_grammar::EarleyGrammar;
