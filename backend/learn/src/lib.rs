@@ -18,11 +18,14 @@
 //!   graph comparison; [`parse`]: the AoG chart parser and PCFG Viterbi.
 //! - [`dialogue`]: dialogue-style correction of a parse: the act grammar,
 //!   corrections as parser constraints, narration, and a simulated teacher.
+//! - [`hmm`]: discrete hidden Markov models, the scaled forward algorithm and
+//!   Baum–Welch (the SCFG paper's approach/leave detectors, §III-C).
 
 pub mod aog;
 pub mod dialogue;
 pub mod frames;
 pub mod grammar;
+pub mod hmm;
 pub mod parse;
 pub mod samples;
 pub mod verb_frame;

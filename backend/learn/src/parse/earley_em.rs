@@ -186,12 +186,13 @@ pub fn expected_counts(g: &EarleyGrammar, input: &Observations) -> Option<(Vec<f
 }
 
 /// Re-estimates `grammar`'s rule probabilities from `inputs` by EM;
-/// `progress` hears (iteration, log-likelihood) after each iteration.
+/// `progress` hears (iteration, log-likelihood) after each iteration and
+/// returns whether to go on (false stops with the estimate so far).
 pub fn estimate(
     grammar: &Scfg,
     inputs: &[Observations],
     config: &EmConfig,
-    progress: &mut dyn FnMut(usize, f64),
+    progress: &mut dyn FnMut(usize, f64) -> bool,
 ) -> Result<EmResult, String> {
     let mut current = grammar.clone();
     let mut log_likelihoods = Vec::new();
@@ -210,12 +211,11 @@ pub fn estimate(
                 }
             }
         }
-        if iteration > 0 {
-            progress(iteration, ll);
-        }
+        let go_on = iteration == 0 || progress(iteration, ll);
         let gain = log_likelihoods.last().map(|&last| ll - last);
         log_likelihoods.push(ll);
-        if iteration == config.iterations
+        if !go_on
+            || iteration == config.iterations
             || parsed == 0
             || gain.is_some_and(|d| d < config.tolerance)
         {

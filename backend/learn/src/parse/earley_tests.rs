@@ -493,7 +493,7 @@ fn em_never_lowers_the_likelihood() {
             iterations: 15,
             ..EmConfig::default()
         };
-        let result = estimate(&g, &inputs, &config, &mut |_, _| {}).unwrap();
+        let result = estimate(&g, &inputs, &config, &mut |_, _| true).unwrap();
         assert!(result.log_likelihoods.len() >= 2, "case {case}");
         for w in result.log_likelihoods.windows(2) {
             assert!(
@@ -527,7 +527,7 @@ fn em_recovers_rule_probabilities_from_token_strings() {
             inputs.push(Observations::Tokens(t));
         }
     }
-    let result = estimate(&g, &inputs, &EmConfig::default(), &mut |_, _| {}).unwrap();
+    let result = estimate(&g, &inputs, &EmConfig::default(), &mut |_, _| true).unwrap();
     // Maximum likelihood: uses of A -> a A over all uses of A = (21 + 18) / (100 + 39).
     let expected = 39.0 / 139.0;
     let got = result.grammar.rules[1].probability;
