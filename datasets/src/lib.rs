@@ -7,6 +7,8 @@
 //!   reading validates everything before anything is imported.
 //! - [`cloth`]: the cloth-folding simulator of the AoG paper (T-shirt
 //!   demonstrations with key visual states, aligned speech and ground truth).
+//! - [`boxes`]: the box-handling study of the SCFG paper (tracked hands and
+//!   objects, the seven low-level detectors, the action grammars, ground truth).
 //! - [`sample`]: the sample project the server loads on first start (simulated cloth folding).
 //! - [`transcripts`]: WebVTT, SRT, ELAN `.eaf` and Praat TextGrid readers, each
 //!   with errors that name the line, and their writers.
@@ -19,6 +21,7 @@
 //! and running `ffmpeg`: nothing here knows about the database or HTTP.
 
 pub mod audio;
+pub mod boxes;
 pub mod bundle;
 pub mod cloth;
 pub mod export;
