@@ -132,14 +132,46 @@ impl Store {
             .ok_or_else(|| StorageError::not_found("parse", id))
     }
 
-    /// A demonstration's parses, newest first (at most `limit`).
-    pub async fn parses(&self, demonstration_id: &str, limit: i64) -> Result<Vec<StoredParse>> {
+    /// A demonstration's parses by models of `model_kind` (`aog`, `scfg`),
+    /// newest first (at most `limit`).
+    pub async fn parses(
+        &self,
+        demonstration_id: &str,
+        model_kind: &str,
+        limit: i64,
+    ) -> Result<Vec<StoredParse>> {
         let rows: Vec<ParseRow> = sqlx::query_as(
-            "SELECT id, demonstration_id, model_id, job_id, result, created_at FROM parse
-             WHERE demonstration_id = ? ORDER BY created_at DESC, id DESC LIMIT ?",
+            "SELECT p.id, p.demonstration_id, p.model_id, p.job_id, p.result, p.created_at
+             FROM parse p JOIN model m ON m.id = p.model_id
+             WHERE p.demonstration_id = ? AND m.kind = ?
+             ORDER BY p.created_at DESC, p.id DESC LIMIT ?",
         )
         .bind(demonstration_id)
+        .bind(model_kind)
         .bind(limit)
+        .fetch_all(&self.read)
+        .await?;
+        Ok(rows.into_iter().map(parse_of).collect())
+    }
+
+    /// The newest parse by `model_id` of every live demonstration of the
+    /// project that has one, by demonstration name.
+    pub async fn latest_parses(
+        &self,
+        project_id: &str,
+        model_id: &str,
+    ) -> Result<Vec<StoredParse>> {
+        let rows: Vec<ParseRow> = sqlx::query_as(
+            "SELECT id, demonstration_id, model_id, job_id, result, created_at FROM (
+                 SELECT p.id, p.demonstration_id, p.model_id, p.job_id, p.result, p.created_at, d.name,
+                        ROW_NUMBER() OVER (PARTITION BY p.demonstration_id
+                                           ORDER BY p.created_at DESC, p.id DESC) AS newest
+                 FROM parse p JOIN demonstration d ON d.id = p.demonstration_id
+                 WHERE d.project_id = ? AND d.deleted_at IS NULL AND p.model_id = ?)
+             WHERE newest = 1 ORDER BY name, id",
+        )
+        .bind(project_id)
+        .bind(model_id)
         .fetch_all(&self.read)
         .await?;
         Ok(rows.into_iter().map(parse_of).collect())

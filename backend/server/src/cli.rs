@@ -217,6 +217,22 @@ enum StreamCommand {
 
 #[derive(Debug, Subcommand)]
 enum SimulateCommand {
+    /// The SCFG paper's box-handling study: per clip the seven detector
+    /// probabilities per 100 ms step, the object's colour histogram, the
+    /// participant's words and the true action and phases; video with --video.
+    Boxes {
+        /// How many clips (the study has 300: ten participants, ten sets of three actions).
+        #[arg(long, default_value_t = 30)]
+        clips: usize,
+        #[arg(long, default_value_t = 2011)]
+        seed: u64,
+        /// Draw each clip's scene as a video (needs ffmpeg).
+        #[arg(long)]
+        video: bool,
+        /// The bundle folder to write (must not exist or be empty).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// T-shirt folding (the AoG paper's domain): states, utterances with
     /// verb frames, alignments and ground-truth labels; video with --video.
     Cloth {
@@ -254,6 +270,15 @@ enum BenchCommand {
         /// Softmax temperature of the state hypotheses (default: the parser's).
         #[arg(long)]
         temperature: Option<f64>,
+    },
+    /// The SCFG paper's box-handling study on the simulator: the confusion
+    /// matrix beside Table IV, failures by length, and EM on half the participants.
+    Boxes {
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2011)]
+        seed: u64,
     },
     /// Dialogue-style correction with a simulated teacher: F and MED after
     /// 0, 5, 10 and 20 answers (least-confident-first vs random), and relearning.
@@ -540,6 +565,34 @@ async fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::Simulate {
             what:
+                SimulateCommand::Boxes {
+                    clips,
+                    seed,
+                    video,
+                    out,
+                },
+        } => {
+            let ffmpeg = match video {
+                true => Some(
+                    taskstudio_datasets::video::find_ffmpeg()
+                        .context("--video needs ffmpeg on the PATH")?,
+                ),
+                false => None,
+            };
+            let written = out.clone();
+            let manifest = tokio::task::spawn_blocking(move || {
+                taskstudio_datasets::boxes::write_bundle(&written, clips, seed, ffmpeg.as_deref())
+            })
+            .await??;
+            println!(
+                "wrote {} simulated clips of the box study to {}",
+                manifest.demonstrations.len(),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Simulate {
+            what:
                 SimulateCommand::Cloth {
                     demonstrations,
                     seed,
@@ -595,6 +648,14 @@ async fn run(command: Command) -> anyhow::Result<()> {
             }
             tokio::task::spawn_blocking(move || {
                 crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        Command::Bench {
+            what: BenchCommand::Boxes { json, seed },
+        } => {
+            tokio::task::spawn_blocking(move || {
+                crate::bench_boxes::run(seed, json.as_deref()).map(|_| ())
             })
             .await?
         }

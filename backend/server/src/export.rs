@@ -238,7 +238,7 @@ pub async fn demo_record(store: &Store, demo: &Demonstration) -> anyhow::Result<
         })
         .collect();
     let parse = store
-        .parses(id, 1)
+        .parses(id, "aog", 1)
         .await?
         .first()
         .map(|p| parse_nodes(&p.result))
@@ -282,7 +282,7 @@ pub async fn demo_record(store: &Store, demo: &Demonstration) -> anyhow::Result<
 /// The graph of the model behind a demonstration's newest parse.
 async fn parse_model(store: &Store, demonstration_id: &str) -> Option<rrd::GraphSpec> {
     let parse = store
-        .parses(demonstration_id, 1)
+        .parses(demonstration_id, "aog", 1)
         .await
         .ok()?
         .into_iter()

@@ -20,6 +20,7 @@
 
 pub mod app;
 pub mod bench_aog;
+pub mod bench_boxes;
 pub mod bench_correct;
 pub mod bundle_io;
 pub mod cli;
@@ -39,6 +40,7 @@ pub mod openapi;
 pub mod routes;
 pub mod sample;
 pub mod scfg;
+pub mod scfg_studio;
 pub mod state;
 pub mod transcript_import;
 

@@ -1,5 +1,6 @@
-//! Loading the sample project on first start, so a new user sees a real
-//! demonstration at once. "First start" means an empty history: once anything
+//! Loading the sample projects on first start (T-shirt folding, and the
+//! box-handling study with its action grammar), so a new user sees real
+//! demonstrations at once. "First start" means an empty history: once anything
 //! has been recorded, deleting the sample does not bring it back.
 
 use crate::bundle_io;
@@ -30,5 +31,41 @@ pub async fn load_if_first_start(store: &Store) -> anyhow::Result<Option<String>
         report.project.name,
         report.demonstrations
     );
+    load_boxes(store, dir.path()).await?;
     Ok(Some(report.project.id))
 }
+
+/// The box-handling sample: the first participant's clips of the simulated
+/// study (detectors, the object's colour, the true action and phases), and
+/// the study's three action grammars as the project's first grammar.
+async fn load_boxes(store: &Store, scratch: &std::path::Path) -> anyhow::Result<String> {
+    let ffmpeg = taskstudio_datasets::video::find_ffmpeg();
+    let root = scratch.join("boxes");
+    let written = root.clone();
+    tokio::task::spawn_blocking(move || {
+        taskstudio_datasets::boxes::write_bundle(&written, BOX_CLIPS, BOX_SEED, ffmpeg.as_deref())
+    })
+    .await??;
+    let report = bundle_io::import(store, &root, "sample").await?;
+    crate::scfg_studio::save_grammar(
+        store,
+        "sample",
+        &report.project.id,
+        taskstudio_datasets::boxes::GRAMMAR,
+        false,
+        None,
+    )
+    .await
+    .map_err(|e| anyhow::anyhow!(e.message()))?;
+    tracing::info!(
+        "loaded the sample project {:?} ({} demonstrations and its action grammar)",
+        report.project.name,
+        report.demonstrations
+    );
+    Ok(report.project.id)
+}
+
+/// How many clips of the box study the sample has (participant 1's ten sets).
+pub const BOX_CLIPS: usize = 30;
+/// The box study's seed for the sample.
+pub const BOX_SEED: u64 = 2011;

@@ -14,6 +14,11 @@
 //!   `k`); the parse is stored, and the job's result names it (`parse_id`).
 //! - `cross-validate` (a project): fold by fold, learn from the rest and
 //!   parse the fold; the result has primitive MED and complex P/R/F.
+//! - `recognise-actions` (a project or a demonstration): each
+//!   demonstration's `detectors` stream parsed with a stochastic action
+//!   grammar (config `model_id`); the recognitions are stored as parses.
+//! - `estimate-scfg` (a project): a grammar's rule probabilities
+//!   re-estimated by EM from the detectors, stored as its next version.
 //! - `compute-peaks` (a demonstration): the waveform peaks of its media,
 //!   cached for the editor; queued on every media upload so long media is
 //!   decoded once, in the background.
@@ -21,10 +26,10 @@
 //! A new run of a speech job replaces the proposals its previous run left
 //! that no teacher has accepted yet.
 
-use super::{JobContext, JobError, JobSuccess, learn, parse, speech};
+use super::{JobContext, JobError, JobSuccess, learn, parse, recognise, speech};
 
 /// (kind, what it does) of every kind.
-pub const KINDS: [(&str, &str); 6] = [
+pub const KINDS: [(&str, &str); 8] = [
     (
         "detect-speech",
         "propose utterances where the demonstration's audio has speech",
@@ -49,6 +54,14 @@ pub const KINDS: [(&str, &str); 6] = [
         "cross-validate",
         "learn and parse fold by fold; report primitive MED and complex-action F",
     ),
+    (
+        "recognise-actions",
+        "recognise the action of each demonstration's detectors with a grammar (config: model_id)",
+    ),
+    (
+        "estimate-scfg",
+        "re-estimate a grammar's rule probabilities by EM from the detectors (config: model_id)",
+    ),
 ];
 
 /// Checks a job request before it is queued.
@@ -64,9 +77,15 @@ pub fn validate(
             known.join(", ")
         ));
     }
-    if kind == "learn-aog" || kind == "cross-validate" {
+    if kind == "learn-aog" || kind == "cross-validate" || kind == "estimate-scfg" {
         if project_id.is_none() {
             return Err(format!("a {kind} job needs a project_id"));
+        }
+    } else if kind == "recognise-actions" {
+        if project_id.is_none() && demonstration_id.is_none() {
+            return Err(format!(
+                "a {kind} job needs a project_id or a demonstration_id"
+            ));
         }
     } else if demonstration_id.is_none() {
         return Err(format!("a {kind} job needs a demonstration_id"));
@@ -83,6 +102,8 @@ pub async fn run(ctx: JobContext) -> Result<JobSuccess, JobError> {
         "learn-aog" => learn::learn(&ctx).await,
         "cross-validate" => learn::cross_validate(&ctx).await,
         "parse" => parse::run(&ctx).await,
+        "recognise-actions" => recognise::recognise_actions(&ctx).await,
+        "estimate-scfg" => recognise::estimate_scfg(&ctx).await,
         other => Err(JobError::Failed(format!(
             "no runner for job kind {other:?}"
         ))),

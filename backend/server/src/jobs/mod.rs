@@ -10,6 +10,7 @@
 pub mod kinds;
 mod learn;
 mod parse;
+mod recognise;
 mod speech;
 
 use std::collections::HashMap;

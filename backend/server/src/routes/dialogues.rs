@@ -31,6 +31,8 @@ struct ByDemonstration {
     demonstration_id: String,
     /// At most this many, newest first (default 20).
     limit: Option<u32>,
+    /// Parses by models of this kind: `aog` (default) or `scfg`.
+    kind: Option<String>,
 }
 
 /// A parse: the stored description (trees, states, label sequences) with its ids.
@@ -79,7 +81,8 @@ async fn list_parses(
 ) -> ApiResult<Json<ParseList>> {
     app.store.demonstration(&q.demonstration_id).await?;
     let limit = q.limit.unwrap_or(20).clamp(1, 200) as i64;
-    let items = app.store.parses(&q.demonstration_id, limit).await?;
+    let kind = q.kind.as_deref().unwrap_or("aog");
+    let items = app.store.parses(&q.demonstration_id, kind, limit).await?;
     Ok(Json(ParseList {
         items: items.into_iter().map(ParseView::from).collect(),
     }))

@@ -12,6 +12,7 @@ mod jobs;
 mod media;
 pub(crate) mod models;
 mod projects;
+mod scfg;
 mod streams;
 mod transcripts;
 mod undo;
@@ -42,6 +43,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(frame_grammar::router())
         .merge(models::router())
         .merge(dialogues::router())
+        .merge(scfg::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))

@@ -1,0 +1,332 @@
+//! `make bench`: the Earley–Stolcke parser's throughput (time steps per
+//! second).
+//!
+//! 1. Token strings, side by side with NLTK's `ViterbiParser` (Python, in
+//!    the virtualenv `make bench` creates) on the same grammars and
+//!    strings: the box study's three action grammars and a generated
+//!    200-rule action grammar. NLTK has no wildcard, so for this table both
+//!    parsers get the grammars with their `SKIP` alternatives removed and
+//!    each left-hand side renormalised. Both must agree on every best-parse
+//!    probability (the table says whether they do).
+//! 2. Uncertain input: the simulated box study's detector probabilities
+//!    (seven per step) with the full grammars, SKIP included, with and
+//!    without per-action prefix probabilities. NLTK cannot parse this input.
+//!
+//! Prints tables; asserts nothing but the agreement it reports.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+use std::time::Instant;
+use taskstudio_datasets::boxes::{GRAMMAR, StudyConfig, TERMINALS, simulate_study};
+use taskstudio_learn::grammar::{Scfg, ScfgOptions, ScfgSymbol, parse_scfg};
+use taskstudio_learn::parse::{EarleyGrammar, parse_tokens, parse_weights};
+
+/// A tiny deterministic generator.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        ((self.unit() * n as f64) as usize).min(n - 1)
+    }
+}
+
+fn grammar(text: &str) -> Scfg {
+    parse_scfg(text, ScfgOptions::default())
+        .unwrap_or_else(|e| panic!("{e:?}"))
+        .0
+}
+
+/// The grammar without SKIP alternatives, each left-hand side renormalised.
+fn without_skip(g: &Scfg) -> Scfg {
+    let mut rules: Vec<_> = g
+        .rules
+        .iter()
+        .filter(|r| !r.rhs.contains(&ScfgSymbol::Skip))
+        .cloned()
+        .collect();
+    for lhs in g.nonterminals() {
+        let sum: f64 = rules
+            .iter()
+            .filter(|r| r.lhs == lhs)
+            .map(|r| r.probability)
+            .sum();
+        for r in rules.iter_mut().filter(|r| r.lhs == lhs) {
+            r.probability /= sum;
+        }
+    }
+    Scfg {
+        start: g.start.clone(),
+        rules,
+    }
+}
+
+/// The grammar with every left-recursive rule (`P -> P t`) at `p` and the
+/// other alternatives of its left-hand side sharing the rest.
+fn stretched(g: &Scfg, p: f64) -> Scfg {
+    let mut out = g.clone();
+    for lhs in g.nonterminals() {
+        let recursive = |r: &taskstudio_learn::grammar::ScfgRule| {
+            r.lhs == lhs && r.rhs.first().map(ScfgSymbol::name) == Some(lhs)
+        };
+        let (rec, rest): (f64, f64) =
+            g.rules
+                .iter()
+                .filter(|r| r.lhs == lhs)
+                .fold((0.0, 0.0), |(a, b), r| {
+                    if recursive(r) {
+                        (a + r.probability, b)
+                    } else {
+                        (a, b + r.probability)
+                    }
+                });
+        if rec == 0.0 || rest == 0.0 {
+            continue;
+        }
+        for r in out.rules.iter_mut().filter(|r| r.lhs == lhs) {
+            r.probability = if recursive(r) {
+                r.probability / rec * p
+            } else {
+                r.probability / rest * (1.0 - p)
+            };
+        }
+    }
+    out
+}
+
+/// NLTK's PCFG text form (terminals quoted).
+fn to_nltk(g: &Scfg) -> String {
+    let mut out = String::new();
+    for r in &g.rules {
+        let rhs: Vec<String> = r
+            .rhs
+            .iter()
+            .map(|s| match s {
+                ScfgSymbol::Terminal(t) => format!("'{t}'"),
+                other => other.name().to_string(),
+            })
+            .collect();
+        out.push_str(&format!(
+            "{} -> {} [{}]\n",
+            r.lhs,
+            rhs.join(" "),
+            r.probability
+        ));
+    }
+    out
+}
+
+/// A string sampled from the grammar, expanding left to right; past a
+/// depth the last (non-recursive) alternative keeps it finite.
+fn sample(g: &Scfg, symbol: &str, rng: &mut Rng, out: &mut Vec<String>, depth: usize) {
+    let rules: Vec<_> = g.rules.iter().filter(|r| r.lhs == symbol).collect();
+    let mut u = rng.unit();
+    let mut chosen = rules[rules.len() - 1];
+    if depth < 60 {
+        for r in &rules {
+            if u < r.probability {
+                chosen = r;
+                break;
+            }
+            u -= r.probability;
+        }
+    }
+    for s in &chosen.rhs {
+        match s {
+            ScfgSymbol::Nonterminal(n) => sample(g, n, rng, out, depth + 1),
+            other => out.push(other.name().to_string()),
+        }
+    }
+}
+
+/// A 200-rule action grammar of the paper's shape: 40 detector terminals,
+/// 40 phases (runs of one detector, left-recursive, with a noise
+/// alternative), 24 actions of 3–6 phases with two variants each, and the
+/// start choosing among the actions.
+fn generated_grammar() -> String {
+    let mut rng = Rng(0x5cf6_2011);
+    let mut text = String::new();
+    let actions = 24;
+    let start: Vec<String> = (0..actions)
+        .map(|a| format!("ACT{a} [1/{actions}]"))
+        .collect();
+    text.push_str(&format!("BEGIN -> {}\n", start.join(" | ")));
+    for a in 0..actions {
+        let mut variants = Vec::new();
+        for _ in 0..2 {
+            let len = 3 + rng.below(4);
+            let phases: Vec<String> = (0..len).map(|_| format!("P{}", rng.below(40))).collect();
+            variants.push(phases.join(" "));
+        }
+        if variants[0] == variants[1] {
+            variants[1].push_str(" P0");
+        }
+        text.push_str(&format!(
+            "ACT{a} -> {} [0.6] | {} [0.4]\n",
+            variants[0], variants[1]
+        ));
+    }
+    for p in 0..40 {
+        let noise = (p + 1 + rng.below(39)) % 40;
+        text.push_str(&format!(
+            "P{p} -> P{p} t{p} [0.5] | t{p} [0.4] | t{noise} t{p} [0.1]\n"
+        ));
+    }
+    text
+}
+
+fn nltk(grammar: &str, sentences: &[Vec<String>]) -> Option<Vec<(Option<f64>, f64)>> {
+    let python = std::env::var("NLTK_PYTHON").unwrap_or_else(|_| "python3".into());
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/nltk_viterbi.py");
+    let mut child = Command::new(python)
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .ok()?;
+    let job = serde_json::json!({"grammar": grammar, "sentences": sentences});
+    child
+        .stdin
+        .take()?
+        .write_all(job.to_string().as_bytes())
+        .ok()?;
+    let out = child.wait_with_output().ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
+    Some(
+        v["results"]
+            .as_array()?
+            .iter()
+            .map(|r| (r["logprob"].as_f64(), r["seconds"].as_f64().unwrap_or(0.0)))
+            .collect(),
+    )
+}
+
+fn compare_tokens(name: &str, g: &Scfg, sentences: &[Vec<String>]) {
+    let compiled = EarleyGrammar::new(g, false).expect("the grammar compiles");
+    let steps: usize = sentences.iter().map(Vec::len).sum();
+    let start = Instant::now();
+    let ours: Vec<Option<f64>> = sentences
+        .iter()
+        .map(|s| {
+            let refs: Vec<&str> = s.iter().map(String::as_str).collect();
+            parse_tokens(&compiled, &refs).viterbi_logprob
+        })
+        .collect();
+    let our_secs = start.elapsed().as_secs_f64().max(1e-9);
+    let mean = steps as f64 / sentences.len() as f64;
+    let ours_rate = steps as f64 / our_secs;
+    match nltk(&to_nltk(g), sentences) {
+        Some(theirs) => {
+            let their_secs: f64 = theirs.iter().map(|t| t.1).sum::<f64>().max(1e-9);
+            let agree = ours.iter().zip(&theirs).all(|(a, (b, _))| match (a, b) {
+                (Some(x), Some(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
+                (None, None) => true,
+                _ => false,
+            });
+            println!(
+                "| {name} | {} | {} | {mean:.1} | {ours_rate:.0} | {:.0} | {:.0}× | {} |",
+                g.rules.len(),
+                sentences.len(),
+                steps as f64 / their_secs,
+                their_secs / our_secs,
+                if agree { "yes" } else { "NO" }
+            );
+        }
+        None => println!(
+            "| {name} | {} | {} | {mean:.1} | {ours_rate:.0} | (nltk not available: run `make bench`) | | |",
+            g.rules.len(),
+            sentences.len()
+        ),
+    }
+}
+
+fn main() {
+    let boxes = grammar(GRAMMAR);
+    let generated = grammar(&generated_grammar());
+    println!("\n## Earley–Stolcke parser throughput (release build)\n");
+    println!(
+        "### Token strings: taskstudio vs NLTK's ViterbiParser, same grammars (SKIP removed) and strings\n"
+    );
+    println!(
+        "| grammar | rules | strings | mean steps | taskstudio steps/s | NLTK steps/s | speed-up | same Viterbi probabilities |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let mut rng = Rng(0x01ca_b0c5);
+    for (name, g) in [
+        ("box study (3 actions)", without_skip(&boxes)),
+        ("generated (200 rules)", without_skip(&generated)),
+    ] {
+        let sentences: Vec<Vec<String>> = (0..30)
+            .map(|_| {
+                let mut s = Vec::new();
+                sample(&g, &g.start, &mut rng, &mut s, 0);
+                s
+            })
+            .collect();
+        compare_tokens(name, &g, &sentences);
+        // Longer demonstrations (slower performers): strings sampled from a
+        // copy whose runs continue with probability 0.9, parsed with the grammar.
+        let slow = stretched(&g, 0.9);
+        let long: Vec<Vec<String>> = (0..10)
+            .map(|_| {
+                let mut s = Vec::new();
+                sample(&slow, &slow.start, &mut rng, &mut s, 0);
+                s
+            })
+            .collect();
+        compare_tokens(&format!("{name}, long runs"), &g, &long);
+    }
+
+    println!(
+        "\n### Uncertain input: the simulated box study's detector probabilities (SKIP included)\n"
+    );
+    println!("| grammar | clips | mean steps | per-action prefixes | steps/s | ms per clip |");
+    println!("|---|---|---|---|---|---|");
+    let study = simulate_study(&StudyConfig::default(), 2011);
+    for track in [false, true] {
+        let compiled = EarleyGrammar::new(&boxes, track).expect("the grammar compiles");
+        let columns: Vec<usize> = compiled
+            .terminals()
+            .iter()
+            .map(|t| {
+                TERMINALS
+                    .iter()
+                    .position(|c| c == t)
+                    .expect("a detector per terminal")
+            })
+            .collect();
+        let inputs: Vec<Vec<Vec<f64>>> = study
+            .clips
+            .iter()
+            .map(|c| {
+                c.detectors
+                    .iter()
+                    .map(|row| columns.iter().map(|&i| row[i]).collect())
+                    .collect()
+            })
+            .collect();
+        let steps: usize = inputs.iter().map(Vec::len).sum();
+        let start = Instant::now();
+        for rows in &inputs {
+            std::hint::black_box(parse_weights(&compiled, rows));
+        }
+        let secs = start.elapsed().as_secs_f64().max(1e-9);
+        println!(
+            "| box study | {} | {:.1} | {} | {:.0} | {:.2} |",
+            inputs.len(),
+            steps as f64 / inputs.len() as f64,
+            if track { "yes" } else { "no" },
+            steps as f64 / secs,
+            1000.0 * secs / inputs.len() as f64
+        );
+    }
+}

@@ -1,0 +1,219 @@
+//! `recognise-actions` (a project, or one demonstration): every
+//! demonstration with a `detectors` stream parsed with a stochastic action
+//! grammar (config `model_id`, optional `min_logprob_per_step` and
+//! `demonstration_ids`); each result is stored as a parse of the
+//! demonstration by the grammar.
+//!
+//! `estimate-scfg` (a project): the grammar's rule probabilities
+//! re-estimated by inside–outside EM from those demonstrations (config
+//! `model_id`, optional `iterations`, `demonstration_ids`), stored as the
+//! grammar's next version.
+
+use super::{JobContext, JobError, JobSuccess};
+use crate::export::project_demonstrations;
+use crate::scfg::{DETECTORS_STREAM, weights};
+use crate::scfg_studio::{SCFG_KIND, grammar_model, recognise};
+use serde::Deserialize;
+use std::sync::Arc;
+use taskstudio_learn::parse::{EarleyGrammar, EmConfig, Observations, RecognitionConfig, estimate};
+use taskstudio_storage::{NewModel, StorageError};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RecogniseConfig {
+    model_id: String,
+    min_logprob_per_step: Option<f64>,
+    demonstration_ids: Option<Vec<String>>,
+}
+
+fn failed(e: impl std::fmt::Display) -> JobError {
+    JobError::Failed(e.to_string())
+}
+
+/// The demonstrations a job works on: its own, or the project's (or a selection of them).
+async fn targets(
+    ctx: &JobContext,
+    only: Option<&[String]>,
+) -> Result<Vec<(String, String)>, JobError> {
+    if let Some(id) = &ctx.job.demonstration_id {
+        let d = ctx.store.demonstration(id).await?;
+        return Ok(vec![(d.id, d.name)]);
+    }
+    let project = ctx.job.project_id.as_deref().unwrap_or_default();
+    let refs = project_demonstrations(&ctx.store, project, only)
+        .await
+        .map_err(failed)?;
+    Ok(refs.into_iter().map(|d| (d.id, d.name)).collect())
+}
+
+pub async fn recognise_actions(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let c: RecogniseConfig = serde_json::from_value(ctx.job.config.clone())
+        .map_err(|e| failed(format!("bad job config (it needs a model_id): {e}")))?;
+    let recognition = RecognitionConfig {
+        min_logprob_per_step: c
+            .min_logprob_per_step
+            .unwrap_or(RecognitionConfig::default().min_logprob_per_step),
+    };
+    let model = grammar_model(&ctx.store, &c.model_id)
+        .await
+        .map_err(|e| failed(e.message()))?;
+    let g = Arc::new(EarleyGrammar::new(&model.grammar, true).map_err(failed)?);
+    let demos = targets(ctx, c.demonstration_ids.as_deref()).await?;
+    let (mut recognised, mut failed_count, mut without) = (0, 0, 0);
+    let mut parse_ids = Vec::new();
+    for (i, (id, name)) in demos.iter().enumerate() {
+        ctx.check()?;
+        ctx.progress(
+            i as f64 / demos.len().max(1) as f64,
+            &format!("parsing {name}"),
+        )
+        .await;
+        let Some(result) = recognise(&ctx.store, id, g.clone(), recognition)
+            .await
+            .map_err(|e| failed(e.message()))?
+        else {
+            without += 1;
+            continue;
+        };
+        if result["recognised"].as_bool() == Some(true) {
+            recognised += 1;
+        } else {
+            failed_count += 1;
+        }
+        let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
+        let stored = tx
+            .create_parse(id, &c.model_id, Some(&ctx.job.id), &result)
+            .await?;
+        tx.commit().await?;
+        parse_ids.push(stored.id);
+    }
+    if parse_ids.is_empty() {
+        return Err(failed(format!(
+            "none of the {} demonstration(s) has a {DETECTORS_STREAM} stream to recognise",
+            demos.len()
+        )));
+    }
+    Ok(JobSuccess {
+        message: format!(
+            "{recognised} recognised, {failed_count} not recognised, {without} without detectors"
+        ),
+        result: serde_json::json!({
+            "recognised": recognised,
+            "not_recognised": failed_count,
+            "without_detectors": without,
+            "parse_ids": parse_ids,
+        }),
+        model_id: None,
+    })
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EstimateConfig {
+    model_id: String,
+    iterations: Option<usize>,
+    demonstration_ids: Option<Vec<String>>,
+}
+
+pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let c: EstimateConfig = serde_json::from_value(ctx.job.config.clone())
+        .map_err(|e| failed(format!("bad job config (it needs a model_id): {e}")))?;
+    let model = grammar_model(&ctx.store, &c.model_id)
+        .await
+        .map_err(|e| failed(e.message()))?;
+    let g = EarleyGrammar::new(&model.grammar, false).map_err(failed)?;
+    let demos = targets(ctx, c.demonstration_ids.as_deref()).await?;
+    let mut inputs = Vec::new();
+    let mut used = Vec::new();
+    for (i, (id, _)) in demos.iter().enumerate() {
+        ctx.check()?;
+        ctx.progress(
+            0.1 * i as f64 / demos.len().max(1) as f64,
+            "reading the detectors",
+        )
+        .await;
+        let (summary, samples) = match ctx.store.stream(id, DETECTORS_STREAM).await {
+            Ok(s) => s,
+            Err(StorageError::NotFound { .. }) => continue,
+            Err(e) => return Err(e.into()),
+        };
+        let rows = weights(&g, &summary.schema.unwrap_or_default(), &samples).map_err(failed)?;
+        inputs.push(Observations::Weights(rows));
+        used.push(id.clone());
+    }
+    if inputs.is_empty() {
+        return Err(failed(
+            "no demonstration has a detectors stream to learn from",
+        ));
+    }
+    let config = EmConfig {
+        iterations: c
+            .iterations
+            .unwrap_or(EmConfig::default().iterations)
+            .clamp(1, 200),
+        ..EmConfig::default()
+    };
+    let grammar = model.grammar.clone();
+    let iterations = config.iterations;
+    let (tx_progress, mut rx_progress) = tokio::sync::mpsc::unbounded_channel();
+    let cancelled = ctx.clone();
+    let work = tokio::task::spawn_blocking(move || {
+        estimate(&grammar, &inputs, &config, &mut |i, ll| {
+            let _ = tx_progress.send((i, ll));
+            !cancelled.is_cancelled()
+        })
+    });
+    while let Some((i, ll)) = rx_progress.recv().await {
+        ctx.progress(
+            0.1 + 0.85 * i as f64 / iterations as f64,
+            &format!("iteration {i}: log-likelihood {ll:.3}"),
+        )
+        .await;
+    }
+    let result = work
+        .await
+        .map_err(|e| failed(format!("estimation crashed: {e}")))?
+        .map_err(failed)?;
+    ctx.check()?;
+    let text = format!(
+        "# Re-estimated by EM from {} demonstration(s) (v{} of this grammar).\n{}",
+        result.parsed,
+        model.model.summary.version,
+        result.grammar.to_text()
+    );
+    let project = model.model.summary.project_id.clone();
+    let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
+    let stored = tx
+        .create_model(
+            &project,
+            NewModel {
+                kind: SCFG_KIND.into(),
+                parent_id: Some(c.model_id.clone()),
+                config: serde_json::json!({"estimated": true, "iterations": iterations}),
+                body: serde_json::json!({"text": text, "grammar": result.grammar}),
+                metrics: serde_json::json!({
+                    "log_likelihoods": result.log_likelihoods,
+                    "parsed": result.parsed,
+                    "total": result.total,
+                    "rules": result.grammar.rules.len(),
+                }),
+                training_data: serde_json::json!({"demonstration_ids": used}),
+                occurrences: serde_json::json!({}),
+            },
+        )
+        .await?;
+    tx.commit().await?;
+    let first = result.log_likelihoods.first().copied().unwrap_or_default();
+    let last = result.log_likelihoods.last().copied().unwrap_or_default();
+    Ok(JobSuccess {
+        message: format!(
+            "re-estimated from {} of {} demonstration(s): log-likelihood {first:.3} → {last:.3}",
+            result.parsed, result.total
+        ),
+        result: serde_json::json!({
+            "model_id": stored.id,
+            "log_likelihoods": result.log_likelihoods,
+        }),
+        model_id: Some(stored.id),
+    })
+}
