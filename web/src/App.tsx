@@ -1,7 +1,9 @@
 import { lazy, Suspense, type ReactNode } from 'react';
 import { BrowserRouter, Link, Route, Routes, useParams } from 'react-router-dom';
 import { TeacherName } from './components/TeacherName';
+import { ConfusionPage } from './pages/ConfusionPage';
 import { DemonstrationPage } from './pages/DemonstrationPage';
+import { GrammarPage } from './pages/GrammarPage';
 import { ModelsPage } from './pages/ModelsPage';
 import { NotFoundPage } from './pages/NotFoundPage';
 import { ProjectPage } from './pages/ProjectPage';
@@ -49,6 +51,16 @@ function CompareRoute() {
   );
 }
 
+function GrammarRoute() {
+  const { id } = useParams();
+  return id ? <GrammarPage key={id} projectId={id} /> : <NotFoundPage />;
+}
+
+function ConfusionRoute() {
+  const { id } = useParams();
+  return id ? <ConfusionPage key={id} projectId={id} /> : <NotFoundPage />;
+}
+
 function DemonstrationRoute() {
   const { id } = useParams();
   return id ? <DemonstrationPage key={id} demonstrationId={id} /> : <NotFoundPage />;
@@ -68,6 +80,8 @@ export function App() {
           <Route path="/" element={<ProjectsPage />} />
           <Route path="/projects/:id" element={<ProjectRoute />} />
           <Route path="/projects/:id/models" element={<ModelsRoute />} />
+          <Route path="/projects/:id/grammar" element={<GrammarRoute />} />
+          <Route path="/projects/:id/confusion" element={<ConfusionRoute />} />
           <Route path="/models/:id" element={<ModelRoute />} />
           <Route path="/models/:id/compare/:other" element={<CompareRoute />} />
           <Route path="/demonstrations/:id" element={<DemonstrationRoute />} />

@@ -2,6 +2,7 @@
 // goes through here; the types come from `schema.d.ts`, which `npm run gen:api`
 // generates from `openapi.json` (the document the backend serves).
 import type { components, paths } from './schema';
+import type { Recognition } from '../scfg/types';
 
 type Schemas = components['schemas'];
 export type Project = Schemas['Project'];
@@ -55,6 +56,10 @@ export type DialogueView = Schemas['DialogueView'];
 export type DialogueList = Schemas['DialogueList'];
 export type NewDialogue = Schemas['NewDialogue'];
 export type TurnResult = Schemas['TurnResult'];
+// stochastic action grammars
+export type ScfgCheck = Schemas['ScfgCheck'];
+export type Confusion = Schemas['Confusion'];
+export type Association = Schemas['Association'];
 
 type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
 /**
@@ -129,6 +134,12 @@ export const routes = {
   createDialogue: route('post', '/api/v1/dialogues'),
   getDialogue: route('get', '/api/v1/dialogues/{id}'),
   sendTurn: route('post', '/api/v1/dialogues/{id}/turns'),
+  // stochastic action grammars
+  checkScfg: route('post', '/api/v1/scfg/check'),
+  createGrammar: route('post', '/api/v1/projects/{id}/grammars'),
+  getRecognition: route('get', '/api/v1/demonstrations/{id}/recognition'),
+  getConfusion: route('get', '/api/v1/projects/{id}/confusion'),
+  getAssociations: route('get', '/api/v1/projects/{id}/associations'),
   // exports and imports
   exportProject: route('get', '/api/v1/projects/{id}/export'),
   exportDemonstration: route('get', '/api/v1/demonstrations/{id}/export'),
@@ -550,6 +561,24 @@ export class ApiClient {
   }
   getParse(id: string): Promise<ParseView> {
     return this.request(routes.getParse, { params: { id } });
+  }
+  /** Every error and warning of a draft action grammar, with line and column. */
+  checkScfg(text: string, normalise = false): Promise<ScfgCheck> {
+    return this.request<ScfgCheck>(routes.checkScfg, { json: { text, normalise } });
+  }
+  /** Saves a grammar as the project's next `scfg` model (400 with line and column on errors). */
+  createGrammar(projectId: string, text: string, parentId: string | null, normalise = false): Promise<ModelSummary> {
+    return this.request<ModelSummary>(routes.createGrammar, { params: { id: projectId }, json: { text, normalise, parent_id: parentId } });
+  }
+  /** The demonstration's newest recognition (by the model, when given); see `scfg/types.ts`. */
+  getRecognition(demonstrationId: string, modelId?: string): Promise<Recognition> {
+    return this.request<Recognition>(routes.getRecognition, { params: { id: demonstrationId }, query: { model_id: modelId } });
+  }
+  getConfusion(projectId: string, modelId: string, tier?: string): Promise<Confusion> {
+    return this.request<Confusion>(routes.getConfusion, { params: { id: projectId }, query: { model_id: modelId, tier } });
+  }
+  getAssociations(projectId: string, modelId: string): Promise<Association[]> {
+    return this.request<Schemas['AssociationList']>(routes.getAssociations, { params: { id: projectId }, query: { model_id: modelId } }).then((r) => r.items);
   }
   /** A demonstration's dialogues, newest first. */
   listDialogues(demonstrationId: string, limit?: number): Promise<DialogueList> {

@@ -5,6 +5,13 @@ function span(s: StreamSummary): string {
   return `${s.start_ms}–${s.end_ms} ms`;
 }
 
+/** A stream's column names; a long schema (a histogram's bins) as its first and last. */
+function schemaText(schema: string[] | null | undefined): string {
+  if (!schema) return '—';
+  if (schema.length <= 8) return schema.join(', ');
+  return `${schema.slice(0, 3).join(', ')}, … ${String(schema.at(-1))} (${String(schema.length)})`;
+}
+
 export function StreamList({ streams }: { streams: StreamSummary[] }) {
   return (
     <section aria-labelledby="streams-heading" className="card">
@@ -31,7 +38,7 @@ export function StreamList({ streams }: { streams: StreamSummary[] }) {
                 <td>{s.dim}</td>
                 <td>{s.n_samples}</td>
                 <td>{span(s)}</td>
-                <td>{s.schema?.join(', ') ?? '—'}</td>
+                <td title={s.schema?.join(', ')}>{schemaText(s.schema)}</td>
               </tr>
             ))}
           </tbody>

@@ -16,7 +16,8 @@ function jobConfig(config: Record<string, unknown>): JobRequest['config'] {
 export const loopApi = {
   /** A project's models, newest first. */
   async listModels(projectId: string): Promise<ModelSummary[]> {
-    return (await api.listModels(projectId, { limit: 100 })).items;
+    // Only And-Or graphs parse and correct; grammars (`scfg`) have their own page.
+    return (await api.listModels(projectId, { limit: 100 })).items.filter((m) => m.kind === 'aog');
   },
   getModel(id: string): Promise<ModelSummary> {
     return api.getModel(id);

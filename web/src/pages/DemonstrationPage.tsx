@@ -17,6 +17,8 @@ import { DialoguePanel } from '../dialogue/DialoguePanel';
 import { loopApi } from '../dialogue/loopApi';
 import { parseDeepLink } from '../parse/deepLink';
 import { ParsePanel } from '../parse/ParsePanel';
+import { RecognitionPanel } from '../scfg/RecognitionPanel';
+import type { Recognition } from '../scfg/types';
 import { stateMs } from '../parse/parseTree';
 import type { DialogueView, Granularity } from '../parse/types';
 import { UtteranceList } from '../components/UtteranceList';
@@ -37,6 +39,7 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
   const [utterances, setUtterances] = useState<Utterance[] | null>(null);
   const [error, setError] = useState<unknown>(null);
   const [currentMs, setCurrentMs] = useState(0);
+  const [recognition, setRecognition] = useState<Recognition | null>(null);
   // Bumped after every change so the history (when open) reloads.
   const [version, setVersion] = useState(0);
   const [videoElement, setVideoElement] = useState<HTMLVideoElement | null>(null);
@@ -194,9 +197,13 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
                   return undoText(direction, r);
                 }}
                 span={span}
+                recognition={recognition}
               />
             ) : null}
             <ErrorMessage error={timeline.error} context="Loading the timeline" />
+            {demo.streams.some((s) => s.name === 'detectors') ? (
+              <RecognitionPanel demonstrationId={demo.id} projectId={demo.project_id} inTimeline={Boolean(utterances && demo.video)} onRecognition={setRecognition} />
+            ) : null}
             <ParsePanel
               demonstrationId={demo.id}
               projectId={demo.project_id}

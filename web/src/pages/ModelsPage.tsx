@@ -44,8 +44,10 @@ export function ModelsPage({ projectId }: { projectId: string }) {
   useEffect(() => {
     let cancelled = false;
     api.listAllModels(projectId).then(
-      (list) => {
+      (all) => {
         if (cancelled) return;
+        // And-Or graphs; the project's action grammars are on its grammar page.
+        const list = all.filter((m) => m.kind === 'aog');
         setModels(list);
         setError(null);
         setPicked((p) => p.filter((id) => list.some((m) => m.id === id)));

@@ -41,6 +41,12 @@ export function ProjectPage({ projectId }: { projectId: string }) {
       <p className="project-links">
         <Link to={`/projects/${encodeURIComponent(projectId)}/models`} data-testid="models-link">
           Models
+        </Link>{' '}
+        · <Link to={`/projects/${encodeURIComponent(projectId)}/grammar`} data-testid="grammar-link">
+          Action grammar
+        </Link>{' '}
+        · <Link to={`/projects/${encodeURIComponent(projectId)}/confusion`} data-testid="confusion-page-link">
+          Confusion matrix
         </Link>
       </p>
       <ErrorMessage error={projectError} context="Loading the project" />

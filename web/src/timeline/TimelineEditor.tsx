@@ -12,6 +12,7 @@ import { editorAction } from './shortcuts';
 import { clampZoom, compensate, frameAt, msToX, seekMsOfFrame, statesCovering, timeAndFrame } from './time';
 import { Tracks } from './Tracks';
 import { Waveform } from './Waveform';
+import type { Recognition } from '../scfg/types';
 
 interface Props {
   demonstrationId: string;
@@ -31,6 +32,8 @@ interface Props {
   undo: (direction: 'undo' | 'redo') => Promise<string>;
   /** A span to show selected (a deep link, a parse node, the dialogue's question): zoomed and scrolled into view, and marked. */
   span?: [number, number] | null;
+  /** The demonstration's action recognition, drawn as tiers under the labels. */
+  recognition?: Recognition | null;
 }
 
 const DEFAULT_LAG_MS = 250;
@@ -319,6 +322,7 @@ export function TimelineEditor(p: Props) {
           thumbnail={(ms) => api.thumbnailUrl(p.demonstrationId, ms, 128)}
           segmentStartMs={segmentStart}
           span={p.span ?? null}
+          recognition={p.recognition ?? null}
           onSeek={(ms) => p.player.current?.seekMs(ms)}
           onSelect={setSelectedId}
           onCreate={(a, b) => void create(a, b)}

@@ -4,6 +4,8 @@
 // Alt is held), the alignment brackets, and every label tier.
 import { useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
 import type { Alignment, Label, Utterance } from '../api/client';
+import { RecognitionTiers } from '../scfg/RecognitionTiers';
+import type { Recognition } from '../scfg/types';
 import { msToX, snap, timeAndFrame, xToMs, type Scale } from './time';
 
 const SNAP_PX = 8;
@@ -38,6 +40,8 @@ interface Props {
   segmentStartMs: number | null;
   /** A span marked as selected (deep link, parse node, question). */
   span?: [number, number] | null;
+  /** The demonstration's action recognition, drawn as three more tiers. */
+  recognition?: Recognition | null;
   onSeek: (ms: number) => void;
   onSelect: (id: string | null) => void;
   onCreate: (startMs: number, endMs: number) => void;
@@ -334,6 +338,7 @@ export function Tracks(p: Props) {
             })}
         </div>
       ))}
+      {p.recognition ? <RecognitionTiers recognition={p.recognition} xOf={(ms) => msToX(ms, p.scale)} widthPx={width} /> : null}
       {p.span ? (
         <div
           className="span-highlight"

@@ -1,0 +1,103 @@
+// Stochastic action grammars in the browser, on the box-handling sample:
+// edit the grammar (a mistake shows as an error with its line and column;
+// clicking it moves the caret there), save a new version, recognise every
+// demonstration as a job, read the confusion matrix with its X column, and
+// see a demonstration's detectors, parsed path and action probabilities
+// drawn in its timeline.
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { launchBrowser } from '../lib/browser.mjs';
+import { withDiagnostics } from '../lib/harness.mjs';
+import { apiJson, startServer } from '../lib/server.mjs';
+
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('edit a grammar, recognise, read the confusion matrix and the timeline', { timeout: 240_000 }, () =>
+  withDiagnostics(server, browser, async () => {
+    const projects = await apiJson(server, 'GET', '/api/v1/projects');
+    const boxes = projects.items.find((p) => /Box handling/.test(p.name));
+    assert.ok(boxes, `no box-handling sample in ${JSON.stringify(projects.items.map((p) => p.name))}`);
+    const pid = encodeURIComponent(boxes.id);
+    const page = await browser.ctx.newPage();
+
+    // The sample's grammar is version 1.
+    await page.goto(`${server.baseUrl}/projects/${pid}`);
+    await page.getByTestId('grammar-link').click();
+    const editor = page.getByTestId('grammar-text');
+    await page.getByTestId('grammar-version').waitFor();
+    await page.waitForFunction(() => document.querySelector('[data-testid="grammar-text"]')?.value.includes('NEXTBOX'));
+    const original = await editor.inputValue();
+    await page.getByTestId('grammar-ok').waitFor();
+
+    // A mistake: an alternative without its probability, on a new last line.
+    const lines = original.trimEnd().split('\n');
+    await editor.fill(`${original.trimEnd()}\nOGONE -> ogone`);
+    const problem = page.locator('[data-testid="grammar-diagnostic"][data-severity="error"]').first();
+    await problem.waitFor();
+    const text = await problem.textContent();
+    assert.match(text, new RegExp(`line ${lines.length + 1}, column \\d+: .*probability`), text);
+    assert.equal(await page.getByTestId('grammar-save').isDisabled(), true);
+    await problem.click();
+    const caret = await editor.evaluate((el) => el.value.slice(0, el.selectionStart).split('\n').length);
+    assert.equal(caret, lines.length + 1, 'the caret is on the line with the error');
+
+    // Fixed, and saved as version 2.
+    await editor.fill(`# Edited in the browser test.\n${original}`);
+    await page.getByTestId('grammar-ok').waitFor();
+    await page.getByTestId('grammar-save').click();
+    await page.getByTestId('grammar-saved').filter({ hasText: 'version 2' }).waitFor();
+    const models = await apiJson(server, 'GET', `/api/v1/models?project_id=${pid}`);
+    const grammars = models.items.filter((m) => m.kind === 'scfg');
+    assert.equal(grammars.length, 2);
+    const v2 = grammars.find((m) => m.version === 2);
+    assert.ok(v2.parent_id, 'version 2 revises version 1');
+
+    // Recognition over every demonstration, as a job with a progress bar.
+    await page.getByTestId('recognise-start').click();
+    await page.locator('[data-testid="recognise-status"][data-status="succeeded"]').waitFor({ timeout: 180_000 });
+    await page.getByTestId('association').first().waitFor();
+    const learned = await page.getByTestId('association').first().textContent();
+    assert.match(learned, /the \w+ object .* — (NEXTBOX|PLACE|DROP)/, learned);
+
+    // The confusion matrix: every demonstration counted once, with X.
+    await page.getByTestId('confusion-link').click();
+    const table = page.getByTestId('confusion-table');
+    await table.waitFor();
+    const headers = await table.locator('th').allTextContents();
+    assert.ok(headers.includes('X'), `headers ${JSON.stringify(headers)}`);
+    const confusion = await apiJson(server, 'GET', `/api/v1/projects/${pid}/confusion?model_id=${encodeURIComponent(v2.id)}`);
+    const total = confusion.rows.reduce((n, r) => n + r.total, 0);
+    const demos = await apiJson(server, 'GET', `/api/v1/projects/${pid}/demonstrations?limit=200`);
+    assert.equal(total, demos.items.length);
+    assert.deepEqual(confusion.actions, ['DROP', 'PLACE', 'NEXTBOX']);
+    const cells = await table.locator('td.diagonal').count();
+    assert.ok(cells >= 1, 'the diagonal is marked');
+
+    // One demonstration: its recognition drawn in the timeline.
+    const demo = demos.items[0];
+    await page.goto(`${server.baseUrl}/demonstrations/${encodeURIComponent(demo.id)}`);
+    await page.getByTestId('recognition-summary').waitFor();
+    const verdict = await page.getByTestId('recognition-verdict').textContent();
+    assert.match(verdict, /Recognised as|Not recognised|No parse/);
+    const tracks = page.getByTestId('tracks');
+    await tracks.getByTestId('tier-detectors').waitFor();
+    const segments = tracks.getByTestId('tier-path').locator('.path-segment');
+    assert.ok((await segments.count()) >= 4, 'the parsed path has a run per phase');
+    const first = await segments.first().getAttribute('data-terminal');
+    assert.ok(['aobj', 'SKIP'].includes(first), `the path starts by approaching the object, not ${first}`);
+    const lines2 = await tracks.getByTestId('tier-prefix').locator('polyline').count();
+    assert.ok(lines2 >= 3, `one prefix line per action, got ${lines2}`);
+    const path = await page.getByTestId('recognition-path').textContent();
+    assert.match(path, /aobj .*contact .*abox/);
+  }));
