@@ -1,7 +1,7 @@
 # taskstudio: the two commands of the README, and the ones they are made of.
 #   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
 #   make test   install what is missing, run every test (cargo, web unit, browser end-to-end)
-#   make bench  benchmarks: API load, parsing speed vs NLTK, the AoG paper's tables, dialogue correction, exports vs pyarrow, the editor on a long demonstration
+#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
@@ -114,10 +114,12 @@ $(BENCH_VENV)/.installed:
 bench: $(BENCH_VENV)/.installed $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
 	cargo bench -p taskstudio --bench api_load
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench parse_speed
+	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench scfg_speed
 	cargo build --release -p taskstudio
 	mkdir -p $(CARGO_TARGET_DIR)/bench
 	$(CARGO_TARGET_DIR)/release/taskstudio bench aog --json $(CARGO_TARGET_DIR)/bench/aog.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench correct --json $(CARGO_TARGET_DIR)/bench/correct.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench boxes --json $(CARGO_TARGET_DIR)/bench/boxes.json
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/bench_export.py --bin $(CARGO_TARGET_DIR)/release/taskstudio --sizes 100,1000 --json $(CARGO_TARGET_DIR)/bench/export.json
 	$(MAKE) web
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/release/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist node bench/editor_load.mjs

@@ -3,7 +3,7 @@
 // clicking it moves the caret there), save a new version, recognise every
 // demonstration as a job, read the confusion matrix with its X column, and
 // see a demonstration's detectors, parsed path and action probabilities
-// drawn in its timeline.
+// drawn in its timeline, and the dialogue saying what was learned.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
 import { launchBrowser } from '../lib/browser.mjs';
@@ -100,4 +100,8 @@ test('edit a grammar, recognise, read the confusion matrix and the timeline', { 
     assert.ok(lines2 >= 3, `one prefix line per action, got ${lines2}`);
     const path = await page.getByTestId('recognition-path').textContent();
     assert.match(path, /aobj .*contact .*abox/);
+
+    // The dialogue says what the studio has learned about this object.
+    const said = await page.getByTestId('dialogue-learned').textContent();
+    assert.match(said, /(This looks like (DROP|PLACE|NEXTBOX)|I cannot tell)\. What I have learned: the \w+ object/, said);
   }));

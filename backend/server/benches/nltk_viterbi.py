@@ -4,7 +4,7 @@ comparison with taskstudio's Viterbi parser.
 Reads JSON from stdin: {"grammar": "<PCFG in NLTK's text format>",
 "sentences": [["tok", ...], ...]}. Writes JSON to stdout: {"results":
 [{"logprob": natural log of the best parse's probability or null,
-"seconds": parse time}, ...]}.
+"seconds": parse time[, "timeout": true when NLTK gave up]}, ...]}.
 """
 import json
 import math
@@ -21,7 +21,12 @@ def main():
     results = []
     for tokens in job["sentences"]:
         start = time.perf_counter()
-        trees = list(parser.parse(tokens))
+        try:
+            trees = list(parser.parse(tokens))
+        except TimeoutError:
+            # NLTK 3.10 gives up after max_time (5 s by default).
+            results.append({"logprob": None, "seconds": time.perf_counter() - start, "timeout": True})
+            continue
         seconds = time.perf_counter() - start
         logprob = math.log(trees[0].prob()) if trees else None
         results.append({"logprob": logprob, "seconds": seconds})

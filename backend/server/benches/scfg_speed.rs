@@ -147,8 +147,8 @@ fn sample(g: &Scfg, symbol: &str, rng: &mut Rng, out: &mut Vec<String>, depth: u
 
 /// A 200-rule action grammar of the paper's shape: 40 detector terminals,
 /// 40 phases (runs of one detector, left-recursive, with a noise
-/// alternative), 24 actions of 3–6 phases with two variants each, and the
-/// start choosing among the actions.
+/// alternative), 24 actions of 3–6 phases done in two or three ways, and
+/// the start choosing among the actions.
 fn generated_grammar() -> String {
     let mut rng = Rng(0x5cf6_2011);
     let mut text = String::new();
@@ -158,19 +158,30 @@ fn generated_grammar() -> String {
         .collect();
     text.push_str(&format!("BEGIN -> {}\n", start.join(" | ")));
     for a in 0..actions {
-        let mut variants = Vec::new();
-        for _ in 0..2 {
+        // Eight actions have a third way of being done: 200 rules in all.
+        let ways = if a < 8 { 3 } else { 2 };
+        let mut variants: Vec<String> = Vec::new();
+        for _ in 0..ways {
             let len = 3 + rng.below(4);
             let phases: Vec<String> = (0..len).map(|_| format!("P{}", rng.below(40))).collect();
             variants.push(phases.join(" "));
         }
-        if variants[0] == variants[1] {
-            variants[1].push_str(" P0");
+        for i in 1..variants.len() {
+            while variants[..i].contains(&variants[i]) {
+                variants[i].push_str(" P0");
+            }
         }
-        text.push_str(&format!(
-            "ACT{a} -> {} [0.6] | {} [0.4]\n",
-            variants[0], variants[1]
-        ));
+        let weights: &[&str] = if ways == 3 {
+            &["0.5", "0.3", "0.2"]
+        } else {
+            &["0.6", "0.4"]
+        };
+        let alternatives: Vec<String> = variants
+            .iter()
+            .zip(weights)
+            .map(|(v, w)| format!("{v} [{w}]"))
+            .collect();
+        text.push_str(&format!("ACT{a} -> {}\n", alternatives.join(" | ")));
     }
     for p in 0..40 {
         let noise = (p + 1 + rng.below(39)) % 40;
@@ -181,7 +192,8 @@ fn generated_grammar() -> String {
     text
 }
 
-fn nltk(grammar: &str, sentences: &[Vec<String>]) -> Option<Vec<(Option<f64>, f64)>> {
+/// Per string: NLTK's best log probability, its seconds, and whether it gave up.
+fn nltk(grammar: &str, sentences: &[Vec<String>]) -> Option<Vec<(Option<f64>, f64, bool)>> {
     let python = std::env::var("NLTK_PYTHON").unwrap_or_else(|_| "python3".into());
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/nltk_viterbi.py");
     let mut child = Command::new(python)
@@ -205,7 +217,13 @@ fn nltk(grammar: &str, sentences: &[Vec<String>]) -> Option<Vec<(Option<f64>, f6
         v["results"]
             .as_array()?
             .iter()
-            .map(|r| (r["logprob"].as_f64(), r["seconds"].as_f64().unwrap_or(0.0)))
+            .map(|r| {
+                (
+                    r["logprob"].as_f64(),
+                    r["seconds"].as_f64().unwrap_or(0.0),
+                    r["timeout"].as_bool().unwrap_or(false),
+                )
+            })
             .collect(),
     )
 }
@@ -226,18 +244,36 @@ fn compare_tokens(name: &str, g: &Scfg, sentences: &[Vec<String>]) {
     let ours_rate = steps as f64 / our_secs;
     match nltk(&to_nltk(g), sentences) {
         Some(theirs) => {
-            let their_secs: f64 = theirs.iter().map(|t| t.1).sum::<f64>().max(1e-9);
-            let agree = ours.iter().zip(&theirs).all(|(a, (b, _))| match (a, b) {
-                (Some(x), Some(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
-                (None, None) => true,
-                _ => false,
-            });
+            // Speeds over the strings NLTK finished; the ones it gave up on are counted.
+            let (mut their_secs, mut their_steps, mut gave_up) = (0.0, 0usize, 0usize);
+            let mut agree = true;
+            for ((s, ours), (theirs, secs, timeout)) in sentences.iter().zip(&ours).zip(&theirs) {
+                if *timeout {
+                    gave_up += 1;
+                    continue;
+                }
+                their_secs += secs;
+                their_steps += s.len();
+                agree &= match (ours, theirs) {
+                    (Some(x), Some(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
+                    (None, None) => true,
+                    _ => false,
+                };
+            }
+            let theirs_rate = their_steps as f64 / f64::max(their_secs, 1e-9);
+            let note = if gave_up > 0 {
+                format!(
+                    " (NLTK gave up on {gave_up} of {} after 5 s)",
+                    sentences.len()
+                )
+            } else {
+                String::new()
+            };
             println!(
-                "| {name} | {} | {} | {mean:.1} | {ours_rate:.0} | {:.0} | {:.0}× | {} |",
+                "| {name} | {} | {} | {mean:.1} | {ours_rate:.0} | {theirs_rate:.0}{note} | {:.0}× | {} |",
                 g.rules.len(),
                 sentences.len(),
-                steps as f64 / their_secs,
-                their_secs / our_secs,
+                ours_rate / theirs_rate.max(1e-9),
                 if agree { "yes" } else { "NO" }
             );
         }
@@ -276,7 +312,7 @@ fn main() {
         // Longer demonstrations (slower performers): strings sampled from a
         // copy whose runs continue with probability 0.9, parsed with the grammar.
         let slow = stretched(&g, 0.9);
-        let long: Vec<Vec<String>> = (0..10)
+        let long: Vec<Vec<String>> = (0..6)
             .map(|_| {
                 let mut s = Vec::new();
                 sample(&slow, &slow.start, &mut rng, &mut s, 0);

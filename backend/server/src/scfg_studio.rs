@@ -171,13 +171,26 @@ pub async fn recognise(
         ))
     })?;
     let t_ms = samples.t_ms.clone();
-    let result = tokio::task::spawn_blocking(move || {
+    let mut result = tokio::task::spawn_blocking(move || {
         let parse = parse_weights(&g, &rows);
         recognition_result(&g, &parse, &recognition, &t_ms, &rows)
     })
     .await
     .map_err(|e| ApiError::internal(format!("parsing crashed: {e}")))?;
+    result["object_colour"] = json!(object_colour(store, demonstration_id).await?);
     Ok(Some(result))
+}
+
+/// The colour word of the demonstration's learned object histogram, if it has one.
+async fn object_colour(store: &Store, demonstration_id: &str) -> Result<Option<String>, ApiError> {
+    match store.stream(demonstration_id, OBJECT_COLOUR_STREAM).await {
+        Ok((_, samples)) if !samples.is_empty() => {
+            let histogram: Vec<f64> = samples.row(0).iter().map(|&v| f64::from(v)).collect();
+            Ok(Some(taskstudio_datasets::boxes::colour_name(&histogram)))
+        }
+        Ok(_) | Err(StorageError::NotFound { .. }) => Ok(None),
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// One row of the confusion matrix: a true action and what it was recognised as.
@@ -319,16 +332,9 @@ pub async fn associations(
         let Some(action) = p.result["action"].as_str() else {
             continue;
         };
-        let histogram = match store
-            .stream(&p.demonstration_id, OBJECT_COLOUR_STREAM)
-            .await
-        {
-            Ok((_, samples)) if !samples.is_empty() => samples.row(0).to_vec(),
-            Ok(_) | Err(StorageError::NotFound { .. }) => continue,
-            Err(e) => return Err(e.into()),
+        let Some(colour) = object_colour(store, &p.demonstration_id).await? else {
+            continue;
         };
-        let histogram: Vec<f64> = histogram.iter().map(|&v| f64::from(v)).collect();
-        let colour = taskstudio_datasets::boxes::colour_name(&histogram);
         *by_colour
             .entry(colour)
             .or_default()

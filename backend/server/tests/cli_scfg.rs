@@ -80,21 +80,52 @@ fn detections_parse_to_the_action_path_and_tree() {
     // The text form says the same.
     let (ok, text, _) = run(&["parse", "scfg", "--grammar", g, "--input", csv]);
     assert!(ok);
-    assert!(text.starts_with("recognised as DROP\npath: aobj aobj aobj"), "{text}");
+    assert!(
+        text.starts_with("recognised as DROP\npath: aobj aobj aobj"),
+        "{text}"
+    );
 
     // A token string; and one with no parse: nulls.
     let tokens = "aobj contact contact abox lobj ogone";
-    let (ok, out, _) = run(&["parse", "scfg", "--grammar", g, "--tokens", tokens, "--json"]);
+    let (ok, out, _) = run(&[
+        "parse",
+        "scfg",
+        "--grammar",
+        g,
+        "--tokens",
+        tokens,
+        "--json",
+    ]);
     assert!(ok);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["action"], "DROP");
-    assert_eq!(v["path"], serde_json::json!(tokens.split(' ').collect::<Vec<_>>()));
+    assert_eq!(
+        v["path"],
+        serde_json::json!(tokens.split(' ').collect::<Vec<_>>())
+    );
     let expected = (0.4f64 * 0.4 * 0.5 * 0.4 * 0.4 * 0.4).ln();
-    assert!((v["viterbi_logprob"].as_f64().unwrap() - expected).abs() < 1e-12, "{v}");
-    let (ok, out, _) = run(&["parse", "scfg", "--grammar", g, "--tokens", "ogone", "--json"]);
+    assert!(
+        (v["viterbi_logprob"].as_f64().unwrap() - expected).abs() < 1e-12,
+        "{v}"
+    );
+    let (ok, out, _) = run(&[
+        "parse",
+        "scfg",
+        "--grammar",
+        g,
+        "--tokens",
+        "ogone",
+        "--json",
+    ]);
     assert!(ok);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    for key in ["action", "path", "viterbi_logprob", "inside_logprob", "tree"] {
+    for key in [
+        "action",
+        "path",
+        "viterbi_logprob",
+        "inside_logprob",
+        "tree",
+    ] {
         assert!(v[key].is_null(), "{key}: {v}");
     }
 }
@@ -107,20 +138,40 @@ fn bad_grammars_and_detections_are_refused_with_where() {
     let g = g.to_str().unwrap();
     let (ok, _, err) = run(&["parse", "scfg", "--grammar", g, "--tokens", "aobj"]);
     assert!(!ok);
-    assert!(err.contains("bad.scfg") && err.contains("line 2, column 29"), "{err}");
+    assert!(
+        err.contains("bad.scfg") && err.contains("line 2, column 29"),
+        "{err}"
+    );
 
     let good = dir.path().join("drop.scfg");
     std::fs::write(&good, TABLE_I).unwrap();
     let good = good.to_str().unwrap();
     let csv = dir.path().join("few.csv");
     std::fs::write(&csv, "t_ms,aobj,contact\n0,0.5,0.5\n").unwrap();
-    let (ok, _, err) = run(&["parse", "scfg", "--grammar", good, "--input", csv.to_str().unwrap()]);
+    let (ok, _, err) = run(&[
+        "parse",
+        "scfg",
+        "--grammar",
+        good,
+        "--input",
+        csv.to_str().unwrap(),
+    ]);
     assert!(!ok);
     assert!(err.contains("abox") && err.contains("no column"), "{err}");
     std::fs::write(&csv, TABLE_II.replace("0.6868", "1.6868")).unwrap();
-    let (ok, _, err) = run(&["parse", "scfg", "--grammar", good, "--input", csv.to_str().unwrap()]);
+    let (ok, _, err) = run(&[
+        "parse",
+        "scfg",
+        "--grammar",
+        good,
+        "--input",
+        csv.to_str().unwrap(),
+    ]);
     assert!(!ok);
-    assert!(err.contains("sample 1") && err.contains("aobj") && err.contains("[0, 1]"), "{err}");
+    assert!(
+        err.contains("sample 1") && err.contains("aobj") && err.contains("[0, 1]"),
+        "{err}"
+    );
     let (ok, _, err) = run(&["parse", "scfg", "--grammar", good]);
     assert!(!ok, "needs --input or --tokens");
     assert!(err.contains("--input") || err.contains("--tokens"), "{err}");

@@ -26,6 +26,8 @@ interface Props {
   onLearned: (modelId: string) => void;
   onSeek: (startMs: number, endMs: number) => void;
   toMs: SpanToMs;
+  /** What the studio can say it has learned from recognising this demonstration. */
+  learned?: string | null;
 }
 
 const QUICK = [
@@ -150,6 +152,11 @@ export function DialoguePanel(p: Props) {
   return (
     <section className="card dialogue-panel" aria-labelledby="dialogue-heading" data-testid="dialogue-panel">
       <h2 id="dialogue-heading">Dialogue</h2>
+      {p.learned ? (
+        <p className="turn studio learned" data-testid="dialogue-learned" data-speaker="studio">
+          {p.learned}
+        </p>
+      ) : null}
       <div className="buttons">
         <button type="button" data-testid="dialogue-start" disabled={!p.modelId || busy} onClick={() => void start()}>
           Correct in a dialogue

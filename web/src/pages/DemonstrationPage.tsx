@@ -40,6 +40,27 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
   const [error, setError] = useState<unknown>(null);
   const [currentMs, setCurrentMs] = useState(0);
   const [recognition, setRecognition] = useState<Recognition | null>(null);
+  const [learned, setLearned] = useState<string | null>(null);
+  const projectId = demo?.project_id;
+  // What the studio says in the dialogue about this demonstration's object.
+  const onRecognition = useCallback((r: Recognition | null) => {
+    setRecognition(r);
+    if (!r) {
+      setLearned(null);
+      return;
+    }
+    const seen = r.action ? `This looks like ${r.action}.` : 'I cannot tell which action this is.';
+    if (!projectId) return;
+    api.getAssociations(projectId, r.model_id).then(
+      (all) => {
+        const mine = all.find((a) => a.colour === r.object_colour);
+        setLearned(mine ? `${seen} What I have learned: ${mine.sentence} — ${mine.action} (${String(mine.count)} of ${String(mine.total)}).` : seen);
+      },
+      () => {
+        setLearned(seen);
+      },
+    );
+  }, [projectId]);
   // Bumped after every change so the history (when open) reloads.
   const [version, setVersion] = useState(0);
   const [videoElement, setVideoElement] = useState<HTMLVideoElement | null>(null);
@@ -202,7 +223,7 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
             ) : null}
             <ErrorMessage error={timeline.error} context="Loading the timeline" />
             {demo.streams.some((s) => s.name === 'detectors') ? (
-              <RecognitionPanel demonstrationId={demo.id} projectId={demo.project_id} inTimeline={Boolean(utterances && demo.video)} onRecognition={setRecognition} />
+              <RecognitionPanel demonstrationId={demo.id} projectId={demo.project_id} inTimeline={Boolean(utterances && demo.video)} onRecognition={onRecognition} />
             ) : null}
             <ParsePanel
               demonstrationId={demo.id}
@@ -266,6 +287,7 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
               }}
               onSeek={focus}
               toMs={toMs}
+              learned={learned}
             />
             <Corrections
               labels={timeline.labels}

@@ -19,7 +19,9 @@ export interface Recognition {
   terminals: string[];              // the grammar's terminals, the order of each detectors row
   detectors: number[][];            // per step, per terminal, in [0, 1]
   prefix: Record<string, (number | null)[]>;   // per action: ln prefix probability after each step (null = 0)
-  segments: PathSegment[];          // runs of equal terminals in the path, in ms
+  segments: PathSegment[];
+  /** The colour word of the object's learned histogram (box study), when the demonstration has one. */
+  object_colour?: string | null;          // runs of equal terminals in the path, in ms
 }
 export interface ConfusionRow { truth: string; counts: number[] /* one per action, then X (not recognised) */; total: number }
 export interface Confusion { model_id: string; truth_tier: string; actions: string[]; rows: ConfusionRow[]; accuracy: number | null; unlabelled: number }
