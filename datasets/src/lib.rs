@@ -28,6 +28,7 @@ pub mod export;
 pub mod imports;
 pub mod sample;
 pub mod streams;
+mod random;
 pub mod transcripts;
 pub mod video;
 

@@ -34,10 +34,7 @@ mod tests {
         Pink,
     }
 
-    fn normal(rng: &mut impl Rng) -> f64 {
-        let u1: f64 = rng.random::<f64>().max(1e-12);
-        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * rng.random::<f64>()).cos()
-    }
+    use crate::random::normal;
 
     fn scale_to_db(x: &mut [f32], db: f64) {
         let rms = (x.iter().map(|&v| f64::from(v).powi(2)).sum::<f64>() / x.len() as f64).sqrt();

@@ -441,12 +441,7 @@ fn rng_for(seed: u64, stream: u64) -> ChaCha8Rng {
     rng
 }
 
-/// A standard normal draw (Box–Muller), so the only dependency is `rand`.
-fn normal(rng: &mut impl Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(1e-12);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
+use crate::random::normal;
 
 /// Uniform in `lo..hi` (`lo` when the range is empty).
 fn uniform(rng: &mut impl Rng, (lo, hi): (f64, f64)) -> f64 {

@@ -13,12 +13,7 @@ use geo::{Coord, LineString, MultiPolygon, Polygon};
 use rand::Rng;
 use taskstudio_learn::Samples;
 
-/// A standard normal draw (Box–Muller), so the only dependency is `rand`.
-pub fn normal(rng: &mut impl Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(1e-12);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
+pub(crate) use crate::random::normal;
 
 /// What physically happened, for rendering the video: the cloth at each
 /// moment it changed (in the camera frame), and the hand's movements.
