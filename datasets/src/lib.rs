@@ -26,9 +26,9 @@ pub mod bundle;
 pub mod cloth;
 pub mod export;
 pub mod imports;
+mod random;
 pub mod sample;
 pub mod streams;
-mod random;
 pub mod transcripts;
 pub mod video;
 
