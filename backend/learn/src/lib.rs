@@ -5,17 +5,22 @@
 //! RNGs) and everything it produces goes out as return values. The server,
 //! storage and dataset crates depend on it; it depends on nothing of ours.
 //!
-//! Today it holds the language-side types that the stored domain model shares
-//! with the learners: [`VerbFrame`], the parsed form of an utterance
-//! (`FOLD [PART: left sleeve] [POSITION: middle]`, the semantic-role frames of the
-//! AoG paper, §3), and [`Samples`], the timed numeric sequences every learner reads. The learners themselves (And-Or graphs, stochastic grammars,
-//! temporal AoGs, learned symbols, recurrent policies) arrive one module per
-//! method, as ARCHITECTURE.md lays out.
+//! It holds the language-side types that the stored domain model shares with
+//! the learners: [`VerbFrame`], the parsed form of an utterance (`FOLD [PART:
+//! left sleeve] [POSITION: middle]`, the semantic-role frames of the AoG paper,
+//! §3), and [`Samples`], the timed numeric sequences every learner reads; and the
+//! learners, one module per method as ARCHITECTURE.md lays out (learned symbols
+//! and recurrent policies are still to come).
 //!
 //! - [`frames`]: Phoenix-style semantic frame grammars that parse teachers'
 //!   utterances into [`VerbFrame`]s, with the cloth task's default grammar.
 //! - [`aog`]: And-Or graph learning (Liu et al. 2016), its evaluation, and
-//!   graph comparison; [`parse`]: the AoG chart parser and PCFG Viterbi.
+//!   graph comparison.
+//! - [`grammar`]: PCFGs in NLTK's text format and stochastic action grammars
+//!   (the SCFG paper's Table I form) with their checks.
+//! - [`parse`]: the AoG chart parser, PCFG Viterbi, and Stolcke's Earley parser
+//!   over tokens or per-step detector probabilities, with EM on its chart.
+//! - [`taog`]: the tactile-glove paper's building blocks (DTAK, ACA; more to come).
 //! - [`dialogue`]: dialogue-style correction of a parse: the act grammar,
 //!   corrections as parser constraints, narration, and a simulated teacher.
 //! - [`hmm`]: discrete hidden Markov models, the scaled forward algorithm and
@@ -28,6 +33,7 @@ pub mod grammar;
 pub mod hmm;
 pub mod parse;
 pub mod samples;
+pub mod taog;
 pub mod verb_frame;
 
 pub use samples::Samples;

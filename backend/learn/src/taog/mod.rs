@@ -1,0 +1,11 @@
+//! The tactile-glove paper's unsupervised temporal And-Or graphs (Liu et
+//! al., "Unsupervised learning of hierarchical models for hand-object
+//! interactions"): segmenting and labelling glove streams without
+//! supervision and inducing a grammar over the labels.
+//!
+//! - [`dtak`]: the Dynamic Time Alignment Kernel between two frame sequences.
+//! - [`aca`]: Aligned Cluster Analysis — kernel k-means over segments with
+//!   the DTAK, the segmentation by dynamic programming (eqs. 2–3).
+
+pub mod aca;
+pub mod dtak;
