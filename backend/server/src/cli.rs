@@ -143,6 +143,11 @@ enum Command {
         #[command(flatten)]
         store: StoreArgs,
     },
+    /// Grammars as files: score one on a corpus, check an action grammar.
+    Grammar {
+        #[command(subcommand)]
+        what: crate::grammar_cli::GrammarCommand,
+    },
     /// Parse input with a grammar.
     Parse {
         #[command(subcommand)]
@@ -514,6 +519,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             commands::export_model(what, db.as_ref()).await
         }
         Command::Parse { what } => commands::parse(what),
+        Command::Grammar { what } => crate::grammar_cli::run(what),
         Command::Job {
             what,
             server,

@@ -31,6 +31,7 @@ pub mod export;
 pub mod extract;
 pub mod failpoint;
 pub mod frame_grammar;
+pub mod grammar_cli;
 pub mod job_cli;
 pub mod jobs;
 pub mod learning;

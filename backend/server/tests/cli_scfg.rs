@@ -176,3 +176,83 @@ fn bad_grammars_and_detections_are_refused_with_where() {
     assert!(!ok, "needs --input or --tokens");
     assert!(err.contains("--input") || err.contains("--tokens"), "{err}");
 }
+
+#[test]
+fn grammar_score_reads_every_format_and_agrees() {
+    let data = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../datasets/fixtures/openbottle"
+    );
+    let file = |name: &str| format!("{data}/{name}");
+    let score = |args: &[&str]| -> serde_json::Value {
+        let (ok, out, err) = run(args);
+        assert!(ok, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let (grammar, corpus) = (file("grammar.txt"), file("sentences.txt"));
+    let jaog = score(&[
+        "grammar",
+        "score",
+        "--grammar",
+        &grammar,
+        "--format",
+        "jaog",
+        "--corpus",
+        &corpus,
+        "--json",
+    ]);
+    for key in [
+        "loglik",
+        "parsed",
+        "total",
+        "and_nodes",
+        "or_nodes",
+        "rhs_symbols",
+    ] {
+        assert!(!jaog[key].is_null(), "{key}: {jaog}");
+    }
+    assert_eq!(
+        (jaog["parsed"].as_u64(), jaog["total"].as_u64()),
+        (Some(65), Some(65))
+    );
+    assert_eq!(
+        (jaog["and_nodes"].as_u64(), jaog["or_nodes"].as_u64()),
+        (Some(12), Some(25))
+    );
+    let (pcfg, names) = (
+        file("parser_input.txt"),
+        file("annotation_mapping_iros2017.txt"),
+    );
+    let nltk = score(&[
+        "grammar",
+        "score",
+        "--grammar",
+        &pcfg,
+        "--format",
+        "pcfg",
+        "--corpus",
+        &corpus,
+        "--names",
+        &names,
+        "--json",
+    ]);
+    let (a, b) = (
+        jaog["loglik"].as_f64().unwrap(),
+        nltk["loglik"].as_f64().unwrap(),
+    );
+    assert!(a < 0.0 && (a - b).abs() < 1e-6, "{a} vs {b}");
+    assert_eq!(jaog["rhs_symbols"], nltk["rhs_symbols"]);
+    // Names for ids forgotten: said, not a silent zero.
+    let (ok, _, err) = run(&[
+        "grammar",
+        "score",
+        "--grammar",
+        &pcfg,
+        "--format",
+        "pcfg",
+        "--corpus",
+        &corpus,
+    ]);
+    assert!(!ok);
+    assert!(err.contains("--names"), "{err}");
+}

@@ -657,6 +657,40 @@ fn grammar_of(alternatives: &[Alternative], options: ScfgOptions) -> Scfg {
 }
 
 impl Scfg {
+    /// A PCFG in NLTK's form as an SCFG (names kept as they are; its rules
+    /// grouped by left-hand side in the order they first appear).
+    pub fn from_pcfg(p: &crate::grammar::Pcfg) -> Scfg {
+        let mut order: Vec<&str> = Vec::new();
+        for r in &p.rules {
+            if !order.contains(&r.lhs.as_str()) {
+                order.push(&r.lhs);
+            }
+        }
+        let mut rules: Vec<ScfgRule> = p
+            .rules
+            .iter()
+            .map(|r| ScfgRule {
+                lhs: r.lhs.clone(),
+                rhs: r
+                    .rhs
+                    .iter()
+                    .map(|s| match s {
+                        crate::grammar::Symbol::Terminal(t) => ScfgSymbol::Terminal(t.clone()),
+                        crate::grammar::Symbol::Nonterminal(n) => {
+                            ScfgSymbol::Nonterminal(n.clone())
+                        }
+                    })
+                    .collect(),
+                probability: r.probability,
+            })
+            .collect();
+        rules.sort_by_key(|r| order.iter().position(|l| *l == r.lhs));
+        Scfg {
+            start: p.start.clone(),
+            rules,
+        }
+    }
+
     /// Nonterminals in the order their rules appear.
     pub fn nonterminals(&self) -> Vec<&str> {
         let mut seen = HashSet::new();

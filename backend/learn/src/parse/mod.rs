@@ -9,11 +9,13 @@
 //!   grammars ([`crate::grammar::scfg`]) over token strings or per-step
 //!   detector probabilities: prefix, inside and Viterbi probabilities, per
 //!   top-level action, incrementally; [`earley_grammar`] compiles a grammar
-//!   for it; [`earley_em`] estimates rule probabilities by inside–outside.
+//!   for it; [`earley_em`] estimates rule probabilities by inside–outside;
+//!   [`earley_score`] scores a grammar on a corpus.
 
 pub mod earley;
 pub mod earley_em;
 pub mod earley_grammar;
+pub mod earley_score;
 pub mod lattice;
 pub mod viterbi;
 
@@ -26,4 +28,5 @@ pub use earley::{
 };
 pub use earley_em::{EmConfig, EmResult, Observations, estimate, expected_counts};
 pub use earley_grammar::EarleyGrammar;
+pub use earley_score::{CorpusScore, graph_size, score_corpus};
 pub use lattice::{Lattice, ParseConfig, ParseResult, ParseTree, parse, parse_biased};

@@ -6,6 +6,12 @@
 //! - [`dtak`]: the Dynamic Time Alignment Kernel between two frame sequences.
 //! - [`aca`]: Aligned Cluster Analysis — kernel k-means over segments with
 //!   the DTAK, the segmentation by dynamic programming (eqs. 2–3).
+//! - [`jaog`]: Tu et al.'s learner's corpus and grammar formats (the
+//!   OpenBottle data), read, written, and turned into SCFGs.
 
 pub mod aca;
 pub mod dtak;
+pub mod jaog;
+
+#[cfg(test)]
+mod openbottle_tests;
