@@ -3,6 +3,7 @@
 //! interactions"): segmenting and labelling glove streams without
 //! supervision and inducing a grammar over the labels.
 //!
+//! - [`ward`]: Ward's agglomerative clustering of frames (kodama), cut to k.
 //! - [`dtak`]: the Dynamic Time Alignment Kernel between two frame sequences.
 //! - [`aca`]: Aligned Cluster Analysis — kernel k-means over segments with
 //!   the DTAK, the segmentation by dynamic programming (eqs. 2–3).
@@ -12,6 +13,7 @@
 pub mod aca;
 pub mod dtak;
 pub mod jaog;
+pub mod ward;
 
 #[cfg(test)]
 mod openbottle_tests;
