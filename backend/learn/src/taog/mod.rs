@@ -7,11 +7,14 @@
 //! - [`dtak`]: the Dynamic Time Alignment Kernel between two frame sequences.
 //! - [`aca`]: Aligned Cluster Analysis — kernel k-means over segments with
 //!   the DTAK, the segmentation by dynamic programming (eqs. 2–3).
+//! - [`events`]: segments of all demonstrations compared by DTAK and
+//!   clustered by kernel k-means, so labels agree across demonstrations.
 //! - [`jaog`]: Tu et al.'s learner's corpus and grammar formats (the
 //!   OpenBottle data), read, written, and turned into SCFGs.
 
 pub mod aca;
 pub mod dtak;
+pub mod events;
 pub mod jaog;
 pub mod ward;
 
