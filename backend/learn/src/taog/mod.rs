@@ -9,12 +9,15 @@
 //!   the DTAK, the segmentation by dynamic programming (eqs. 2–3).
 //! - [`events`]: segments of all demonstrations compared by DTAK and
 //!   clustered by kernel k-means, so labels agree across demonstrations.
+//! - [`infer`]: labels refined under a grammar by Gibbs sampling with
+//!   simulated annealing over p(Γ | A) · p(A | G) (§IV).
 //! - [`jaog`]: Tu et al.'s learner's corpus and grammar formats (the
 //!   OpenBottle data), read, written, and turned into SCFGs.
 
 pub mod aca;
 pub mod dtak;
 pub mod events;
+pub mod infer;
 pub mod jaog;
 pub mod ward;
 
