@@ -9,6 +9,8 @@
 //!   the DTAK, the segmentation by dynamic programming (eqs. 2–3).
 //! - [`events`]: segments of all demonstrations compared by DTAK and
 //!   clustered by kernel k-means, so labels agree across demonstrations.
+//! - [`induce`]: T-AOG induction after Tu et al. (2013): And-Or fragments
+//!   from biclusters of adjacent pairs while they raise the posterior.
 //! - [`infer`]: labels refined under a grammar by Gibbs sampling with
 //!   simulated annealing over p(Γ | A) · p(A | G) (§IV).
 //! - [`jaog`]: Tu et al.'s learner's corpus and grammar formats (the
@@ -17,6 +19,7 @@
 pub mod aca;
 pub mod dtak;
 pub mod events;
+pub mod induce;
 pub mod infer;
 pub mod jaog;
 pub mod ward;
