@@ -14,6 +14,7 @@
 //!   with errors that name the line, and their writers.
 //! - [`export`]: a demonstration's data as LeRobot v3.0 (arrow/parquet), a
 //!   Rerun recording, EAF/TextGrid/WebVTT/SRT documents and CSV/JSONL tables.
+//! - [`openbottle`]: the real OpenBottle action sequences and jAOG's grammar for them.
 //! - [`imports`]: LeRobot v3.0 datasets and Label Studio exports as bundles.
 //! - [`video`]: turning rendered frames into a WebM with Debian's `ffmpeg`.
 //!
@@ -26,6 +27,7 @@ pub mod bundle;
 pub mod cloth;
 pub mod export;
 pub mod imports;
+pub mod openbottle;
 mod random;
 pub mod sample;
 pub mod streams;

@@ -285,6 +285,15 @@ enum BenchCommand {
         #[arg(long, default_value_t = 2011)]
         seed: u64,
     },
+    /// T-AOG induction on the real OpenBottle corpus beside jAOG's grammar:
+    /// log-likelihood, size, and 5-fold held-out coverage.
+    Openbottle {
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2017)]
+        seed: u64,
+    },
     /// Dialogue-style correction with a simulated teacher: F and MED after
     /// 0, 5, 10 and 20 answers (least-confident-first vs random), and relearning.
     Correct {
@@ -654,6 +663,14 @@ async fn run(command: Command) -> anyhow::Result<()> {
             }
             tokio::task::spawn_blocking(move || {
                 crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        Command::Bench {
+            what: BenchCommand::Openbottle { json, seed },
+        } => {
+            tokio::task::spawn_blocking(move || {
+                crate::bench_openbottle::run(seed, json.as_deref()).map(|_| ())
             })
             .await?
         }
