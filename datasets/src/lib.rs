@@ -9,6 +9,7 @@
 //!   demonstrations with key visual states, aligned speech and ground truth).
 //! - [`boxes`]: the box-handling study of the SCFG paper (tracked hands and
 //!   objects, the seven low-level detectors, the action grammars, ground truth).
+//! - [`glove`]: the tactile-glove simulator of the T-AOG paper (bottle opening: IMU hand pose, saturating force sensors, force vectors, ground truth).
 //! - [`sample`]: the sample project the server loads on first start (simulated cloth folding).
 //! - [`transcripts`]: WebVTT, SRT, ELAN `.eaf` and Praat TextGrid readers, each
 //!   with errors that name the line, and their writers.
@@ -26,6 +27,7 @@ pub mod boxes;
 pub mod bundle;
 pub mod cloth;
 pub mod export;
+pub mod glove;
 pub mod imports;
 pub mod openbottle;
 mod random;
