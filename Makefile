@@ -121,6 +121,7 @@ bench: $(BENCH_VENV)/.installed $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-d
 	$(CARGO_TARGET_DIR)/release/taskstudio bench correct --json $(CARGO_TARGET_DIR)/bench/correct.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench boxes --json $(CARGO_TARGET_DIR)/bench/boxes.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench openbottle --json $(CARGO_TARGET_DIR)/bench/openbottle.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench glove --json $(CARGO_TARGET_DIR)/bench/glove.json
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/bench_export.py --bin $(CARGO_TARGET_DIR)/release/taskstudio --sizes 100,1000 --json $(CARGO_TARGET_DIR)/bench/export.json
 	$(MAKE) web
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/release/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist node bench/editor_load.mjs

@@ -285,6 +285,15 @@ enum BenchCommand {
         #[arg(long, default_value_t = 2011)]
         seed: u64,
     },
+    /// Table I of the tactile-glove paper on the glove simulator: accuracy
+    /// per bottle for pose, force, pose + force, and with a T-AOG.
+    Glove {
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2018)]
+        seed: u64,
+    },
     /// T-AOG induction on the real OpenBottle corpus beside jAOG's grammar:
     /// log-likelihood, size, and 5-fold held-out coverage.
     Openbottle {
@@ -663,6 +672,14 @@ async fn run(command: Command) -> anyhow::Result<()> {
             }
             tokio::task::spawn_blocking(move || {
                 crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        Command::Bench {
+            what: BenchCommand::Glove { json, seed },
+        } => {
+            tokio::task::spawn_blocking(move || {
+                crate::bench_glove::run(seed, json.as_deref()).map(|_| ())
             })
             .await?
         }

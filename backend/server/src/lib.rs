@@ -22,6 +22,7 @@ pub mod app;
 pub mod bench_aog;
 pub mod bench_boxes;
 pub mod bench_correct;
+pub mod bench_glove;
 pub mod bench_openbottle;
 pub mod bundle_io;
 pub mod cli;
