@@ -191,12 +191,12 @@ pub enum FeatureSet {
     Pose,
     /// The 26 force readings (already normalised to [0, 1)).
     Force,
-    /// Pose and force as force vectors (§V-A(c)), 94 numbers: the 48 pose
-    /// angles; for each of the 10 finger sensors its reading times the
-    /// palm-side normal of its phalanx in the wrist frame (30); and for the
-    /// 16 palm cells their reading times the palm normal, whose only
-    /// non-zero component in the wrist frame is z = −1, so one number each
-    /// (16, the z components).
+    /// Pose and force as force vectors (§V-A(c)), 78 numbers: every one of
+    /// the 26 readings times the normal of its surface (a phalanx's palm
+    /// side, or the palm), expressed in one fixed frame — the room — through
+    /// the chain of transforms from the wrist. As the paper says, the
+    /// vectors' directions carry the pose and their lengths the force, "one
+    /// compact form of feature vector"; the raw angles are not added.
     ForceVectors,
 }
 
@@ -207,12 +207,12 @@ impl FeatureSet {
         FeatureSet::ForceVectors,
     ];
 
-    /// Numbers per frame: 48, 26, 94.
+    /// Numbers per frame: 48, 26, 78.
     pub fn dim(self) -> usize {
         match self {
             FeatureSet::Pose => 3 * JOINTS,
             FeatureSet::Force => FORCE_CHANNELS,
-            FeatureSet::ForceVectors => 3 * JOINTS + 3 * forces::FINGER_SENSORS + 16,
+            FeatureSet::ForceVectors => 3 * FORCE_CHANNELS,
         }
     }
 
@@ -243,21 +243,18 @@ impl GloveDemo {
             .zip(&self.forces)
             .map(|(euler, force)| {
                 let mut row = Vec::with_capacity(set.dim());
-                if set != FeatureSet::Force {
-                    row.extend(euler.iter().flatten());
-                }
                 match set {
-                    FeatureSet::Pose => {}
+                    FeatureSet::Pose => row.extend(euler.iter().flatten()),
                     FeatureSet::Force => row.extend_from_slice(force),
                     FeatureSet::ForceVectors => {
                         let pose = forward_kinematics(euler);
-                        let vectors = forces::finger_force_vectors(&pose, force);
-                        row.extend(vectors.iter().flatten());
-                        row.extend(
-                            force[forces::FINGER_SENSORS..]
-                                .iter()
-                                .map(|m| m * forces::PALM_NORMAL[2]),
-                        );
+                        let room = |v: [f64; 3]| hand::apply(&pose.wrist_in_room, v);
+                        for v in forces::finger_force_vectors(&pose, force) {
+                            row.extend(room(v));
+                        }
+                        for m in &force[forces::FINGER_SENSORS..] {
+                            row.extend(room(forces::PALM_NORMAL.map(|n| n * m)));
+                        }
                     }
                 }
                 row

@@ -192,7 +192,7 @@ fn feature_sets_have_their_dimensions() {
     let d = &demos()[0];
     assert_eq!(
         FeatureSet::ALL.map(FeatureSet::dim),
-        [48, 26, 94],
+        [48, 26, 78],
         "pose, force, force vectors"
     );
     for set in FeatureSet::ALL {
@@ -200,10 +200,24 @@ fn feature_sets_have_their_dimensions() {
         assert_eq!(x.len(), d.len());
         assert!(x.iter().all(|row| row.len() == set.dim()));
     }
-    let pose = d.features(FeatureSet::Pose);
+    // Each force vector is as long as its reading (rotations keep lengths),
+    // and points along its surface's normal in the room.
     let fv = d.features(FeatureSet::ForceVectors);
-    assert_eq!(pose[10][..], fv[10][..48]);
-    assert_eq!(fv[10][48 + 30], -d.forces[10][FINGER_SENSORS]);
+    for (t, row) in fv.iter().enumerate().step_by(17) {
+        for i in 0..26 {
+            let v = &row[3 * i..3 * i + 3];
+            let length = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            assert!(
+                (length - d.forces[t][i]).abs() < 1e-12,
+                "frame {t}, channel {i}"
+            );
+        }
+        let palm = forward_kinematics(&d.euler[t]).wrist_in_room;
+        let expected = crate::glove::hand::apply(&palm, [0.0, 0.0, -d.forces[t][FINGER_SENSORS]]);
+        for (a, b) in row[30..33].iter().zip(expected) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
 }
 
 fn runs(truth: &[&'static str]) -> Vec<&'static str> {
