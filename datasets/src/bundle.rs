@@ -139,6 +139,48 @@ pub struct LabelEntry {
     pub source: String,
 }
 
+impl LabelEntry {
+    /// A simulator's ground-truth label in milliseconds.
+    pub fn ground_truth(id: String, tier: &str, start: i64, end: i64, value: &str) -> LabelEntry {
+        LabelEntry {
+            id,
+            tier: tier.into(),
+            unit: "ms".into(),
+            start,
+            end,
+            value: value.into(),
+            source: "ground_truth".into(),
+        }
+    }
+
+    /// One ground-truth label per run of equal values in `truth` (one per
+    /// frame), ids `{prefix}0`, `{prefix}1`…; `time(i)` is where frame i
+    /// starts and `time(truth.len())` where the last one ends.
+    pub fn ground_truth_runs(
+        prefix: &str,
+        tier: &str,
+        truth: &[&str],
+        time: impl Fn(usize) -> i64,
+    ) -> Vec<LabelEntry> {
+        let mut out = Vec::new();
+        let mut start = 0;
+        for i in 1..=truth.len() {
+            if i == truth.len() || truth[i] != truth[start] {
+                let id = format!("{prefix}{}", out.len());
+                out.push(LabelEntry::ground_truth(
+                    id,
+                    tier,
+                    time(start),
+                    time(i),
+                    truth[start],
+                ));
+                start = i;
+            }
+        }
+        out
+    }
+}
+
 pub const UTTERANCE_SOURCES: [&str; 4] = ["typed", "imported", "speech_detector", "recogniser"];
 
 /// One thing wrong with a bundle, and where.

@@ -96,35 +96,19 @@ fn entry(writer: &BundleWriter, clip: &Clip) -> std::io::Result<DemonstrationEnt
     writer.write_file(&colour_path, write_csv(Some(&bins), &colour).as_bytes())?;
     let end_ms = clip.truth.len() as i64 * STEP_MS;
     let speaker = format!("p{:02}", clip.participant + 1);
-    let label = |id: String, tier: &str, start: i64, end: i64, value: &str| LabelEntry {
-        id,
-        tier: tier.into(),
-        unit: "ms".into(),
-        start,
-        end,
-        value: value.into(),
-        source: "ground_truth".into(),
-    };
-    let mut labels = vec![label(
+    let mut labels = vec![LabelEntry::ground_truth(
         format!("{}-action", clip.id),
         "action",
         0,
         end_ms,
         clip.action.name(),
     )];
-    let mut run_start = 0;
-    for i in 1..=clip.truth.len() {
-        if i == clip.truth.len() || clip.truth[i] != clip.truth[run_start] {
-            labels.push(label(
-                format!("{}-e{}", clip.id, labels.len() - 1),
-                "event",
-                run_start as i64 * STEP_MS,
-                i as i64 * STEP_MS,
-                clip.truth[run_start],
-            ));
-            run_start = i;
-        }
-    }
+    labels.extend(LabelEntry::ground_truth_runs(
+        &format!("{}-e", clip.id),
+        "event",
+        &clip.truth,
+        |i| i as i64 * STEP_MS,
+    ));
     let c = &clip.conditions;
     let mut notes = format!(
         "Simulated: {} with the {} by participant {}, set {}; {} steps of {STEP_MS} ms ({end_ms} ms).",

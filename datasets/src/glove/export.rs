@@ -79,40 +79,19 @@ fn entry(writer: &BundleWriter, demo: &GloveDemo) -> std::io::Result<Demonstrati
         Some(&t) => t + (1000.0 / demo.fps).round() as i64,
         None => 0,
     };
-    let label = |id: String, tier: &str, start: i64, end: i64, value: &str| LabelEntry {
-        id,
-        tier: tier.into(),
-        unit: "ms".into(),
-        start,
-        end,
-        value: value.into(),
-        source: "ground_truth".into(),
-    };
-    let mut labels = vec![label(
+    let mut labels = vec![LabelEntry::ground_truth(
         format!("{}-bottle", demo.id),
         "bottle",
         0,
         end_ms,
         demo.bottle.name(),
     )];
-    let mut run_start = 0;
-    for i in 1..=demo.truth.len() {
-        if i == demo.truth.len() || demo.truth[i] != demo.truth[run_start] {
-            let end = if i == demo.truth.len() {
-                end_ms
-            } else {
-                demo.t_ms[i]
-            };
-            labels.push(label(
-                format!("{}-p{}", demo.id, labels.len() - 1),
-                "primitive",
-                demo.t_ms[run_start],
-                end,
-                demo.truth[run_start],
-            ));
-            run_start = i;
-        }
-    }
+    labels.extend(LabelEntry::ground_truth_runs(
+        &format!("{}-p", demo.id),
+        "primitive",
+        &demo.truth,
+        |i| demo.t_ms.get(i).copied().unwrap_or(end_ms),
+    ));
     Ok(DemonstrationEntry {
         id: demo.id.clone(),
         name: demo.id.clone(),
