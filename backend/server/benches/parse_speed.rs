@@ -10,8 +10,9 @@
 //!
 //! Prints tables; asserts nothing but the agreement it reports.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
+
+use common::{Rng, nltk, same_logprob};
 use std::time::Instant;
 use taskstudio::bench_aog::{cloth_similarity, demo_input};
 use taskstudio_datasets::cloth::{ClothConfig, simulate};
@@ -29,18 +30,6 @@ V -> 'saw' [0.5] | 'walked' [0.5]
 PP -> P NP [1.0]
 P -> 'with' [0.5] | 'in' [0.5]
 ";
-
-/// A tiny deterministic generator for sampling sentences.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// A sentence of changes sampled from the AoG (Or-nodes by their probabilities).
 fn sample(g: &AndOrGraph, node: usize, rng: &mut Rng, out: &mut Vec<String>, depth: usize) {
@@ -68,35 +57,6 @@ fn sample(g: &AndOrGraph, node: usize, rng: &mut Rng, out: &mut Vec<String>, dep
     }
 }
 
-fn nltk(grammar: &str, sentences: &[Vec<String>]) -> Option<Vec<(Option<f64>, f64)>> {
-    let python = std::env::var("NLTK_PYTHON").unwrap_or_else(|_| "python3".into());
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/nltk_viterbi.py");
-    let mut child = Command::new(python)
-        .arg(script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .ok()?;
-    let job = serde_json::json!({"grammar": grammar, "sentences": sentences});
-    child
-        .stdin
-        .take()?
-        .write_all(job.to_string().as_bytes())
-        .ok()?;
-    let out = child.wait_with_output().ok()?;
-    if !out.status.success() {
-        return None;
-    }
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
-    Some(
-        v["results"]
-            .as_array()?
-            .iter()
-            .map(|r| (r["logprob"].as_f64(), r["seconds"].as_f64().unwrap_or(0.0)))
-            .collect(),
-    )
-}
-
 fn compare(name: &str, grammar_text: &str, sentences: &[Vec<String>]) {
     let g = Pcfg::parse(grammar_text).expect("a valid grammar");
     let compiled = CompiledPcfg::new(&g);
@@ -113,12 +73,11 @@ fn compare(name: &str, grammar_text: &str, sentences: &[Vec<String>]) {
         sentences.iter().map(Vec::len).sum::<usize>() as f64 / sentences.len().max(1) as f64;
     match nltk(grammar_text, sentences) {
         Some(theirs) => {
-            let their_secs: f64 = theirs.iter().map(|t| t.1).sum();
-            let agree = ours.iter().zip(&theirs).all(|(a, (b, _))| match (a, b) {
-                (Some(x), Some(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
-                (None, None) => true,
-                _ => false,
-            });
+            let their_secs: f64 = theirs.iter().map(|t| t.seconds).sum();
+            let agree = ours
+                .iter()
+                .zip(&theirs)
+                .all(|(a, b)| same_logprob(*a, b.logprob));
             println!(
                 "| {name} | {} | {mean_len:.1} | {:.3} | {:.3} | {:.0}× | {} |",
                 sentences.len(),

@@ -14,28 +14,13 @@
 //!
 //! Prints tables; asserts nothing but the agreement it reports.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
+
+use common::{Rng, nltk, same_logprob};
 use std::time::Instant;
 use taskstudio_datasets::boxes::{GRAMMAR, StudyConfig, TERMINALS, simulate_study};
 use taskstudio_learn::grammar::{Scfg, ScfgOptions, ScfgSymbol, parse_scfg};
 use taskstudio_learn::parse::{EarleyGrammar, parse_tokens, parse_weights};
-
-/// A tiny deterministic generator.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        ((self.unit() * n as f64) as usize).min(n - 1)
-    }
-}
 
 fn grammar(text: &str) -> Scfg {
     parse_scfg(text, ScfgOptions::default())
@@ -192,42 +177,6 @@ fn generated_grammar() -> String {
     text
 }
 
-/// Per string: NLTK's best log probability, its seconds, and whether it gave up.
-fn nltk(grammar: &str, sentences: &[Vec<String>]) -> Option<Vec<(Option<f64>, f64, bool)>> {
-    let python = std::env::var("NLTK_PYTHON").unwrap_or_else(|_| "python3".into());
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/nltk_viterbi.py");
-    let mut child = Command::new(python)
-        .arg(script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .ok()?;
-    let job = serde_json::json!({"grammar": grammar, "sentences": sentences});
-    child
-        .stdin
-        .take()?
-        .write_all(job.to_string().as_bytes())
-        .ok()?;
-    let out = child.wait_with_output().ok()?;
-    if !out.status.success() {
-        return None;
-    }
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
-    Some(
-        v["results"]
-            .as_array()?
-            .iter()
-            .map(|r| {
-                (
-                    r["logprob"].as_f64(),
-                    r["seconds"].as_f64().unwrap_or(0.0),
-                    r["timeout"].as_bool().unwrap_or(false),
-                )
-            })
-            .collect(),
-    )
-}
-
 fn compare_tokens(name: &str, g: &Scfg, sentences: &[Vec<String>]) {
     let compiled = EarleyGrammar::new(g, false).expect("the grammar compiles");
     let steps: usize = sentences.iter().map(Vec::len).sum();
@@ -247,18 +196,14 @@ fn compare_tokens(name: &str, g: &Scfg, sentences: &[Vec<String>]) {
             // Speeds over the strings NLTK finished; the ones it gave up on are counted.
             let (mut their_secs, mut their_steps, mut gave_up) = (0.0, 0usize, 0usize);
             let mut agree = true;
-            for ((s, ours), (theirs, secs, timeout)) in sentences.iter().zip(&ours).zip(&theirs) {
-                if *timeout {
+            for ((s, ours), theirs) in sentences.iter().zip(&ours).zip(&theirs) {
+                if theirs.timeout {
                     gave_up += 1;
                     continue;
                 }
-                their_secs += secs;
+                their_secs += theirs.seconds;
                 their_steps += s.len();
-                agree &= match (ours, theirs) {
-                    (Some(x), Some(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
-                    (None, None) => true,
-                    _ => false,
-                };
+                agree &= same_logprob(*ours, theirs.logprob);
             }
             let theirs_rate = their_steps as f64 / f64::max(their_secs, 1e-9);
             let note = if gave_up > 0 {
