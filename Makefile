@@ -1,7 +1,7 @@
 # taskstudio: the two commands of the README, and the ones they are made of.
 #   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
 #   make test   install what is missing, run every test (cargo, web unit, browser end-to-end)
-#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration
+#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
@@ -111,10 +111,17 @@ $(BENCH_VENV)/.installed:
 	$(BENCH_VENV)/bin/pip install --quiet nltk==3.10.4
 	@touch $@
 
-bench: $(BENCH_VENV)/.installed $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
+# NumPy in the same virtualenv, for the ACA/DTAK peer (benches/aca_numpy.py);
+# 2.4.6 is the last NumPy for Python 3.11 (2.5 needs 3.12).
+$(BENCH_VENV)/.numpy: $(BENCH_VENV)/.installed
+	$(BENCH_VENV)/bin/pip install --quiet --disable-pip-version-check numpy==2.4.6
+	@touch $@
+
+bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
 	cargo bench -p taskstudio --bench api_load
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench parse_speed
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench scfg_speed
+	NUMPY_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench taog_speed
 	cargo build --release -p taskstudio
 	mkdir -p $(CARGO_TARGET_DIR)/bench
 	$(CARGO_TARGET_DIR)/release/taskstudio bench aog --json $(CARGO_TARGET_DIR)/bench/aog.json

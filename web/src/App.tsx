@@ -8,6 +8,7 @@ import { ModelsPage } from './pages/ModelsPage';
 import { NotFoundPage } from './pages/NotFoundPage';
 import { ProjectPage } from './pages/ProjectPage';
 import { ProjectsPage } from './pages/ProjectsPage';
+import { TaogPage } from './pages/TaogPage';
 
 // The pages take their id as a prop and are keyed by it, so moving between two
 // projects starts from a clean state.
@@ -61,6 +62,11 @@ function ConfusionRoute() {
   return id ? <ConfusionPage key={id} projectId={id} /> : <NotFoundPage />;
 }
 
+function TaogRoute() {
+  const { id } = useParams();
+  return id ? <TaogPage key={id} projectId={id} /> : <NotFoundPage />;
+}
+
 function DemonstrationRoute() {
   const { id } = useParams();
   return id ? <DemonstrationPage key={id} demonstrationId={id} /> : <NotFoundPage />;
@@ -82,6 +88,7 @@ export function App() {
           <Route path="/projects/:id/models" element={<ModelsRoute />} />
           <Route path="/projects/:id/grammar" element={<GrammarRoute />} />
           <Route path="/projects/:id/confusion" element={<ConfusionRoute />} />
+          <Route path="/projects/:id/taog" element={<TaogRoute />} />
           <Route path="/models/:id" element={<ModelRoute />} />
           <Route path="/models/:id/compare/:other" element={<CompareRoute />} />
           <Route path="/demonstrations/:id" element={<DemonstrationRoute />} />

@@ -85,28 +85,6 @@ fn stretched(g: &Scfg, p: f64) -> Scfg {
     out
 }
 
-/// NLTK's PCFG text form (terminals quoted).
-fn to_nltk(g: &Scfg) -> String {
-    let mut out = String::new();
-    for r in &g.rules {
-        let rhs: Vec<String> = r
-            .rhs
-            .iter()
-            .map(|s| match s {
-                ScfgSymbol::Terminal(t) => format!("'{t}'"),
-                other => other.name().to_string(),
-            })
-            .collect();
-        out.push_str(&format!(
-            "{} -> {} [{}]\n",
-            r.lhs,
-            rhs.join(" "),
-            r.probability
-        ));
-    }
-    out
-}
-
 /// A string sampled from the grammar, expanding left to right; past a
 /// depth the last (non-recursive) alternative keeps it finite.
 fn sample(g: &Scfg, symbol: &str, rng: &mut Rng, out: &mut Vec<String>, depth: usize) {
@@ -191,7 +169,7 @@ fn compare_tokens(name: &str, g: &Scfg, sentences: &[Vec<String>]) {
     let our_secs = start.elapsed().as_secs_f64().max(1e-9);
     let mean = steps as f64 / sentences.len() as f64;
     let ours_rate = steps as f64 / our_secs;
-    match nltk(&to_nltk(g), sentences) {
+    match nltk(&g.to_nltk(), sentences) {
         Some(theirs) => {
             // Speeds over the strings NLTK finished; the ones it gave up on are counted.
             let (mut their_secs, mut their_steps, mut gave_up) = (0.0, 0usize, 0usize);

@@ -238,6 +238,19 @@ enum SimulateCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// The tactile-glove paper's bottle opening: per frame the 16 joints'
+    /// IMU angles and 26 force readings, and the true primitive and bottle
+    /// as label tiers.
+    Glove {
+        /// Demonstrations of each of the three bottles.
+        #[arg(long, default_value_t = 10)]
+        per_bottle: usize,
+        #[arg(long, default_value_t = 2018)]
+        seed: u64,
+        /// The bundle folder to write (must not exist or be empty).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// T-shirt folding (the AoG paper's domain): states, utterances with
     /// verb frames, alignments and ground-truth labels; video with --video.
     Cloth {
@@ -610,6 +623,31 @@ async fn run(command: Command) -> anyhow::Result<()> {
             .await??;
             println!(
                 "wrote {} simulated clips of the box study to {}",
+                manifest.demonstrations.len(),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Simulate {
+            what:
+                SimulateCommand::Glove {
+                    per_bottle,
+                    seed,
+                    out,
+                },
+        } => {
+            let config = taskstudio_datasets::glove::GloveConfig {
+                demonstrations_per_bottle: per_bottle,
+                ..Default::default()
+            };
+            let written = out.clone();
+            let manifest = tokio::task::spawn_blocking(move || {
+                let demos = taskstudio_datasets::glove::simulate(&config, seed);
+                taskstudio_datasets::glove::write_bundle(&written, &demos)
+            })
+            .await??;
+            println!(
+                "wrote {} simulated glove demonstrations to {}",
                 manifest.demonstrations.len(),
                 out.display()
             );

@@ -94,10 +94,31 @@ pub fn load_grammar(path: &Path, format: GrammarFormat) -> anyhow::Result<Scfg> 
 /// The corpus's sequences, with ids renamed by `names` when given.
 pub fn load_corpus(path: &Path, names: Option<&Path>) -> anyhow::Result<Vec<Vec<String>>> {
     let text = read(path)?;
+    let names_text = names.map(read).transpose()?;
+    corpus_from_text(&text, names_text.as_deref()).map_err(|e| match (e.in_names, names) {
+        (true, Some(n)) => anyhow::anyhow!("{}:{}", n.display(), e.message),
+        _ => anyhow::anyhow!("{}:{}", path.display(), e.message),
+    })
+}
+
+/// Why a corpus could not be read: where (`line: message`), and whether in the names.
+#[derive(Debug)]
+pub struct CorpusError {
+    pub message: String,
+    pub in_names: bool,
+}
+
+/// A jAOG corpus (`sentences.txt`) or one sequence per line, with ids
+/// renamed by `names` (lines `name,id`, 1-based ids) when given.
+pub fn corpus_from_text(text: &str, names: Option<&str>) -> Result<Vec<Vec<String>>, CorpusError> {
+    let in_corpus = |message: String| CorpusError {
+        message,
+        in_names: false,
+    };
     let first = text.lines().next().unwrap_or_default().trim();
-    let sequences = if first.parse::<usize>().is_ok() {
-        JaogCorpus::parse(&text)
-            .with_context(|| path.display().to_string())?
+    let sequences: Vec<Vec<String>> = if first.parse::<usize>().is_ok() {
+        JaogCorpus::parse(text)
+            .map_err(|e| in_corpus(format!("{}: {}", e.line, e.message)))?
             .sequences()
     } else {
         text.lines()
@@ -109,17 +130,23 @@ pub fn load_corpus(path: &Path, names: Option<&Path>) -> anyhow::Result<Vec<Vec<
         return Ok(sequences);
     };
     let mut by_id = std::collections::HashMap::new();
-    for (n, line) in read(names)?.lines().enumerate() {
+    for (n, line) in names.lines().enumerate() {
         if line.trim().is_empty() {
             continue;
         }
+        let bad = |what: String| CorpusError {
+            message: format!("{}: {what}", n + 1),
+            in_names: true,
+        };
         let (name, id) = line
             .rsplit_once(',')
-            .with_context(|| format!("{}:{}: expected `name,id`", names.display(), n + 1))?;
+            .ok_or_else(|| bad("expected `name,id`".into()))?;
         let id: usize = id
             .trim()
             .parse()
-            .with_context(|| format!("{}:{}: {id:?} is not an id", names.display(), n + 1))?;
+            .ok()
+            .filter(|&i| i > 0)
+            .ok_or_else(|| bad(format!("{id:?} is not an id (1, 2, …)")))?;
         by_id.insert((id - 1).to_string(), name.trim().to_string());
     }
     sequences
@@ -130,7 +157,7 @@ pub fn load_corpus(path: &Path, names: Option<&Path>) -> anyhow::Result<Vec<Vec<
                     by_id
                         .get(&t)
                         .cloned()
-                        .with_context(|| format!("no name for corpus id {t}"))
+                        .ok_or_else(|| in_corpus(format!(" no name for corpus id {t}")))
                 })
                 .collect()
         })

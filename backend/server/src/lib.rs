@@ -45,6 +45,7 @@ pub mod sample;
 pub mod scfg;
 pub mod scfg_studio;
 pub mod state;
+pub mod taog_studio;
 pub mod transcript_import;
 
 pub use state::{AppState, ServerConfig};

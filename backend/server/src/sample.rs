@@ -1,5 +1,6 @@
-//! Loading the sample projects on first start (T-shirt folding, and the
-//! box-handling study with its action grammar), so a new user sees real
+//! Loading the sample projects on first start (T-shirt folding, the
+//! box-handling study with its action grammar, and tactile-glove bottle
+//! opening), so a new user sees real
 //! demonstrations at once. "First start" means an empty history: once anything
 //! has been recorded, deleting the sample does not bring it back.
 
@@ -32,6 +33,7 @@ pub async fn load_if_first_start(store: &Store) -> anyhow::Result<Option<String>
         report.demonstrations
     );
     load_boxes(store, dir.path()).await?;
+    load_glove(store, dir.path()).await?;
     Ok(Some(report.project.id))
 }
 
@@ -69,3 +71,30 @@ async fn load_boxes(store: &Store, scratch: &std::path::Path) -> anyhow::Result<
 pub const BOX_CLIPS: usize = 30;
 /// The box study's seed for the sample.
 pub const BOX_SEED: u64 = 2011;
+
+/// The glove sample: three simulated demonstrations of each bottle.
+async fn load_glove(store: &Store, scratch: &std::path::Path) -> anyhow::Result<String> {
+    let root = scratch.join("glove");
+    let written = root.clone();
+    tokio::task::spawn_blocking(move || {
+        let config = taskstudio_datasets::glove::GloveConfig {
+            demonstrations_per_bottle: GLOVE_PER_BOTTLE,
+            ..Default::default()
+        };
+        let demos = taskstudio_datasets::glove::simulate(&config, GLOVE_SEED);
+        taskstudio_datasets::glove::write_bundle(&written, &demos)
+    })
+    .await??;
+    let report = bundle_io::import(store, &root, "sample").await?;
+    tracing::info!(
+        "loaded the sample project {:?} ({} demonstrations)",
+        report.project.name,
+        report.demonstrations
+    );
+    Ok(report.project.id)
+}
+
+/// Glove demonstrations per bottle in the sample.
+pub const GLOVE_PER_BOTTLE: usize = 3;
+/// The glove simulator's seed for the sample (the bench's).
+pub const GLOVE_SEED: u64 = 2018;

@@ -216,6 +216,11 @@ impl FeatureSet {
         }
     }
 
+    /// The feature set named `name` ([`FeatureSet::name`]).
+    pub fn from_name(name: &str) -> Option<FeatureSet> {
+        FeatureSet::ALL.into_iter().find(|f| f.name() == name)
+    }
+
     /// "pose", "force", "force_vectors".
     pub fn name(self) -> &'static str {
         match self {
@@ -238,29 +243,39 @@ impl GloveDemo {
 
     /// Per frame the feature vector of `set` ([`FeatureSet::dim`] numbers).
     pub fn features(&self, set: FeatureSet) -> Vec<Vec<f64>> {
-        self.euler
-            .iter()
-            .zip(&self.forces)
-            .map(|(euler, force)| {
-                let mut row = Vec::with_capacity(set.dim());
-                match set {
-                    FeatureSet::Pose => row.extend(euler.iter().flatten()),
-                    FeatureSet::Force => row.extend_from_slice(force),
-                    FeatureSet::ForceVectors => {
-                        let pose = forward_kinematics(euler);
-                        let room = |v: [f64; 3]| hand::apply(&pose.wrist_in_room, v);
-                        for v in forces::finger_force_vectors(&pose, force) {
-                            row.extend(room(v));
-                        }
-                        for m in &force[forces::FINGER_SENSORS..] {
-                            row.extend(room(forces::PALM_NORMAL.map(|n| n * m)));
-                        }
+        features(&self.euler, &self.forces, set)
+    }
+}
+
+/// Per frame the feature vector of `set` from the glove's angles and
+/// force readings (frame by frame; the shorter of the two decides).
+pub fn features(
+    euler: &[[[f64; 3]; JOINTS]],
+    forces: &[[f64; FORCE_CHANNELS]],
+    set: FeatureSet,
+) -> Vec<Vec<f64>> {
+    euler
+        .iter()
+        .zip(forces)
+        .map(|(euler, force)| {
+            let mut row = Vec::with_capacity(set.dim());
+            match set {
+                FeatureSet::Pose => row.extend(euler.iter().flatten()),
+                FeatureSet::Force => row.extend_from_slice(force),
+                FeatureSet::ForceVectors => {
+                    let pose = forward_kinematics(euler);
+                    let room = |v: [f64; 3]| hand::apply(&pose.wrist_in_room, v);
+                    for v in forces::finger_force_vectors(&pose, force) {
+                        row.extend(room(v));
+                    }
+                    for m in &force[forces::FINGER_SENSORS..] {
+                        row.extend(room(forces::PALM_NORMAL.map(|n| n * m)));
                     }
                 }
-                row
-            })
-            .collect()
-    }
+            }
+            row
+        })
+        .collect()
 }
 
 const SUBJECT_STREAMS: u64 = 1 << 32;

@@ -3,6 +3,7 @@
 // generates from `openapi.json` (the document the backend serves).
 import type { components, paths } from './schema';
 import type { Recognition } from '../scfg/types';
+import type { GloveData } from '../glove/types';
 
 type Schemas = components['schemas'];
 export type Project = Schemas['Project'];
@@ -34,6 +35,7 @@ export type AlignmentPatch = Schemas['AlignmentPatch'];
 export type AlignmentPage = Schemas['AlignmentPage'];
 export type Label = Schemas['Label'];
 export type LabelPage = Schemas['LabelPage'];
+export type LabelPatch = Schemas['LabelPatch'];
 export type Peaks = Schemas['Peaks'];
 export type UndoResult = Schemas['UndoResult'];
 export type GrammarView = Schemas['GrammarView'];
@@ -108,6 +110,7 @@ export const routes = {
   createAlignment: route('post', '/api/v1/demonstrations/{id}/alignments'),
   updateAlignment: route('patch', '/api/v1/alignments/{id}'),
   listLabels: route('get', '/api/v1/demonstrations/{id}/labels'),
+  updateLabel: route('patch', '/api/v1/labels/{id}'),
   undo: route('post', '/api/v1/demonstrations/{id}/undo'),
   getFrameGrammar: route('get', '/api/v1/projects/{id}/frame-grammar'),
   putFrameGrammar: route('put', '/api/v1/projects/{id}/frame-grammar'),
@@ -145,7 +148,10 @@ export const routes = {
   exportDemonstration: route('get', '/api/v1/demonstrations/{id}/export'),
   getRecording: route('get', '/api/v1/demonstrations/{id}/recording.rrd'),
   importProject: route('post', '/api/v1/projects/import'),
+  getGlove: route('get', '/api/v1/demonstrations/{id}/glove'),
+  importJaog: route('post', '/api/v1/projects/{id}/taog/import'),
 } as const;
+
 
 /** What a project can be imported from. */
 export type ImportFormat = 'bundle' | 'lerobot' | 'labelstudio';
@@ -470,6 +476,18 @@ export class ApiClient {
     return allPages((cursor) =>
       this.request<LabelPage>(routes.listLabels, { params: { id: demonstrationId }, query: { cursor, limit: 500 } }),
     );
+  }
+  /** PATCH a label with `If-Match` from its revision; a stale one rejects with `isConflict`. */
+  updateLabel(label: Pick<Label, 'id' | 'revision'>, patch: Body<LabelPatch>): Promise<Label> {
+    return this.request(routes.updateLabel, { params: { id: label.id }, json: patch, ifMatch: etagOf(label) });
+  }
+  /** Imports jAOG's grammar and/or corpus (and id names) as the project's next `taog` model. */
+  importJaog(projectId: string, files: { grammar?: string; corpus?: string; names?: string }): Promise<ModelSummary> {
+    return this.request(routes.importJaog, { params: { id: projectId }, json: files });
+  }
+  /** A glove demonstration's pose and force channels and its hand skeleton per frame (404: no glove_pose stream). */
+  getGlove(demonstrationId: string): Promise<GloveData> {
+    return this.request(routes.getGlove, { params: { id: demonstrationId } });
   }
 
   /** Undoes (or redoes) this client's actor's last edit on the demonstration's annotations. */

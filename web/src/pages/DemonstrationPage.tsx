@@ -15,6 +15,7 @@ import { TranscriptImport } from '../components/TranscriptImport';
 import { Corrections } from '../dialogue/Corrections';
 import { DialoguePanel } from '../dialogue/DialoguePanel';
 import { loopApi } from '../dialogue/loopApi';
+import { GloveView } from '../glove/GloveView';
 import { parseDeepLink } from '../parse/deepLink';
 import { ParsePanel } from '../parse/ParsePanel';
 import { RecognitionPanel } from '../scfg/RecognitionPanel';
@@ -111,6 +112,11 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
   const seek = useCallback((ms: number) => {
     player.current?.seekMs(ms);
   }, []);
+  // The glove view moves the page's time itself (and the video's, when there is one).
+  const seekGlove = useCallback((ms: number) => {
+    setCurrentMs(ms);
+    player.current?.seekMs(ms);
+  }, []);
   const focus = useCallback((startMs: number, endMs: number) => {
     setSpan([startMs, endMs]);
     player.current?.seekMs(startMs);
@@ -153,6 +159,7 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
     const ctx = { stateTimes: timeline.stateTimes, durationMs, stateCount: dialogue?.parse.states.length ?? timeline.stateTimes.length };
     return [stateMs(s[0], ctx), stateMs(s[1], ctx)];
   };
+  const hasGlove = demo?.streams.some((s) => s.name === 'glove_pose') ?? false;
   // A speech job or a transcript import may have added utterances.
   const utterancesChanged = () => {
     reloadUtterances().catch(setError);
@@ -192,9 +199,12 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
                 onTimeChange={setCurrentMs}
                 onElement={setVideoElement}
               />
-            ) : (
+            ) : hasGlove ? null : (
               <p className="card muted">No video uploaded.</p>
             )}
+            {hasGlove ? (
+              <GloveView demonstrationId={demo.id} currentMs={currentMs} onSeek={seekGlove} labelsVersion={version} />
+            ) : null}
             {utterances && demo.video ? (
               <TimelineEditor
                 demonstrationId={demo.id}

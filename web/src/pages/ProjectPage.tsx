@@ -47,6 +47,9 @@ export function ProjectPage({ projectId }: { projectId: string }) {
         </Link>{' '}
         · <Link to={`/projects/${encodeURIComponent(projectId)}/confusion`} data-testid="confusion-page-link">
           Confusion matrix
+        </Link>{' '}
+        · <Link to={`/projects/${encodeURIComponent(projectId)}/taog`} data-testid="taog-link">
+          Temporal grammar (glove)
         </Link>
       </p>
       <ErrorMessage error={projectError} context="Loading the project" />

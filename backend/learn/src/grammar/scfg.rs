@@ -691,6 +691,29 @@ impl Scfg {
         }
     }
 
+    /// NLTK's PCFG text form, terminals quoted (NLTK has no wildcard: a
+    /// `SKIP` is written as a bare symbol NLTK will not know).
+    pub fn to_nltk(&self) -> String {
+        let mut out = String::new();
+        for r in &self.rules {
+            let rhs: Vec<String> = r
+                .rhs
+                .iter()
+                .map(|s| match s {
+                    ScfgSymbol::Terminal(t) => format!("'{t}'"),
+                    other => other.name().to_string(),
+                })
+                .collect();
+            out.push_str(&format!(
+                "{} -> {} [{}]\n",
+                r.lhs,
+                rhs.join(" "),
+                r.probability
+            ));
+        }
+        out
+    }
+
     /// Nonterminals in the order their rules appear.
     pub fn nonterminals(&self) -> Vec<&str> {
         let mut seen = HashSet::new();

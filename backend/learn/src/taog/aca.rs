@@ -45,8 +45,9 @@ impl Default for AcaConfig {
     }
 }
 
-/// The frame kernel between every two frames of `x`.
-pub(crate) fn kernel_matrix(x: &[Vec<f64>], sigma: f64) -> Vec<Vec<f64>> {
+/// The frame kernel between every two frames of `x` (what [`segment`]
+/// takes; public for the benches that time `segment` on its own).
+pub fn kernel_matrix(x: &[Vec<f64>], sigma: f64) -> Vec<Vec<f64>> {
     (0..x.len())
         .map(|i| {
             (0..x.len())

@@ -13,6 +13,7 @@
 //!   from biclusters of adjacent pairs while they raise the posterior.
 //! - [`infer`]: labels refined under a grammar by Gibbs sampling with
 //!   simulated annealing over p(Γ | A) · p(A | G) (§IV).
+//! - [`pipeline`]: the steps above in order over a set of demonstrations.
 //! - [`jaog`]: Tu et al.'s learner's corpus and grammar formats (the
 //!   OpenBottle data), read, written, and turned into SCFGs.
 
@@ -22,6 +23,7 @@ pub mod events;
 pub mod induce;
 pub mod infer;
 pub mod jaog;
+pub mod pipeline;
 pub mod ward;
 
 #[cfg(test)]

@@ -19,6 +19,12 @@
 //!   grammar (config `model_id`); the recognitions are stored as parses.
 //! - `estimate-scfg` (a project): a grammar's rule probabilities
 //!   re-estimated by EM from the detectors, stored as its next version.
+//! - `segment-glove` (a project): the glove demonstrations segmented and
+//!   labelled without supervision (ACA, then k-means over the segments'
+//!   DTAK), written as the `events` tier.
+//! - `learn-taog` (a project): a T-AOG induced from the `events` tier,
+//!   stored as a `taog` model, and the labels annealed under it as the
+//!   `events_taog` tier.
 //! - `compute-peaks` (a demonstration): the waveform peaks of its media,
 //!   cached for the editor; queued on every media upload so long media is
 //!   decoded once, in the background.
@@ -26,10 +32,10 @@
 //! A new run of a speech job replaces the proposals its previous run left
 //! that no teacher has accepted yet.
 
-use super::{JobContext, JobError, JobSuccess, learn, parse, recognise, speech};
+use super::{JobContext, JobError, JobSuccess, learn, parse, recognise, speech, taog};
 
 /// (kind, what it does) of every kind.
-pub const KINDS: [(&str, &str); 8] = [
+pub const KINDS: [(&str, &str); 10] = [
     (
         "detect-speech",
         "propose utterances where the demonstration's audio has speech",
@@ -62,6 +68,14 @@ pub const KINDS: [(&str, &str); 8] = [
         "estimate-scfg",
         "re-estimate a grammar's rule probabilities by EM from the detectors (config: model_id)",
     ),
+    (
+        "segment-glove",
+        "segment and label the glove demonstrations without supervision (the events tier)",
+    ),
+    (
+        "learn-taog",
+        "induce a T-AOG from the events tier and refine the labels with it (the events_taog tier)",
+    ),
 ];
 
 /// Checks a job request before it is queued.
@@ -77,7 +91,10 @@ pub fn validate(
             known.join(", ")
         ));
     }
-    if kind == "learn-aog" || kind == "cross-validate" || kind == "estimate-scfg" {
+    if matches!(
+        kind,
+        "learn-aog" | "cross-validate" | "estimate-scfg" | "segment-glove" | "learn-taog"
+    ) {
         if project_id.is_none() {
             return Err(format!("a {kind} job needs a project_id"));
         }
@@ -104,6 +121,8 @@ pub async fn run(ctx: JobContext) -> Result<JobSuccess, JobError> {
         "parse" => parse::run(&ctx).await,
         "recognise-actions" => recognise::recognise_actions(&ctx).await,
         "estimate-scfg" => recognise::estimate_scfg(&ctx).await,
+        "segment-glove" => taog::segment_glove(&ctx).await,
+        "learn-taog" => taog::learn_taog(&ctx).await,
         other => Err(JobError::Failed(format!(
             "no runner for job kind {other:?}"
         ))),

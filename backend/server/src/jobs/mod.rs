@@ -12,6 +12,7 @@ mod learn;
 mod parse;
 mod recognise;
 mod speech;
+mod taog;
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};

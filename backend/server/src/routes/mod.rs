@@ -14,6 +14,7 @@ pub(crate) mod models;
 mod projects;
 mod scfg;
 mod streams;
+mod taog;
 mod transcripts;
 mod undo;
 
@@ -44,6 +45,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(models::router())
         .merge(dialogues::router())
         .merge(scfg::router())
+        .merge(taog::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))

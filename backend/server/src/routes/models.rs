@@ -7,6 +7,7 @@ use crate::extract::{ApiQuery, Paging};
 use crate::learning::aog_of;
 use crate::openapi::ModelPage;
 use crate::state::AppState;
+use crate::taog_studio::{TAOG_KIND, grammar_graph, taog_corpus, taog_grammar};
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::{StatusCode, header};
@@ -140,7 +141,7 @@ async fn list_models(
     ))
 }
 
-/// One model: its config, training data, metrics and body; an AoG also as `nodes` and `edges`.
+/// One model: its config, training data, metrics and body; an AoG or a T-AOG also as `nodes` and `edges`.
 #[utoipa::path(get, path = "/models/{id}", tag = "models", params(("id" = String, Path)),
     responses((status = 200, body = ModelView), (status = 404, body = Problem)))]
 async fn get_model(
@@ -148,10 +149,13 @@ async fn get_model(
     Path(id): Path<String>,
 ) -> ApiResult<Json<ModelView>> {
     let model = app.store.model(&id).await?;
-    let graph = if model.summary.kind == "aog" {
-        Some(graph_view(&aog_of(&model)?))
-    } else {
-        None
+    let graph = match model.summary.kind.as_str() {
+        "aog" => Some(graph_view(&aog_of(&model)?)),
+        TAOG_KIND => Some(grammar_graph(
+            &taog_grammar(&model.body)?,
+            &taog_corpus(&model.body),
+        )),
+        _ => None,
     };
     let Model {
         summary,
@@ -188,7 +192,8 @@ async fn delete_model(
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 struct ExportQuery {
-    /// `json` (the model's body), `pcfg` (NLTK's text format) or `dot` (Graphviz).
+    /// `json` (the model's body), `pcfg` (NLTK's text format) or `dot`
+    /// (Graphviz); for a T-AOG `json`, `pcfg` or `scfg`.
     format: String,
 }
 
@@ -203,6 +208,9 @@ async fn export_model(
     ApiQuery(q): ApiQuery<ExportQuery>,
 ) -> ApiResult<Response> {
     let model = app.store.model(&id).await?;
+    if model.summary.kind == TAOG_KIND {
+        return export_taog(&model, &q.format);
+    }
     let name = format!("aog-v{}", model.summary.version);
     let (text, mime, ext) = match q.format.as_str() {
         "json" => (
@@ -233,6 +241,41 @@ async fn export_model(
             (
                 header::CONTENT_DISPOSITION,
                 format!("inline; filename=\"{name}.{ext}\""),
+            ),
+        ],
+        text,
+    )
+        .into_response())
+}
+
+/// A T-AOG as its JSON body, NLTK's PCFG text or taskstudio's SCFG text.
+fn export_taog(model: &Model, format: &str) -> ApiResult<Response> {
+    let grammar = taog_grammar(&model.body)?;
+    let (text, ext) = match format {
+        "json" => (
+            serde_json::to_string_pretty(&model.body).map_err(ApiError::internal)?,
+            "json",
+        ),
+        "pcfg" => (grammar.to_nltk(), "pcfg"),
+        "scfg" => (grammar.to_text(), "scfg"),
+        other => {
+            return Err(ApiError::bad_request(format!(
+                "unknown export format {other:?} for a T-AOG; use json, pcfg or scfg"
+            ))
+            .with_field("format"));
+        }
+    };
+    let mime = if ext == "json" {
+        "application/json"
+    } else {
+        "text/plain; charset=utf-8"
+    };
+    Ok((
+        [
+            (header::CONTENT_TYPE, mime.to_string()),
+            (
+                header::CONTENT_DISPOSITION,
+                format!("inline; filename=\"taog-v{}.{ext}\"", model.summary.version),
             ),
         ],
         text,

@@ -1,0 +1,431 @@
+//! The tactile-glove jobs (a project's glove demonstrations):
+//!
+//! - `segment-glove`: unsupervised segmentation and labelling (Ward → ACA
+//!   per demonstration, then kernel k-means over all segments' DTAK), written
+//!   as the `events` tier (values `e0` … `e{k-1}`). Config: `features`
+//!   (`force_vectors`, `pose`, `force`; default `force_vectors`), `k` (5),
+//!   `n_max` (200), `rate_hz` (10), `seed`, `demonstration_ids`.
+//! - `learn-taog`: a T-AOG induced from the `events` tier's label strings
+//!   (so a teacher's corrections there are learned from), stored as a
+//!   `taog` model; then, unless `refine` is false, each demonstration's
+//!   labels annealed under it and written as the `events_taog` tier. Config:
+//!   `features`, `rate_hz`, `seed`, `alpha`, `restarts`, `refine`,
+//!   `demonstration_ids`.
+//!
+//! Where a demonstration has a `primitive` tier (the simulator's truth),
+//! the result reports frame-wise accuracy with labels matched to
+//! primitives one-to-one, as Table I does.
+
+use super::{JobContext, JobError, JobSuccess};
+use crate::export::project_demonstrations;
+use crate::taog_studio::{
+    EVENTS_TIER, REFINED_TIER, Recording, TRUTH_TIER, read_recording, replace_tier, save_taog,
+    tier_labels, window_classes,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+use taskstudio_datasets::glove::FeatureSet;
+use taskstudio_learn::taog::induce::{InductionConfig, induce};
+use taskstudio_learn::taog::infer::AnnealConfig;
+use taskstudio_learn::taog::pipeline::{
+    EventConfig, event_name, label_strings, matched_accuracy, prepare, refine, segment_events,
+};
+
+fn failed(e: impl std::fmt::Display) -> JobError {
+    JobError::Failed(e.to_string())
+}
+
+const DEFAULT_SEED: u64 = 2018;
+
+/// The job's config; none at all means every default.
+fn config<T: serde::de::DeserializeOwned>(ctx: &JobContext) -> Result<T, JobError> {
+    let value = match &ctx.job.config {
+        serde_json::Value::Null => serde_json::json!({}),
+        v => v.clone(),
+    };
+    serde_json::from_value(value).map_err(|e| failed(format!("bad job config: {e}")))
+}
+
+fn feature_set(name: Option<&str>) -> Result<FeatureSet, JobError> {
+    let name = name.unwrap_or("force_vectors");
+    FeatureSet::from_name(name).ok_or_else(|| {
+        failed(format!(
+            "unknown features {name:?}; known: pose, force, force_vectors"
+        ))
+    })
+}
+
+/// A glove demonstration a job works on.
+struct GloveInput {
+    id: String,
+    name: String,
+    recording: Recording,
+    window: usize,
+}
+
+/// The project's (or the selected) demonstrations that have a glove recording.
+async fn glove_inputs(
+    ctx: &JobContext,
+    only: Option<&[String]>,
+    rate_hz: f64,
+) -> Result<Vec<GloveInput>, JobError> {
+    let project = ctx.job.project_id.as_deref().unwrap_or_default();
+    let refs = project_demonstrations(&ctx.store, project, only)
+        .await
+        .map_err(failed)?;
+    let mut out = Vec::new();
+    for d in refs {
+        ctx.check()?;
+        if let Some(recording) = read_recording(&ctx.store, &d.id)
+            .await
+            .map_err(|e| failed(e.message()))?
+        {
+            let window = recording.window(rate_hz);
+            out.push(GloveInput {
+                id: d.id,
+                name: d.name,
+                recording,
+                window,
+            });
+        }
+    }
+    if out.is_empty() {
+        return Err(failed(
+            "no demonstration has a glove_pose stream (import a glove bundle: taskstudio simulate glove)",
+        ));
+    }
+    Ok(out)
+}
+
+/// The inputs' features, window-averaged and z-scored together.
+fn sequences(inputs: &[GloveInput], set: FeatureSet) -> Vec<Vec<Vec<f64>>> {
+    let raw: Vec<Vec<Vec<f64>>> = inputs.iter().map(|g| g.recording.features(set)).collect();
+    let windows: Vec<usize> = inputs.iter().map(|g| g.window).collect();
+    prepare(&raw, &windows)
+}
+
+/// Segments in windows → label spans in ms.
+fn spans(input: &GloveInput, segments: &[(usize, usize, usize)]) -> Vec<(i64, i64, String)> {
+    segments
+        .iter()
+        .map(|&(a, b, l)| {
+            (
+                input.recording.window_start_ms(a, input.window),
+                input.recording.window_start_ms(b, input.window),
+                event_name(l),
+            )
+        })
+        .collect()
+}
+
+/// Frame-wise accuracy against the `primitive` tier, where the demonstrations have one.
+async fn accuracy(
+    ctx: &JobContext,
+    inputs: &[&GloveInput],
+    labels: &[Vec<usize>],
+    k: usize,
+) -> Result<Option<f64>, JobError> {
+    let mut names = Vec::new();
+    let (mut mine, mut truth) = (Vec::new(), Vec::new());
+    for (input, l) in inputs.iter().zip(labels) {
+        let tier = tier_labels(&ctx.store, &input.id, TRUTH_TIER).await?;
+        if let Some(t) = window_classes(&input.recording, input.window, l.len(), &tier, &mut names)
+        {
+            mine.push(l.clone());
+            truth.push(t);
+        }
+    }
+    Ok((!truth.is_empty()).then(|| matched_accuracy(&mine, &truth, k, names.len())))
+}
+
+/// Runs `work` on a blocking thread, relaying its `(done, total)` reports
+/// as progress between `from` and `to`.
+async fn blocking_with_progress<T: Send + 'static>(
+    ctx: &JobContext,
+    (from, to): (f64, f64),
+    what: &'static str,
+    work: impl FnOnce(&mut dyn FnMut(usize, usize) -> bool) -> T + Send + 'static,
+) -> Result<T, JobError> {
+    let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
+    let cancelled = ctx.clone();
+    let handle = tokio::task::spawn_blocking(move || {
+        work(&mut |done, total| {
+            let _ = tx.send((done, total));
+            !cancelled.is_cancelled()
+        })
+    });
+    while let Some((done, total)) = rx.recv().await {
+        ctx.progress(
+            from + (to - from) * done as f64 / total.max(1) as f64,
+            &format!("{what}: {done} of {total}"),
+        )
+        .await;
+    }
+    let out = handle
+        .await
+        .map_err(|e| failed(format!("{what} crashed: {e}")))?;
+    ctx.check()?;
+    Ok(out)
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentConfig {
+    features: Option<String>,
+    k: Option<usize>,
+    n_max: Option<usize>,
+    rate_hz: Option<f64>,
+    seed: Option<u64>,
+    demonstration_ids: Option<Vec<String>>,
+}
+
+pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let c: SegmentConfig = config(ctx)?;
+    let set = feature_set(c.features.as_deref())?;
+    let rate_hz = c.rate_hz.unwrap_or(10.0).clamp(0.5, 100.0);
+    let config = EventConfig {
+        k: c.k.unwrap_or(5).clamp(2, 12),
+        n_max: c.n_max.unwrap_or(200).clamp(2, 1000),
+        ..EventConfig::default()
+    };
+    let seed = c.seed.unwrap_or(DEFAULT_SEED);
+    ctx.progress(0.0, "reading the glove streams").await;
+    let inputs = glove_inputs(ctx, c.demonstration_ids.as_deref(), rate_hz).await?;
+    let data = sequences(&inputs, set);
+    let lengths: Vec<usize> = data.iter().map(Vec::len).collect();
+    let k = config.k;
+    let windows: Vec<usize> = inputs.iter().map(|g| g.window).collect();
+    let events = blocking_with_progress(ctx, (0.05, 0.9), "aligned cluster analysis", move |p| {
+        segment_events(
+            &data,
+            &windows,
+            &config,
+            &mut ChaCha8Rng::seed_from_u64(seed),
+            p,
+        )
+    })
+    .await?
+    .ok_or(JobError::Cancelled)?;
+    ctx.progress(0.9, "writing the events tier").await;
+    let actor = format!("job:{}", ctx.job.id);
+    for (input, segs) in inputs.iter().zip(&events.segments) {
+        replace_tier(
+            &ctx.store,
+            &actor,
+            &input.id,
+            EVENTS_TIER,
+            "aca",
+            &spans(input, segs),
+        )
+        .await?;
+    }
+    let all: Vec<&GloveInput> = inputs.iter().collect();
+    let accuracy = accuracy(ctx, &all, &events.frame_labels(&lengths), k).await?;
+    let segments: usize = events.segments.iter().map(Vec::len).sum();
+    Ok(JobSuccess {
+        message: format!(
+            "{segments} segments in {} demonstrations{}",
+            inputs.len(),
+            accuracy.map_or(String::new(), |a| format!(
+                "; {:.1} % of frames agree with the primitive tier",
+                100.0 * a
+            ))
+        ),
+        result: serde_json::json!({
+            "demonstrations": inputs.len(),
+            "segments": segments,
+            "features": set.name(),
+            "k": k,
+            "sigma": events.sigma,
+            "accuracy": accuracy,
+            "demonstration_names": inputs.iter().map(|g| g.name.clone()).collect::<Vec<_>>(),
+        }),
+        model_id: None,
+    })
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LearnConfig {
+    features: Option<String>,
+    rate_hz: Option<f64>,
+    seed: Option<u64>,
+    alpha: Option<f64>,
+    restarts: Option<usize>,
+    refine: Option<bool>,
+    demonstration_ids: Option<Vec<String>>,
+}
+
+/// A demonstration's `events` labels as segments in windows (start, end,
+/// label index), skipping labels that are not `e<n>` with n < k.
+fn window_segments(
+    input: &GloveInput,
+    labels: &[taskstudio_storage::Label],
+    windows: usize,
+) -> Vec<(usize, usize, usize)> {
+    let to_window = |ms: i64| {
+        (0..windows)
+            .find(|&w| input.recording.window_start_ms(w, input.window) >= ms)
+            .unwrap_or(windows)
+    };
+    labels
+        .iter()
+        .filter_map(|l| {
+            let index: usize = l.value.strip_prefix('e')?.parse().ok()?;
+            let (a, b) = (to_window(l.start), to_window(l.end));
+            (b > a).then_some((a, b, index))
+        })
+        .collect()
+}
+
+pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let c: LearnConfig = config(ctx)?;
+    let set = feature_set(c.features.as_deref())?;
+    let rate_hz = c.rate_hz.unwrap_or(10.0).clamp(0.5, 100.0);
+    let seed = c.seed.unwrap_or(DEFAULT_SEED);
+    let induction = InductionConfig {
+        alpha: c.alpha.unwrap_or(InductionConfig::default().alpha),
+        restarts: c.restarts.unwrap_or(1).clamp(1, 50),
+        ..InductionConfig::default()
+    };
+    ctx.progress(0.0, "reading the events tier").await;
+    let inputs = glove_inputs(ctx, c.demonstration_ids.as_deref(), rate_hz).await?;
+    let data = sequences(&inputs, set);
+    let mut segments = Vec::new();
+    for (input, frames) in inputs.iter().zip(&data) {
+        let labels = tier_labels(&ctx.store, &input.id, EVENTS_TIER).await?;
+        segments.push(window_segments(input, &labels, frames.len()));
+    }
+    let used: Vec<usize> = (0..inputs.len())
+        .filter(|&i| !segments[i].is_empty())
+        .collect();
+    if used.is_empty() {
+        return Err(failed(
+            "no demonstration has an events tier to learn from: run segment-glove first",
+        ));
+    }
+    let k = segments
+        .iter()
+        .flatten()
+        .map(|s| s.2 + 1)
+        .max()
+        .unwrap_or(1);
+    let strings = label_strings(
+        &used
+            .iter()
+            .map(|&i| segments[i].clone())
+            .collect::<Vec<_>>(),
+    );
+    ctx.progress(
+        0.1,
+        &format!("inducing a grammar from {} label strings", strings.len()),
+    )
+    .await;
+    let corpus = strings.clone();
+    let (alpha, restarts) = (induction.alpha, induction.restarts);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (induced, mut rng) = tokio::task::spawn_blocking(move || {
+        let induced = induce(&corpus, &induction, &mut rng);
+        (induced, rng)
+    })
+    .await
+    .map_err(|e| failed(format!("induction crashed: {e}")))?;
+    ctx.check()?;
+    let grammar = induced.to_scfg();
+    let actor = format!("job:{}", ctx.job.id);
+    let project = ctx.job.project_id.clone().unwrap_or_default();
+    let model = save_taog(
+        &ctx.store,
+        &actor,
+        &project,
+        &grammar,
+        &strings,
+        serde_json::json!({
+            "features": set.name(), "rate_hz": rate_hz, "seed": seed,
+            "alpha": alpha, "restarts": restarts, "source": "induced",
+        }),
+        serde_json::json!({
+            "demonstration_ids": used.iter().map(|&i| inputs[i].id.clone()).collect::<Vec<_>>(),
+            "tier": EVENTS_TIER,
+            "fragments": induced.fragments.len(),
+            "gain": induced.gain,
+        }),
+    )
+    .await
+    .map_err(|e| failed(e.message()))?;
+    let mut result = serde_json::json!({
+        "model_id": model.id, "fragments": induced.fragments.len(), "rules": grammar.rules.len(),
+        "strings": strings.len(),
+    });
+    if c.refine != Some(false) {
+        ctx.progress(0.4, "annealing the labels under the grammar")
+            .await;
+        let sel_data: Vec<Vec<Vec<f64>>> = used.iter().map(|&i| data[i].clone()).collect();
+        let sel_segments: Vec<Vec<(usize, usize, usize)>> =
+            used.iter().map(|&i| segments[i].clone()).collect();
+        let g = grammar.clone();
+        let refined = tokio::task::spawn_blocking(move || {
+            refine(
+                &sel_data,
+                &sel_segments,
+                k,
+                &g,
+                &AnnealConfig::default(),
+                &mut rng,
+            )
+        })
+        .await
+        .map_err(|e| failed(format!("annealing crashed: {e}")))?
+        .map_err(failed)?;
+        ctx.check()?;
+        ctx.progress(0.9, "writing the events_taog tier").await;
+        for (&i, segs) in used.iter().zip(&refined.segments) {
+            replace_tier(
+                &ctx.store,
+                &actor,
+                &inputs[i].id,
+                REFINED_TIER,
+                "taog",
+                &spans(&inputs[i], segs),
+            )
+            .await?;
+        }
+        let selected: Vec<&GloveInput> = used.iter().map(|&i| &inputs[i]).collect();
+        let frame_labels = |segs: &[Vec<(usize, usize, usize)>]| -> Vec<Vec<usize>> {
+            used.iter()
+                .zip(segs)
+                .map(|(&i, s)| {
+                    let mut out = vec![0; data[i].len()];
+                    for &(a, b, l) in s {
+                        out[a..b].iter_mut().for_each(|x| *x = l);
+                    }
+                    out
+                })
+                .collect()
+        };
+        let before: Vec<_> = used.iter().map(|&i| segments[i].clone()).collect();
+        let before = accuracy(ctx, &selected, &frame_labels(&before), k).await?;
+        let after = accuracy(ctx, &selected, &frame_labels(&refined.segments), k).await?;
+        result["relabelled"] = refined.changed.into();
+        result["segments"] = refined.segments.iter().map(Vec::len).sum::<usize>().into();
+        result["accuracy_before"] = serde_json::json!(before);
+        result["accuracy_after"] = serde_json::json!(after);
+        result["single_moves_without_parse"] = refined.single_moves.0.into();
+        result["single_moves"] = refined.single_moves.1.into();
+    }
+    Ok(JobSuccess {
+        message: format!(
+            "a T-AOG of {} rules from {} demonstrations{}",
+            grammar.rules.len(),
+            strings.len(),
+            result["relabelled"]
+                .as_u64()
+                .map_or(String::new(), |n| format!(
+                    "; annealing relabelled {n} segments"
+                ))
+        ),
+        result,
+        model_id: Some(model.id),
+    })
+}

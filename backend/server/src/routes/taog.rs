@@ -1,0 +1,131 @@
+//! The tactile-glove studio's routes: a glove demonstration's view (heat
+//! maps and the reconstructed hand) and importing jAOG corpora and grammars
+//! as T-AOG models. Segmentation and grammar learning run as the
+//! `segment-glove` and `learn-taog` jobs.
+
+use crate::error::{ApiError, ApiResult, Problem};
+use crate::extract::{Actor, ApiJson, ApiQuery};
+use crate::grammar_cli::corpus_from_text;
+use crate::state::AppState;
+use crate::taog_studio::{glove_view, jaog_to_scfg, read_recording, save_taog};
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+use std::collections::HashMap;
+use taskstudio_datasets::glove::POSE_STREAM;
+use taskstudio_learn::taog::induce::{InductionConfig, induce};
+use taskstudio_storage::ModelSummary;
+use utoipa::{IntoParams, ToSchema};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(get_glove))
+        .routes(routes!(import_jaog))
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+struct GloveQuery {
+    /// Frames per second to send at most (default 20).
+    rate_hz: Option<f64>,
+}
+
+/// A glove demonstration as the view draws it: `t_ms`, `pose` and `force`
+/// (`names`, `values[channel][frame]`), and `hand` (`points[frame][p]` in
+/// the room frame, metres: the wrist, the 15 phalanx joints, the 5
+/// fingertips; `bones` as point pairs; `bone_sensor`: the force channel on
+/// each bone; `palm_sensors`).
+#[utoipa::path(get, path = "/demonstrations/{id}/glove", tag = "taog",
+    params(("id" = String, Path), GloveQuery),
+    responses((status = 200, body = Object), (status = 400, body = Problem), (status = 404, body = Problem)))]
+async fn get_glove(
+    State(app): State<AppState>,
+    Path(id): Path<String>,
+    ApiQuery(q): ApiQuery<GloveQuery>,
+) -> ApiResult<Json<serde_json::Value>> {
+    let rec = read_recording(&app.store, &id).await?.ok_or_else(|| {
+        ApiError::not_found(format!(
+            "demonstration {id} has no {POSE_STREAM} stream (it is not a glove recording)"
+        ))
+    })?;
+    let rate = q.rate_hz.unwrap_or(20.0).clamp(1.0, 120.0);
+    Ok(Json(glove_view(&rec, rate)))
+}
+
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct JaogImport {
+    /// A jAOG grammar (`grammar.txt`); without it, a grammar is induced from the corpus.
+    pub grammar: Option<String>,
+    /// A jAOG corpus (`sentences.txt`) or one sequence per line; the model is scored on it.
+    pub corpus: Option<String>,
+    /// Names for the ids: lines `name,id` with 1-based ids (OpenBottle's
+    /// `annotation_mapping_iros2017.txt`).
+    pub names: Option<String>,
+    /// Induction's seed (default 2013) when there is no grammar.
+    pub seed: Option<u64>,
+}
+
+/// Import a jAOG grammar and/or corpus as the project's next `taog` model:
+/// the grammar as given (scored on the corpus when there is one), or one
+/// induced from the corpus. 400 says what is wrong and where.
+#[utoipa::path(post, path = "/projects/{id}/taog/import", tag = "taog", params(("id" = String, Path)),
+    request_body = JaogImport,
+    responses((status = 201, body = ModelSummary), (status = 400, body = Problem), (status = 404, body = Problem)))]
+async fn import_jaog(
+    State(app): State<AppState>,
+    Path(id): Path<String>,
+    Actor(actor): Actor,
+    ApiJson(body): ApiJson<JaogImport>,
+) -> ApiResult<(StatusCode, Json<ModelSummary>)> {
+    app.store.project(&id).await?;
+    let names: HashMap<String, String> = match &body.names {
+        Some(text) => text
+            .lines()
+            .filter_map(|l| {
+                let (name, id) = l.rsplit_once(',')?;
+                let id: usize = id.trim().parse().ok().filter(|&i| i > 0)?;
+                Some(((id - 1).to_string(), name.trim().to_string()))
+            })
+            .collect(),
+        None => HashMap::new(),
+    };
+    let corpus = match &body.corpus {
+        Some(text) => corpus_from_text(text, body.names.as_deref()).map_err(|e| {
+            let at = if e.in_names { "names" } else { "corpus" };
+            ApiError::bad_request(format!("{at}:{}", e.message))
+        })?,
+        None => Vec::new(),
+    };
+    let (grammar, source) = match &body.grammar {
+        Some(text) => (jaog_to_scfg(text, &names)?, "jaog"),
+        None if !corpus.is_empty() => {
+            let mut rng = ChaCha8Rng::seed_from_u64(body.seed.unwrap_or(2013));
+            (
+                induce(&corpus, &InductionConfig::default(), &mut rng).to_scfg(),
+                "induced",
+            )
+        }
+        None => {
+            return Err(ApiError::bad_request(
+                "give a grammar, a corpus, or both".to_string(),
+            ));
+        }
+    };
+    let model = save_taog(
+        &app.store,
+        &actor,
+        &id,
+        &grammar,
+        &corpus,
+        serde_json::json!({"source": source}),
+        serde_json::json!({"imported_by": actor, "sequences": corpus.len()}),
+    )
+    .await?;
+    Ok((StatusCode::CREATED, Json(model)))
+}
