@@ -61,13 +61,19 @@ struct Outcome {
     single_moves: (usize, usize),
 }
 
-fn pipeline(demos: &[&GloveDemo], set: FeatureSet, with_grammar: bool, seed: u64) -> Outcome {
+fn pipeline(
+    demos: &[&GloveDemo],
+    set: FeatureSet,
+    z_score: bool,
+    with_grammar: bool,
+    seed: u64,
+) -> Outcome {
     let windows: Vec<usize> = demos
         .iter()
         .map(|d| ((d.fps / RATE_HZ).round() as usize).max(1))
         .collect();
     let raw: Vec<Vec<Vec<f64>>> = demos.iter().map(|d| d.features(set)).collect();
-    let sequences = prepare(&raw, &windows);
+    let sequences = prepare(&raw, &windows, z_score);
     let truth: Vec<Vec<usize>> = demos
         .iter()
         .zip(&windows)
@@ -122,59 +128,123 @@ fn pipeline(demos: &[&GloveDemo], set: FeatureSet, with_grammar: bool, seed: u64
     }
 }
 
-pub fn run(seed: u64, json: Option<&Path>) -> anyhow::Result<serde_json::Value> {
+/// Mean and (population) standard deviation.
+fn mean_sd(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len().max(1) as f64;
+    let mean = xs.iter().sum::<f64>() / n;
+    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+    (mean, var.sqrt())
+}
+
+/// What the studies gave for one preprocessing: accuracy[bottle][column][study],
+/// annealing's (relabelled, segments, one-label moves without a parse, moves)
+/// per bottle, and the demonstrations per bottle.
+struct Studies {
+    accuracy: Vec<Vec<Vec<f64>>>,
+    moves: Vec<[usize; 4]>,
+    demonstrations: Vec<usize>,
+}
+
+fn studies(seed: u64, count: usize, z_score: bool) -> Studies {
     let config = GloveConfig::default();
-    let demos = simulate(&config, seed);
-    println!(
-        "\n## Table I on the glove simulator (seed {seed}; k = {K}, n_max = {N_MAX}, frames at {RATE_HZ} Hz)\n"
-    );
-    println!("Frame-wise accuracy, ours | the paper's:\n");
+    let bottles = Bottle::ALL.len();
+    let mut out = Studies {
+        accuracy: vec![vec![Vec::new(); 4]; bottles],
+        moves: vec![[0; 4]; bottles],
+        demonstrations: vec![0; bottles],
+    };
+    for study in 0..count as u64 {
+        let s = seed + study;
+        let demos = simulate(&config, s);
+        for (b, bottle) in Bottle::ALL.iter().enumerate() {
+            let mine: Vec<&GloveDemo> = demos.iter().filter(|d| d.bottle == *bottle).collect();
+            out.demonstrations[b] = mine.len();
+            let pose = pipeline(&mine, FeatureSet::Pose, z_score, false, s);
+            let force = pipeline(&mine, FeatureSet::Force, z_score, false, s);
+            let both = pipeline(&mine, FeatureSet::ForceVectors, z_score, true, s);
+            let row = [
+                pose.clustering,
+                force.clustering,
+                both.clustering,
+                both.with_taog.unwrap_or(f64::NAN),
+            ];
+            for (c, v) in row.into_iter().enumerate() {
+                out.accuracy[b][c].push(v);
+            }
+            let m = &mut out.moves[b];
+            m[0] += both.changed;
+            m[1] += both.segments;
+            m[2] += both.single_moves.0;
+            m[3] += both.single_moves.1;
+        }
+    }
+    out
+}
+
+/// Prints one Table I (mean ± sd | the paper's) and returns its rows as JSON.
+fn print_table(result: &Studies) -> Vec<serde_json::Value> {
     println!("| bottle | pose only | force only | pose and force | pose and force, with T-AOG |");
     println!("|---|---|---|---|---|");
     let mut rows = Vec::new();
-    let mut notes = Vec::new();
     for (b, bottle) in Bottle::ALL.iter().enumerate() {
-        let mine: Vec<&GloveDemo> = demos.iter().filter(|d| d.bottle == *bottle).collect();
-        let pose = pipeline(&mine, FeatureSet::Pose, false, seed);
-        let force = pipeline(&mine, FeatureSet::Force, false, seed);
-        let both = pipeline(&mine, FeatureSet::ForceVectors, true, seed);
-        let ours = [
-            pose.clustering,
-            force.clustering,
-            both.clustering,
-            both.with_taog.unwrap_or(f64::NAN),
-        ];
-        let cells: Vec<String> = ours
+        let stats: Vec<(f64, f64)> = result.accuracy[b].iter().map(|xs| mean_sd(xs)).collect();
+        let cells: Vec<String> = stats
             .iter()
             .zip(PAPER[b])
-            .map(|(o, p)| format!("{:.1} % \\| {p:.1} %", 100.0 * o))
+            .map(|((m, sd), p)| format!("{:.1} ± {:.1} % \\| {p:.1} %", 100.0 * m, 100.0 * sd))
             .collect();
         println!(
             "| {} ({} demonstrations) | {} |",
             bottle.number(),
-            mine.len(),
+            result.demonstrations[b],
             cells.join(" | ")
         );
-        notes.push(format!(
-            "bottle {}: annealing relabelled {} of {} segments; {} of the {} labellings \
-             one label away from the clustering's have no parse under the T-AOG",
-            bottle.number(),
-            both.changed,
-            both.segments,
-            both.single_moves.0,
-            both.single_moves.1,
-        ));
+        let m = result.moves[b];
         rows.push(serde_json::json!({
-            "bottle": bottle.number(), "ours": ours, "paper": PAPER[b],
-            "segments": both.segments, "relabelled": both.changed,
-            "single_moves_without_parse": both.single_moves.0, "single_moves": both.single_moves.1,
+            "bottle": bottle.number(),
+            "ours": stats.iter().map(|s| s.0).collect::<Vec<_>>(),
+            "sd": stats.iter().map(|s| s.1).collect::<Vec<_>>(),
+            "per_study": result.accuracy[b],
+            "paper": PAPER[b],
+            "relabelled": m[0], "segments": m[1],
+            "single_moves_without_parse": m[2], "single_moves": m[3],
         }));
     }
+    rows
+}
+
+/// Table I over `count` simulated studies (seeds `seed`, `seed + 1`, …):
+/// per bottle and column the mean accuracy ± its sd across studies, on the
+/// features as they are (the paper's reading) and, beside it, z-scored.
+pub fn run(seed: u64, count: usize, json: Option<&Path>) -> anyhow::Result<serde_json::Value> {
+    let count = count.max(1);
+    println!(
+        "\n## Table I on the glove simulator ({count} simulated studies, seeds {seed}…{}; k = {K}, n_max = {N_MAX} frames, frames averaged to {RATE_HZ} Hz)\n",
+        seed + count as u64 - 1
+    );
+    println!("Frame-wise accuracy, ours (mean ± sd over the studies) | the paper's:\n");
+    let plain = studies(seed, count, false);
+    let rows = print_table(&plain);
     println!();
-    for n in &notes {
-        println!("{n}");
+    for (b, m) in plain.moves.iter().enumerate() {
+        println!(
+            "bottle {}: annealing relabelled {} of {} segments; {} of the {} labellings one label \
+             away from the clustering's have no parse under the T-AOG",
+            b + 1,
+            m[0],
+            m[1],
+            m[2],
+            m[3]
+        );
     }
-    let report = serde_json::json!({"seed": seed, "k": K, "n_max": N_MAX, "rows": rows});
+    println!(
+        "\nThe same with every feature dimension z-scored over the bottle's demonstrations:\n"
+    );
+    let z_rows = print_table(&studies(seed, count, true));
+    let report = serde_json::json!({
+        "seed": seed, "studies": count, "k": K, "n_max": N_MAX,
+        "rows": rows, "z_scored_rows": z_rows,
+    });
     if let Some(path) = json {
         std::fs::write(path, serde_json::to_string_pretty(&report)?)?;
         println!("\nwrote {}", path.display());

@@ -304,8 +304,12 @@ enum BenchCommand {
         /// Also write the report as JSON here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// The first study's seed; study i has seed + i.
         #[arg(long, default_value_t = 2018)]
         seed: u64,
+        /// How many simulated studies to average over.
+        #[arg(long, default_value_t = 5)]
+        studies: usize,
     },
     /// T-AOG induction on the real OpenBottle corpus beside jAOG's grammar:
     /// log-likelihood, size, and 5-fold held-out coverage.
@@ -714,10 +718,15 @@ async fn run(command: Command) -> anyhow::Result<()> {
             .await?
         }
         Command::Bench {
-            what: BenchCommand::Glove { json, seed },
+            what:
+                BenchCommand::Glove {
+                    json,
+                    seed,
+                    studies,
+                },
         } => {
             tokio::task::spawn_blocking(move || {
-                crate::bench_glove::run(seed, json.as_deref()).map(|_| ())
+                crate::bench_glove::run(seed, studies, json.as_deref()).map(|_| ())
             })
             .await?
         }

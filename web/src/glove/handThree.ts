@@ -37,7 +37,7 @@ export function createHandRenderer(container: HTMLElement, hand: GloveHand): Han
 
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 100);
   camera.up.set(0, 0, 1);
-  camera.position.copy(centre).add(new THREE.Vector3(1, -1.2, 0.8).normalize().multiplyScalar(reach * 1.6));
+  camera.position.copy(centre).add(new THREE.Vector3(1, -1.2, 0.8).normalize().multiplyScalar(reach * 1.05));
   camera.lookAt(centre);
 
   // The floor grid in the xy plane (GridHelper lies in xz), 10 cm cells, at z = 0.

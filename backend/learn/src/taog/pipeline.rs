@@ -3,7 +3,7 @@
 //! and the Table I bench both run it:
 //!
 //! 1. [`prepare`]: frames averaged over windows (ACA's cost grows with
-//!    n · n_max · n) and z-scored over all demonstrations together;
+//!    n · n_max · n), optionally z-scored over all demonstrations together;
 //! 2. [`segment_events`]: per demonstration, Ward's clusters cut to k seed
 //!    ACA (§III-A); then the segments of all demonstrations are labelled
 //!    together by kernel k-means on their DTAK (§III-B), so a label names
@@ -103,14 +103,25 @@ pub fn bandwidth(sequences: &[Vec<Vec<f64>>]) -> f64 {
     (0.5 * d.get(d.len() / 2).copied().unwrap_or(1.0)).max(1e-6)
 }
 
-/// Window-averages every sequence and z-scores them together.
-pub fn prepare(sequences: &[Vec<Vec<f64>>], windows: &[usize]) -> Vec<Vec<Vec<f64>>> {
+/// Window-averages every sequence, and z-scores them together when
+/// `z_score` is set. The paper does not standardise, and each of its feature
+/// sets is in one unit (radians, normalised readings), so the studio and
+/// the bench leave it off by default; per-dimension z-scores also distort
+/// force vectors (each component of a vector scaled on its own) and raise
+/// near-constant angles to the weight of the moving ones.
+pub fn prepare(
+    sequences: &[Vec<Vec<f64>>],
+    windows: &[usize],
+    z_score: bool,
+) -> Vec<Vec<Vec<f64>>> {
     let mut out: Vec<Vec<Vec<f64>>> = sequences
         .iter()
         .zip(windows)
         .map(|(s, &w)| window_means(s, w))
         .collect();
-    standardise(&mut out);
+    if z_score {
+        standardise(&mut out);
+    }
     out
 }
 

@@ -4,13 +4,15 @@
 //!   per demonstration, then kernel k-means over all segments' DTAK), written
 //!   as the `events` tier (values `e0` … `e{k-1}`). Config: `features`
 //!   (`force_vectors`, `pose`, `force`; default `force_vectors`), `k` (5),
-//!   `n_max` (200), `rate_hz` (10), `seed`, `demonstration_ids`.
+//!   `n_max` (200 frames of the recording), `rate_hz` (10: frames are
+//!   averaged to about this rate), `z_score` (false), `seed`,
+//!   `demonstration_ids`.
 //! - `learn-taog`: a T-AOG induced from the `events` tier's label strings
 //!   (so a teacher's corrections there are learned from), stored as a
 //!   `taog` model; then, unless `refine` is false, each demonstration's
 //!   labels annealed under it and written as the `events_taog` tier. Config:
-//!   `features`, `rate_hz`, `seed`, `alpha`, `restarts`, `refine`,
-//!   `demonstration_ids`.
+//!   `features`, `rate_hz`, `z_score` (as segmentation had them, for the
+//!   Gaussians), `seed`, `alpha`, `restarts`, `refine`, `demonstration_ids`.
 //!
 //! Where a demonstration has a `primitive` tier (the simulator's truth),
 //! the result reports frame-wise accuracy with labels matched to
@@ -98,11 +100,11 @@ async fn glove_inputs(
     Ok(out)
 }
 
-/// The inputs' features, window-averaged and z-scored together.
-fn sequences(inputs: &[GloveInput], set: FeatureSet) -> Vec<Vec<Vec<f64>>> {
+/// The inputs' features, window-averaged (and z-scored together when asked).
+fn sequences(inputs: &[GloveInput], set: FeatureSet, z_score: bool) -> Vec<Vec<Vec<f64>>> {
     let raw: Vec<Vec<Vec<f64>>> = inputs.iter().map(|g| g.recording.features(set)).collect();
     let windows: Vec<usize> = inputs.iter().map(|g| g.window).collect();
-    prepare(&raw, &windows)
+    prepare(&raw, &windows, z_score)
 }
 
 /// Segments in windows → label spans in ms.
@@ -176,6 +178,7 @@ struct SegmentConfig {
     k: Option<usize>,
     n_max: Option<usize>,
     rate_hz: Option<f64>,
+    z_score: Option<bool>,
     seed: Option<u64>,
     demonstration_ids: Option<Vec<String>>,
 }
@@ -192,7 +195,7 @@ pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let seed = c.seed.unwrap_or(DEFAULT_SEED);
     ctx.progress(0.0, "reading the glove streams").await;
     let inputs = glove_inputs(ctx, c.demonstration_ids.as_deref(), rate_hz).await?;
-    let data = sequences(&inputs, set);
+    let data = sequences(&inputs, set, c.z_score.unwrap_or(false));
     let lengths: Vec<usize> = data.iter().map(Vec::len).collect();
     let k = config.k;
     let windows: Vec<usize> = inputs.iter().map(|g| g.window).collect();
@@ -250,6 +253,7 @@ pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
 struct LearnConfig {
     features: Option<String>,
     rate_hz: Option<f64>,
+    z_score: Option<bool>,
     seed: Option<u64>,
     alpha: Option<f64>,
     restarts: Option<usize>,
@@ -291,7 +295,7 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     };
     ctx.progress(0.0, "reading the events tier").await;
     let inputs = glove_inputs(ctx, c.demonstration_ids.as_deref(), rate_hz).await?;
-    let data = sequences(&inputs, set);
+    let data = sequences(&inputs, set, c.z_score.unwrap_or(false));
     let mut segments = Vec::new();
     for (input, frames) in inputs.iter().zip(&data) {
         let labels = tier_labels(&ctx.store, &input.id, EVENTS_TIER).await?;
