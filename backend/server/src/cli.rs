@@ -336,6 +336,9 @@ enum BenchCommand {
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if !matches!(cli.command, Command::Serve { .. }) {
+        die_quietly_on_broken_pipe();
+    }
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -357,6 +360,27 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `taskstudio … | head` should stop quietly like any Unix tool. Rust
+/// ignores SIGPIPE, so `println!` panics once the reader has gone; the house
+/// forbids `unsafe` (no `signal(SIGPIPE, SIG_DFL)`), so a panic hook turns
+/// exactly that panic into the exit status a SIGPIPE death would give
+/// (128 + 13). Not for `serve`, whose clients may hang up at any time.
+fn die_quietly_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or_default();
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
 }
 
 async fn open(store: &StoreArgs) -> anyhow::Result<Store> {

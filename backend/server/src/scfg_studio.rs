@@ -151,6 +151,28 @@ pub fn recognition_result(
     out
 }
 
+/// A demonstration's `detectors` stream as the grammar's terminal
+/// probabilities per step, with the steps' times; `Ok(None)` when it has no
+/// such stream.
+pub async fn detector_rows(
+    store: &Store,
+    demonstration_id: &str,
+    g: &EarleyGrammar,
+) -> Result<Option<(Vec<i64>, Vec<Vec<f64>>)>, ApiError> {
+    let (summary, samples) = match store.stream(demonstration_id, DETECTORS_STREAM).await {
+        Ok(s) => s,
+        Err(StorageError::NotFound { .. }) => return Ok(None),
+        Err(e) => return Err(e.into()),
+    };
+    let schema = summary.schema.unwrap_or_default();
+    let rows = weights(g, &schema, &samples).map_err(|e| {
+        ApiError::bad_request(format!(
+            "demonstration {demonstration_id}, stream {DETECTORS_STREAM}: {e}"
+        ))
+    })?;
+    Ok(Some((samples.t_ms, rows)))
+}
+
 /// Parses one demonstration's detectors; `Ok(None)` when it has no
 /// `detectors` stream.
 pub async fn recognise(
@@ -159,18 +181,9 @@ pub async fn recognise(
     g: std::sync::Arc<EarleyGrammar>,
     recognition: RecognitionConfig,
 ) -> Result<Option<Value>, ApiError> {
-    let (summary, samples) = match store.stream(demonstration_id, DETECTORS_STREAM).await {
-        Ok(s) => s,
-        Err(StorageError::NotFound { .. }) => return Ok(None),
-        Err(e) => return Err(e.into()),
+    let Some((t_ms, rows)) = detector_rows(store, demonstration_id, &g).await? else {
+        return Ok(None);
     };
-    let schema = summary.schema.clone().unwrap_or_default();
-    let rows = weights(&g, &schema, &samples).map_err(|e| {
-        ApiError::bad_request(format!(
-            "demonstration {demonstration_id}, stream {DETECTORS_STREAM}: {e}"
-        ))
-    })?;
-    let t_ms = samples.t_ms.clone();
     let mut result = tokio::task::spawn_blocking(move || {
         let parse = parse_weights(&g, &rows);
         recognition_result(&g, &parse, &recognition, &t_ms, &rows)

@@ -67,6 +67,20 @@ describe('client helpers', () => {
     expect(init?.body).toBe('{"text":"x"}');
   });
 
+  it('lists one kind of model, newest version first, across pages', async () => {
+    const model = (id: string, kind: string, version: number) => ({ id, kind, version, project_id: 'p' });
+    const pages = [
+      { items: [model('a1', 'scfg', 1), model('t1', 'taog', 1)], next_cursor: 'c2' },
+      { items: [model('a3', 'scfg', 3), model('g', 'aog', 1), model('a2', 'scfg', 2)], next_cursor: null },
+    ];
+    const fetchMock = vi.fn<typeof fetch>(() => Promise.resolve(new Response(JSON.stringify(pages.shift()), { status: 200 })));
+    const client = new ApiClient({ fetch: fetchMock, actor: 'tester' });
+    const scfg = await client.listModelsOfKind('p', 'scfg');
+    expect(scfg.map((m) => m.id)).toEqual(['a3', 'a2', 'a1']);
+    expect(fetchMock).toHaveBeenCalledTimes(2);
+    expect(fetchMock.mock.calls[1]?.[0]).toContain('cursor=c2');
+  });
+
   it('sends a CSV stream as text/csv with the kind', async () => {
     const fetchMock = vi.fn<typeof fetch>(() =>
       Promise.resolve(new Response(JSON.stringify({ name: 'states', kind: 'states', dim: 2, n_samples: 1 }), { status: 200 })),

@@ -547,6 +547,11 @@ export class ApiClient {
   listAllModels(projectId: string): Promise<ModelSummary[]> {
     return allPages((cursor) => this.listModels(projectId, { cursor, limit: 500 }));
   }
+  /** A project's models of one kind (`aog`, `scfg`, `taog`), newest version first. */
+  async listModelsOfKind(projectId: string, kind: string): Promise<ModelSummary[]> {
+    const all = await this.listAllModels(projectId);
+    return all.filter((m) => m.kind === kind).sort((a, b) => b.version - a.version);
+  }
   /** One model with its body and, for an AoG, its graph view. */
   getModel(id: string): Promise<ModelView> {
     return this.request(routes.getModel, { params: { id } });

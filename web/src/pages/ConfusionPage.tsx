@@ -21,12 +21,7 @@ export function ConfusionPage({ projectId }: { projectId: string }) {
 
   useEffect(() => {
     api.getProject(projectId).then(setProject, setError);
-    api.listAllModels(projectId).then(
-      (all) => {
-        setVersions(all.filter((m) => m.kind === 'scfg').sort((a, b) => b.version - a.version));
-      },
-      setError,
-    );
+    api.listModelsOfKind(projectId, 'scfg').then(setVersions, setError);
   }, [projectId]);
 
   useEffect(() => {

@@ -73,10 +73,9 @@ export function GrammarPage({ projectId }: { projectId: string }) {
 
   useEffect(() => {
     let cancelled = false;
-    api.listAllModels(projectId).then(
-      (all) => {
+    api.listModelsOfKind(projectId, 'scfg').then(
+      (list) => {
         if (cancelled) return;
-        const list = all.filter((m) => m.kind === 'scfg').sort((a, b) => b.version - a.version);
         setVersions(list);
         if (list.length === 0) {
           setText(TEMPLATE);

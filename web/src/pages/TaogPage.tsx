@@ -54,12 +54,7 @@ export function TaogPage({ projectId }: { projectId: string }) {
     api.getProject(projectId).then(setProject, setError);
   }, [projectId]);
   useEffect(() => {
-    api.listAllModels(projectId).then(
-      (all) => {
-        setModels(all.filter((m) => m.kind === 'taog').sort((a, b) => b.version - a.version));
-      },
-      setError,
-    );
+    api.listModelsOfKind(projectId, 'taog').then(setModels, setError);
   }, [projectId, generation]);
 
   const start = useCallback(

@@ -68,7 +68,7 @@ export function RecognitionPanel({ demonstrationId, projectId, inTimeline, onRec
   const recognise = async () => {
     setError(null);
     try {
-      const grammars = (await api.listAllModels(projectId)).filter((m) => m.kind === 'scfg').sort((a, b) => b.version - a.version);
+      const grammars = await api.listModelsOfKind(projectId, 'scfg');
       const newest = grammars[0];
       if (!newest) throw new Error('This project has no action grammar yet: write one on the grammar page.');
       const config = { model_id: newest.id } as unknown as JobRequest['config'];

@@ -11,12 +11,12 @@
 
 use super::{JobContext, JobError, JobSuccess};
 use crate::export::project_demonstrations;
-use crate::scfg::{DETECTORS_STREAM, weights};
-use crate::scfg_studio::{SCFG_KIND, grammar_model, recognise};
+use crate::scfg::DETECTORS_STREAM;
+use crate::scfg_studio::{SCFG_KIND, detector_rows, grammar_model, recognise};
 use serde::Deserialize;
 use std::sync::Arc;
 use taskstudio_learn::parse::{EarleyGrammar, EmConfig, Observations, RecognitionConfig, estimate};
-use taskstudio_storage::{NewModel, StorageError};
+use taskstudio_storage::NewModel;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -132,12 +132,12 @@ pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
             "reading the detectors",
         )
         .await;
-        let (summary, samples) = match ctx.store.stream(id, DETECTORS_STREAM).await {
-            Ok(s) => s,
-            Err(StorageError::NotFound { .. }) => continue,
-            Err(e) => return Err(e.into()),
+        let Some((_, rows)) = detector_rows(&ctx.store, id, &g)
+            .await
+            .map_err(|e| failed(e.message()))?
+        else {
+            continue;
         };
-        let rows = weights(&g, &summary.schema.unwrap_or_default(), &samples).map_err(failed)?;
         inputs.push(Observations::Weights(rows));
         used.push(id.clone());
     }
