@@ -320,6 +320,10 @@ export class ApiClient {
   ): Promise<DemonstrationPage> {
     return this.request(routes.listDemonstrations, { params: { id: projectId }, query });
   }
+  /** All of a project's demonstrations, following the cursor to the end. */
+  listAllDemonstrations(projectId: string): Promise<Demonstration[]> {
+    return allPages((cursor) => this.listDemonstrations(projectId, { cursor, limit: 200 }));
+  }
   createDemonstration(projectId: string, body: Body<NewDemonstration>): Promise<Demonstration> {
     return this.request(routes.createDemonstration, { params: { id: projectId }, json: body });
   }

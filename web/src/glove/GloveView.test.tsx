@@ -110,9 +110,21 @@ describe('GloveView', () => {
     expect(frames).toHaveLength(0);
   });
 
+  it('leaves Space alone when told to (a video timeline owns it)', async () => {
+    mockFetch(answer);
+    render(<GloveView demonstrationId="d1" currentMs={0} onSeek={vi.fn()} spaceKey={false} />);
+    const play = await screen.findByTestId('glove-play');
+    const event = new KeyboardEvent('keydown', { key: ' ', cancelable: true });
+    window.dispatchEvent(event);
+    expect(event.defaultPrevented).toBe(false);
+    expect(play.textContent).toBe('Play');
+    expect(screen.queryByText(/Space plays or pauses/)).toBeNull();
+  });
+
   it('relabels through its tier and reloads the labels; a new labelsVersion reloads them too', async () => {
     const calls = mockFetch(answer);
-    const { rerender } = render(<GloveView demonstrationId="d1" currentMs={0} onSeek={vi.fn()} />);
+    const onLabelsChanged = vi.fn();
+    const { rerender } = render(<GloveView demonstrationId="d1" currentMs={0} onSeek={vi.fn()} onLabelsChanged={onLabelsChanged} />);
     await waitFor(() => {
       expect(tierIds()).toHaveLength(3);
     });
@@ -128,6 +140,7 @@ describe('GloveView', () => {
       expect(calls.filter((c) => c.path.endsWith('/labels'))).toHaveLength(2);
     });
     const patch = calls.find((c) => c.method === 'PATCH');
+    expect(onLabelsChanged).toHaveBeenCalledTimes(1);
     expect(patch?.headers.get('If-Match')).toBe('"1"');
     expect(patch?.body).toEqual({ value: 'e4' });
     rerender(<GloveView demonstrationId="d1" currentMs={0} onSeek={vi.fn()} labelsVersion={1} />);

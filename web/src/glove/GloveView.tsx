@@ -18,6 +18,10 @@ interface Props {
   onSeek: (ms: number) => void;
   /** Bumped by the page when labels may have changed elsewhere. */
   labelsVersion?: number;
+  /** Space plays and pauses (off where a video's timeline owns the key). */
+  spaceKey?: boolean;
+  /** After this view changed a label, so the page's other label views can reload. */
+  onLabelsChanged?: () => void;
 }
 
 /** The width the rows' time axis gets before the first measurement (and in jsdom). */
@@ -39,7 +43,7 @@ function Ruler({ axis, currentMs }: { axis: Axis; currentMs: number }) {
   );
 }
 
-export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 0 }: Props) {
+export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 0, spaceKey = true, onLabelsChanged }: Props) {
   const [data, setData] = useState<GloveData | null | undefined>(undefined);
   const [error, setError] = useState<unknown>(null);
   const [labels, setLabels] = useState<Label[]>([]);
@@ -144,7 +148,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
 
   // Space plays and pauses, unless a control (or another view) takes the key.
   useEffect(() => {
-    if (!data) return;
+    if (!data || !spaceKey) return;
     const onKey = (e: KeyboardEvent) => {
       if (e.key !== ' ' || e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || isTypingTarget(e.target)) return;
       e.preventDefault();
@@ -154,7 +158,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
     return () => {
       window.removeEventListener('keydown', onKey);
     };
-  }, [data, togglePlay]);
+  }, [data, togglePlay, spaceKey]);
 
   const tiers = GLOVE_TIERS.map((tier) => ({ tier, labels: tierLabels(labels, tier) })).filter((t) => t.labels.length > 0);
   const others = useMemo(
@@ -179,7 +183,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
               {seconds(currentMs)} / {seconds(endMs)} s
             </span>
             <span className="muted">
-              {data.t_ms.length} frames · Space plays or pauses · click the heat maps to seek
+              {data.t_ms.length} frames{spaceKey ? ' · Space plays or pauses' : ''} · click the heat maps to seek
             </span>
           </div>
           <div className="glove-layout">
@@ -223,7 +227,10 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
                   selectedId={selectedTier === tier ? selectedId : null}
                   onSelect={setSelectedId}
                   onSeek={seek}
-                  onChanged={reloadLabels}
+                  onChanged={() => {
+                    reloadLabels();
+                    onLabelsChanged?.();
+                  }}
                   onStatus={setStatus}
                 />
               ))}

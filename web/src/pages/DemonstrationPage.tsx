@@ -203,7 +203,16 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
               <p className="card muted">No video uploaded.</p>
             )}
             {hasGlove ? (
-              <GloveView demonstrationId={demo.id} currentMs={currentMs} onSeek={seekGlove} labelsVersion={version} />
+              <GloveView
+                demonstrationId={demo.id}
+                currentMs={currentMs}
+                onSeek={seekGlove}
+                labelsVersion={version}
+                spaceKey={!demo.video}
+                onLabelsChanged={() => {
+                  changed(false);
+                }}
+              />
             ) : null}
             {utterances && demo.video ? (
               <TimelineEditor

@@ -2,7 +2,7 @@
 import { cleanup, fireEvent, render, screen, waitFor, within } from '@testing-library/react';
 import { MemoryRouter } from 'react-router-dom';
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { api, type Job, type ModelSummary, type Project } from '../api/client';
+import { api, type Demonstration, type Job, type ModelSummary, type Project } from '../api/client';
 import { TaogPage } from './TaogPage';
 import { jobSummary } from './taogSummary';
 
@@ -59,8 +59,17 @@ describe('jobSummary', () => {
 });
 
 describe('TaogPage', () => {
+  const glove = (id: string, name: string) =>
+    ({ id, name, streams: [{ name: 'glove_pose' }, { name: 'glove_force' }] }) as unknown as Demonstration;
+
   function renderPage(models: ModelSummary[]) {
     vi.spyOn(api, 'getProject').mockResolvedValue({ id: 'p1', name: 'Glove' } as Project);
+    vi.spyOn(api, 'listAllDemonstrations').mockResolvedValue([
+      glove('d1', 'bottle1-d00'),
+      glove('d2', 'bottle2-d00'),
+      glove('d3', 'bottle2-d01'),
+      { id: 'v', name: 'video only', streams: [] } as unknown as Demonstration,
+    ]);
     vi.spyOn(api, 'listAllModels').mockResolvedValue(models);
     render(
       <MemoryRouter>
@@ -105,6 +114,28 @@ describe('TaogPage', () => {
     // While the job runs, both buttons wait.
     await waitFor(() => {
       expect(screen.getByTestId<HTMLButtonElement>('learn-taog').disabled).toBe(true);
+    });
+  });
+
+  it('sends only the demonstrations the name filter keeps, and none selected disables the jobs', async () => {
+    renderPage([]);
+    await screen.findByText('3 of 3 glove demonstrations');
+    const create = vi.spyOn(api, 'createJob').mockResolvedValue(job({ id: 'j9', status: 'queued' }));
+    vi.spyOn(api, 'getJob').mockResolvedValue(job({ id: 'j9', status: 'running' }));
+    const filter = screen.getByLabelText(/Only demonstrations whose name contains/);
+    fireEvent.change(filter, { target: { value: 'nothing' } });
+    await screen.findByText('0 of 3 glove demonstrations');
+    expect(screen.getByTestId<HTMLButtonElement>('learn-taog').disabled).toBe(true);
+    fireEvent.change(filter, { target: { value: 'Bottle2' } });
+    await screen.findByText('2 of 3 glove demonstrations');
+    fireEvent.click(screen.getByTestId('learn-taog'));
+    await waitFor(() => {
+      expect(create).toHaveBeenCalledTimes(1);
+    });
+    expect(create.mock.calls[0]?.[0]).toEqual({
+      kind: 'learn-taog',
+      project_id: 'p1',
+      config: { features: 'force_vectors', seed: 2018, refine: true, demonstration_ids: ['d2', 'd3'] },
     });
   });
 

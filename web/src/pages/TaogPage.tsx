@@ -3,9 +3,9 @@
 // learning from those labels with annealed refinement (the `events_taog`
 // tier), the learned and imported grammars with links to the inspector, and
 // importing jAOG's grammar and corpus files.
-import { useCallback, useEffect, useState, type SyntheticEvent } from 'react';
+import { useCallback, useEffect, useMemo, useState, type SyntheticEvent } from 'react';
 import { Link } from 'react-router-dom';
-import { api, type JobRequest, type ModelSummary, type Project } from '../api/client';
+import { api, type Demonstration, type JobRequest, type ModelSummary, type Project } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
 import { isFinished, useJob } from '../hooks/useJob';
@@ -45,6 +45,8 @@ export function TaogPage({ projectId }: { projectId: string }) {
   const [jobId, setJobId] = useState<string | null>(null);
   const [imported, setImported] = useState<string | null>(null);
   const [generation, setGeneration] = useState(0);
+  const [gloves, setGloves] = useState<Demonstration[] | null>(null);
+  const [only, setOnly] = useState('');
   const job = useJob(jobId, () => {
     setGeneration((g) => g + 1);
   });
@@ -52,7 +54,15 @@ export function TaogPage({ projectId }: { projectId: string }) {
 
   useEffect(() => {
     api.getProject(projectId).then(setProject, setError);
+    api.listAllDemonstrations(projectId).then((all) => {
+      setGloves(all.filter((d) => d.streams.some((s) => s.name === 'glove_pose')));
+    }, setError);
   }, [projectId]);
+  // The paper learns per bottle: a name filter picks the demonstrations the jobs use.
+  const selected = useMemo(() => {
+    const needle = only.trim().toLowerCase();
+    return (gloves ?? []).filter((d) => !needle || d.name.toLowerCase().includes(needle));
+  }, [gloves, only]);
   useEffect(() => {
     api.listModelsOfKind(projectId, 'taog').then(setModels, setError);
   }, [projectId, generation]);
@@ -60,7 +70,8 @@ export function TaogPage({ projectId }: { projectId: string }) {
   const start = useCallback(
     async (kind: 'segment-glove' | 'learn-taog') => {
       setError(null);
-      const config = kind === 'segment-glove' ? { features, k, n_max: nMax, seed } : { features, seed, refine };
+      const common = only.trim() ? { demonstration_ids: selected.map((d) => d.id) } : {};
+      const config = kind === 'segment-glove' ? { features, k, n_max: nMax, seed, ...common } : { features, seed, refine, ...common };
       try {
         const j = await api.createJob({ kind, project_id: projectId, config: config as unknown as JobRequest['config'] });
         setJobId(j.id);
@@ -68,7 +79,7 @@ export function TaogPage({ projectId }: { projectId: string }) {
         setError(e);
       }
     },
-    [features, k, nMax, seed, refine, projectId],
+    [features, k, nMax, seed, refine, projectId, only, selected],
   );
 
   const onImport = async (e: SyntheticEvent<HTMLFormElement>) => {
@@ -175,11 +186,29 @@ export function TaogPage({ projectId }: { projectId: string }) {
             Refine the labels with the grammar
           </label>
         </div>
+        <div className="form-row">
+          <label>
+            Only demonstrations whose name contains{' '}
+            <input
+              type="search"
+              placeholder="e.g. bottle2"
+              value={only}
+              onChange={(e) => {
+                setOnly(e.target.value);
+              }}
+            />
+          </label>{' '}
+          <span className="muted" data-testid="taog-selection">
+            {gloves === null
+              ? 'Loading the demonstrations…'
+              : `${String(selected.length)} of ${String(gloves.length)} glove demonstrations`}
+          </span>
+        </div>
         <p>
-          <button type="button" data-testid="segment-glove" disabled={running} onClick={() => void start('segment-glove')}>
+          <button type="button" data-testid="segment-glove" disabled={running || selected.length === 0} onClick={() => void start('segment-glove')}>
             1. Segment demonstrations
           </button>{' '}
-          <button type="button" data-testid="learn-taog" disabled={running} onClick={() => void start('learn-taog')}>
+          <button type="button" data-testid="learn-taog" disabled={running || selected.length === 0} onClick={() => void start('learn-taog')}>
             2. Learn T-AOG
           </button>
         </p>
