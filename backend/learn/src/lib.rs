@@ -20,7 +20,9 @@
 //!   (the SCFG paper's Table I form) with their checks.
 //! - [`parse`]: the AoG chart parser, PCFG Viterbi, and Stolcke's Earley parser
 //!   over tokens or per-step detector probabilities, with EM on its chart.
-//! - [`taog`]: the tactile-glove paper's building blocks (DTAK, ACA; more to come).
+//! - [`taog`]: the tactile-glove paper's temporal And-Or graphs: Ward, DTAK,
+//!   ACA, event labels across demonstrations, T-AOG induction (Tu et al.),
+//!   annealed inference, jAOG's formats, and the pipeline that runs them.
 //! - [`dialogue`]: dialogue-style correction of a parse: the act grammar,
 //!   corrections as parser constraints, narration, and a simulated teacher.
 //! - [`hmm`]: discrete hidden Markov models, the scaled forward algorithm and

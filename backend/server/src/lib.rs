@@ -8,14 +8,22 @@
 //! - [`extract`]: JSON, query, `If-Match` and actor extractors.
 //! - [`bundle_io`]: bundle import and export; [`export`]: exports in other
 //!   tools' formats (LeRobot, EAF, TextGrid, WebVTT, SRT, Rerun, CSV/JSONL);
-//!   [`sample`]: the first-start sample.
+//!   [`sample`]: the first-start samples (cloth, box study, glove).
 //! - [`jobs`]: the job queue's workers and the kinds of job (speech, learning,
-//!   parsing, cross-validation); [`transcript_import`]: transcripts into a demonstration.
+//!   parsing, cross-validation, action recognition and EM, glove segmentation
+//!   and T-AOG learning); [`transcript_import`]: transcripts into a demonstration.
+//! - [`scfg`], [`scfg_studio`]: action grammars (read, check, parse detector
+//!   streams) and what the studio keeps of them (grammar models,
+//!   recognitions, the confusion matrix, object associations).
+//! - [`taog_studio`]: glove recordings from their streams, the glove view,
+//!   label tiers, T-AOG models as And-Or graphs, jAOG import.
+//! - [`grammar_cli`]: `taskstudio grammar score | check` on files.
 //! - [`learning`]: demonstrations → the learners' inputs; [`commands`]: the
 //!   learning commands; [`dialogue`]: correction dialogues (parse under the
 //!   teacher's corrections, read an answer, store its labels, reply).
-//! - [`bench_aog`], [`bench_correct`]: the benchmarks behind `taskstudio bench`.
-//! - [`cli`]: `taskstudio serve | import | export | transcript | learn | model | parse | job | bench | migrate`;
+//! - [`bench_aog`], [`bench_correct`], [`bench_boxes`], [`bench_openbottle`],
+//!   [`bench_glove`]: the benchmarks behind `taskstudio bench`.
+//! - [`cli`]: `taskstudio serve | import | export | transcript | stream | learn | model | grammar | parse | job | simulate | bench | migrate`;
 //!   [`job_cli`]: `job run | watch | cancel` against a running server.
 
 pub mod app;

@@ -4,7 +4,7 @@
 //!
 //! 1. [`similarity`]: how alike two state vectors are (§5.2.1).
 //! 2. [`cluster`]: greedy clustering into symbolic states (§5.2.1).
-//! 3. [`induce`]: And-nodes by h(A), Or-nodes and Θ (§5.2.2).
+//! 3. [`induce`](mod@induce): And-nodes by h(A), Or-nodes and Θ (§5.2.2).
 //! 4. [`model`]: the learned graph, serialisable, exportable as PCFG and DOT.
 //! 5. [`evaluate`]: normalised MED, P/R/F and the memory-based baselines (§6).
 //!
