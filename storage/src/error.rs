@@ -40,6 +40,22 @@ impl StorageError {
     }
 }
 
+/// Reads "not found" as "none": for what may be absent (a demonstration's
+/// optional stream) without matching on the error at every call.
+pub trait NotFoundAsNone<T> {
+    fn not_found_as_none(self) -> Result<Option<T>, StorageError>;
+}
+
+impl<T> NotFoundAsNone<T> for Result<T, StorageError> {
+    fn not_found_as_none(self) -> Result<Option<T>, StorageError> {
+        match self {
+            Ok(v) => Ok(Some(v)),
+            Err(StorageError::NotFound { .. }) => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+}
+
 /// Fails with `StaleRevision` unless the caller saw the current revision.
 pub(crate) fn check_revision(
     entity: &'static str,

@@ -38,7 +38,7 @@ mod undo;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use db::{Store, WriteTx};
 pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
-pub use error::StorageError;
+pub use error::{NotFoundAsNone, StorageError};
 pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, NewJob};
 pub use page::{Page, PageRequest};
 pub use types::*;

@@ -23,7 +23,7 @@ use taskstudio_datasets::glove::{
 use taskstudio_learn::taog::induce::{InductionConfig, induce};
 use taskstudio_learn::taog::infer::AnnealConfig;
 use taskstudio_learn::taog::pipeline::{
-    EventConfig, Events, label_strings, matched_accuracy, prepare, refine, segment_events,
+    EventConfig, frame_labels, label_strings, matched_accuracy, prepare, refine, segment_events,
 };
 
 /// Table I: bottle × (pose, force, pose + force, with T-AOG).
@@ -88,7 +88,12 @@ fn pipeline(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let events = segment_events(&sequences, &windows, &config, &mut rng, &mut |_, _| true)
         .expect("never cancelled");
-    let clustering = matched_accuracy(&events.frame_labels(&lengths), &truth, K, PRIMITIVES.len());
+    let clustering = matched_accuracy(
+        &frame_labels(&events.segments, &lengths),
+        &truth,
+        K,
+        PRIMITIVES.len(),
+    );
     let segments = events.segments.iter().map(Vec::len).sum();
     if !with_grammar {
         return Outcome {
@@ -110,14 +115,10 @@ fn pipeline(
         &mut rng,
     )
     .expect("an induced grammar compiles");
-    let relabelled = Events {
-        segments: refined.segments,
-        ..events
-    };
     Outcome {
         clustering,
         with_taog: Some(matched_accuracy(
-            &relabelled.frame_labels(&lengths),
+            &frame_labels(&refined.segments, &lengths),
             &truth,
             K,
             PRIMITIVES.len(),

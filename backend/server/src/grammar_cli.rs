@@ -8,6 +8,7 @@
 
 use anyhow::{Context, bail};
 use clap::{Subcommand, ValueEnum};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use taskstudio_learn::grammar::{Pcfg, Scfg, ScfgOptions, check_scfg};
 use taskstudio_learn::parse::score_corpus;
@@ -94,11 +95,15 @@ pub fn load_grammar(path: &Path, format: GrammarFormat) -> anyhow::Result<Scfg> 
 /// The corpus's sequences, with ids renamed by `names` when given.
 pub fn load_corpus(path: &Path, names: Option<&Path>) -> anyhow::Result<Vec<Vec<String>>> {
     let text = read(path)?;
-    let names_text = names.map(read).transpose()?;
-    corpus_from_text(&text, names_text.as_deref()).map_err(|e| match (e.in_names, names) {
+    let at = |e: CorpusError| match (e.in_names, names) {
         (true, Some(n)) => anyhow::anyhow!("{}:{}", n.display(), e.message),
         _ => anyhow::anyhow!("{}:{}", path.display(), e.message),
-    })
+    };
+    let by_id = match names {
+        Some(n) => Some(parse_names(&read(n)?).map_err(at)?),
+        None => None,
+    };
+    corpus_from_text(&text, by_id.as_ref()).map_err(at)
 }
 
 /// Why a corpus could not be read: where (`line: message`), and whether in the names.
@@ -108,29 +113,12 @@ pub struct CorpusError {
     pub in_names: bool,
 }
 
-/// A jAOG corpus (`sentences.txt`) or one sequence per line, with ids
-/// renamed by `names` (lines `name,id`, 1-based ids) when given.
-pub fn corpus_from_text(text: &str, names: Option<&str>) -> Result<Vec<Vec<String>>, CorpusError> {
-    let in_corpus = |message: String| CorpusError {
-        message,
-        in_names: false,
-    };
-    let first = text.lines().next().unwrap_or_default().trim();
-    let sequences: Vec<Vec<String>> = if first.parse::<usize>().is_ok() {
-        JaogCorpus::parse(text)
-            .map_err(|e| in_corpus(format!("{}: {}", e.line, e.message)))?
-            .sequences()
-    } else {
-        text.lines()
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| l.split_whitespace().map(str::to_string).collect())
-            .collect()
-    };
-    let Some(names) = names else {
-        return Ok(sequences);
-    };
-    let mut by_id = std::collections::HashMap::new();
-    for (n, line) in names.lines().enumerate() {
+/// Names for a corpus's ids from lines `name,id` with 1-based ids (the
+/// OpenBottle `annotation_mapping_iros2017.txt`), keyed by the 0-based id
+/// the corpus uses.
+pub fn parse_names(text: &str) -> Result<HashMap<String, String>, CorpusError> {
+    let mut by_id = HashMap::new();
+    for (n, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
             continue;
         }
@@ -149,6 +137,33 @@ pub fn corpus_from_text(text: &str, names: Option<&str>) -> Result<Vec<Vec<Strin
             .ok_or_else(|| bad(format!("{id:?} is not an id (1, 2, …)")))?;
         by_id.insert((id - 1).to_string(), name.trim().to_string());
     }
+    Ok(by_id)
+}
+
+/// A jAOG corpus (`sentences.txt`) or one sequence per line, with ids
+/// renamed by `names` ([`parse_names`]) when given.
+pub fn corpus_from_text(
+    text: &str,
+    names: Option<&HashMap<String, String>>,
+) -> Result<Vec<Vec<String>>, CorpusError> {
+    let in_corpus = |message: String| CorpusError {
+        message,
+        in_names: false,
+    };
+    let first = text.lines().next().unwrap_or_default().trim();
+    let sequences: Vec<Vec<String>> = if first.parse::<usize>().is_ok() {
+        JaogCorpus::parse(text)
+            .map_err(|e| in_corpus(format!("{}: {}", e.line, e.message)))?
+            .sequences()
+    } else {
+        text.lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| l.split_whitespace().map(str::to_string).collect())
+            .collect()
+    };
+    let Some(by_id) = names else {
+        return Ok(sequences);
+    };
     sequences
         .into_iter()
         .map(|s| {

@@ -5,6 +5,7 @@
 //! has been recorded, deleting the sample does not bring it back.
 
 use crate::bundle_io;
+use std::path::{Path, PathBuf};
 use taskstudio_storage::Store;
 
 /// Loads the sample project if the database has never held anything.
@@ -21,12 +22,10 @@ pub async fn load_if_first_start(store: &Store) -> anyhow::Result<Option<String>
             "ffmpeg not found: the sample demonstrations will have no video (make run installs it)"
         );
     }
-    let written = root.clone();
-    tokio::task::spawn_blocking(move || {
-        taskstudio_datasets::sample::write_bundle(&written, ffmpeg.as_deref())
+    let report = write_and_import(store, root, move |dir| {
+        taskstudio_datasets::sample::write_bundle(dir, ffmpeg.as_deref())
     })
-    .await??;
-    let report = bundle_io::import(store, &root, "sample").await?;
+    .await?;
     tracing::info!(
         "loaded the sample project {:?} ({} demonstrations)",
         report.project.name,
@@ -37,18 +36,27 @@ pub async fn load_if_first_start(store: &Store) -> anyhow::Result<Option<String>
     Ok(Some(report.project.id))
 }
 
+/// Writes a sample's bundle into `root` on a blocking thread (simulating
+/// and rendering take seconds), then imports it as the actor `sample`.
+async fn write_and_import<M: Send + 'static>(
+    store: &Store,
+    root: PathBuf,
+    write: impl FnOnce(&Path) -> std::io::Result<M> + Send + 'static,
+) -> anyhow::Result<bundle_io::ImportReport> {
+    let written = root.clone();
+    tokio::task::spawn_blocking(move || write(&written)).await??;
+    Ok(bundle_io::import(store, &root, "sample").await?)
+}
+
 /// The box-handling sample: the first participant's clips of the simulated
 /// study (detectors, the object's colour, the true action and phases), and
 /// the study's three action grammars as the project's first grammar.
-async fn load_boxes(store: &Store, scratch: &std::path::Path) -> anyhow::Result<String> {
+async fn load_boxes(store: &Store, scratch: &Path) -> anyhow::Result<String> {
     let ffmpeg = taskstudio_datasets::video::find_ffmpeg();
-    let root = scratch.join("boxes");
-    let written = root.clone();
-    tokio::task::spawn_blocking(move || {
-        taskstudio_datasets::boxes::write_bundle(&written, BOX_CLIPS, BOX_SEED, ffmpeg.as_deref())
+    let report = write_and_import(store, scratch.join("boxes"), move |dir| {
+        taskstudio_datasets::boxes::write_bundle(dir, BOX_CLIPS, BOX_SEED, ffmpeg.as_deref())
     })
-    .await??;
-    let report = bundle_io::import(store, &root, "sample").await?;
+    .await?;
     crate::scfg_studio::save_grammar(
         store,
         "sample",
@@ -73,19 +81,16 @@ pub const BOX_CLIPS: usize = 30;
 pub const BOX_SEED: u64 = 2011;
 
 /// The glove sample: three simulated demonstrations of each bottle.
-async fn load_glove(store: &Store, scratch: &std::path::Path) -> anyhow::Result<String> {
-    let root = scratch.join("glove");
-    let written = root.clone();
-    tokio::task::spawn_blocking(move || {
+async fn load_glove(store: &Store, scratch: &Path) -> anyhow::Result<String> {
+    let report = write_and_import(store, scratch.join("glove"), |dir| {
         let config = taskstudio_datasets::glove::GloveConfig {
             demonstrations_per_bottle: GLOVE_PER_BOTTLE,
             ..Default::default()
         };
         let demos = taskstudio_datasets::glove::simulate(&config, GLOVE_SEED);
-        taskstudio_datasets::glove::write_bundle(&written, &demos)
+        taskstudio_datasets::glove::write_bundle(dir, &demos)
     })
-    .await??;
-    let report = bundle_io::import(store, &root, "sample").await?;
+    .await?;
     tracing::info!(
         "loaded the sample project {:?} ({} demonstrations)",
         report.project.name,

@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use taskstudio_learn::grammar::{Diagnostic, Scfg, ScfgOptions, Severity, check_scfg};
 use taskstudio_learn::parse::{EarleyGrammar, EarleyParse, RecognitionConfig, parse_weights};
-use taskstudio_storage::{Model, ModelSummary, NewModel, PageRequest, StorageError, Store};
+use taskstudio_storage::{Model, ModelSummary, NewModel, NotFoundAsNone, PageRequest, Store};
 use utoipa::ToSchema;
 
 /// The model kind of a stochastic action grammar.
@@ -159,10 +159,12 @@ pub async fn detector_rows(
     demonstration_id: &str,
     g: &EarleyGrammar,
 ) -> Result<Option<(Vec<i64>, Vec<Vec<f64>>)>, ApiError> {
-    let (summary, samples) = match store.stream(demonstration_id, DETECTORS_STREAM).await {
-        Ok(s) => s,
-        Err(StorageError::NotFound { .. }) => return Ok(None),
-        Err(e) => return Err(e.into()),
+    let Some((summary, samples)) = store
+        .stream(demonstration_id, DETECTORS_STREAM)
+        .await
+        .not_found_as_none()?
+    else {
+        return Ok(None);
     };
     let schema = summary.schema.unwrap_or_default();
     let rows = weights(g, &schema, &samples).map_err(|e| {
@@ -196,14 +198,16 @@ pub async fn recognise(
 
 /// The colour word of the demonstration's learned object histogram, if it has one.
 async fn object_colour(store: &Store, demonstration_id: &str) -> Result<Option<String>, ApiError> {
-    match store.stream(demonstration_id, OBJECT_COLOUR_STREAM).await {
-        Ok((_, samples)) if !samples.is_empty() => {
+    let stream = store
+        .stream(demonstration_id, OBJECT_COLOUR_STREAM)
+        .await
+        .not_found_as_none()?;
+    Ok(stream
+        .filter(|(_, samples)| !samples.is_empty())
+        .map(|(_, samples)| {
             let histogram: Vec<f64> = samples.row(0).iter().map(|&v| f64::from(v)).collect();
-            Ok(Some(taskstudio_datasets::boxes::colour_name(&histogram)))
-        }
-        Ok(_) | Err(StorageError::NotFound { .. }) => Ok(None),
-        Err(e) => Err(e.into()),
-    }
+            taskstudio_datasets::boxes::colour_name(&histogram)
+        }))
 }
 
 /// One row of the confusion matrix: a true action and what it was recognised as.

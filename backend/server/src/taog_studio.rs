@@ -14,9 +14,11 @@ use taskstudio_datasets::glove::forces::{FINGER_SENSORS, channel_names, finger_c
 use taskstudio_datasets::glove::hand::{JOINTS, apply, forward_kinematics, joint};
 use taskstudio_datasets::glove::{FORCE_CHANNELS, FORCE_STREAM, FeatureSet, POSE_STREAM};
 use taskstudio_learn::grammar::{Scfg, ScfgSymbol};
-use taskstudio_learn::parse::{EarleyGrammar, ScfgTree, parse_tokens, score_corpus};
+use taskstudio_learn::parse::{CorpusScore, EarleyGrammar, ScfgTree, parse_tokens, score_corpus};
 use taskstudio_learn::taog::jaog::JaogGrammar;
-use taskstudio_storage::{Label, ModelSummary, NewLabel, NewModel, StorageError, Store};
+use taskstudio_storage::{
+    Label, ModelSummary, NewLabel, NewModel, NotFoundAsNone, StorageError, Store,
+};
 
 /// The model kind of a temporal And-Or grammar.
 pub const TAOG_KIND: &str = "taog";
@@ -66,18 +68,14 @@ impl Recording {
     }
 }
 
-fn not_found_is_none<T>(r: Result<T, StorageError>) -> Result<Option<T>, StorageError> {
-    match r {
-        Ok(v) => Ok(Some(v)),
-        Err(StorageError::NotFound { .. }) => Ok(None),
-        Err(e) => Err(e),
-    }
-}
-
 /// The demonstration's glove recording; `None` when it has no `glove_pose`
 /// stream (a missing force stream reads as zeros).
 pub async fn read_recording(store: &Store, demo_id: &str) -> Result<Option<Recording>, ApiError> {
-    let Some((_, pose)) = not_found_is_none(store.stream(demo_id, POSE_STREAM).await)? else {
+    let Some((_, pose)) = store
+        .stream(demo_id, POSE_STREAM)
+        .await
+        .not_found_as_none()?
+    else {
         return Ok(None);
     };
     if pose.dim != 3 * JOINTS {
@@ -87,7 +85,10 @@ pub async fn read_recording(store: &Store, demo_id: &str) -> Result<Option<Recor
             3 * JOINTS
         )));
     }
-    let force = not_found_is_none(store.stream(demo_id, FORCE_STREAM).await)?;
+    let force = store
+        .stream(demo_id, FORCE_STREAM)
+        .await
+        .not_found_as_none()?;
     if let Some((_, f)) = &force
         && f.dim != FORCE_CHANNELS
     {
@@ -405,28 +406,18 @@ pub fn grammar_graph(g: &Scfg, corpus: &[Vec<String>]) -> GraphView {
     GraphView { nodes, edges }
 }
 
-/// What a T-AOG model's metrics hold.
+/// What a T-AOG model's metrics hold: the corpus score and the rule count.
 #[derive(Debug, Serialize)]
 pub struct TaogMetrics {
-    pub loglik: f64,
-    pub parsed: usize,
-    pub total: usize,
-    pub and_nodes: usize,
-    pub or_nodes: usize,
-    pub rhs_symbols: usize,
+    #[serde(flatten)]
+    pub score: CorpusScore,
     pub rules: usize,
 }
 
 /// Scores `g` on `corpus` for a model's metrics.
 pub fn metrics(g: &Scfg, corpus: &[Vec<String>]) -> Result<TaogMetrics, String> {
-    let s = score_corpus(g, corpus)?;
     Ok(TaogMetrics {
-        loglik: s.loglik,
-        parsed: s.parsed,
-        total: s.total,
-        and_nodes: s.and_nodes,
-        or_nodes: s.or_nodes,
-        rhs_symbols: s.rhs_symbols,
+        score: score_corpus(g, corpus)?,
         rules: g.rules.len(),
     })
 }

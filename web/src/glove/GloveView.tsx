@@ -7,6 +7,7 @@ import { api, ApiError, type Label } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { isTypingTarget } from '../keyboard';
 import { axisEnd, eventIndex, GLOVE_TIERS, seconds, tickStep, tierLabels, xOf, type Axis } from './glove';
+import { useElementWidth } from '../hooks/useElementWidth';
 import { HandScene } from './HandScene';
 import { HeatMap } from './HeatMap';
 import { LabelTier } from './LabelTier';
@@ -52,7 +53,6 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
   const [selectedId, setSelectedId] = useState<string | null>(null);
   const [status, setStatus] = useState('');
   const [playing, setPlaying] = useState(false);
-  const [width, setWidth] = useState(DEFAULT_WIDTH);
   const ruler = useRef<HTMLDivElement>(null);
   // Where playback is: the page's time when it starts, then advanced frame by frame.
   const position = useRef(currentMs);
@@ -96,17 +96,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
   }, []);
 
   // The rows' time axis spans the ruler's body.
-  useEffect(() => {
-    const el = ruler.current;
-    if (!el || typeof ResizeObserver === 'undefined') return;
-    const observer = new ResizeObserver(() => {
-      setWidth(Math.max(200, el.clientWidth));
-    });
-    observer.observe(el);
-    return () => {
-      observer.disconnect();
-    };
-  }, [data]);
+  const width = useElementWidth(ruler, DEFAULT_WIDTH, [data]);
 
   const endMs = data ? axisEnd(data.t_ms) : 1000;
   const axis = useMemo<Axis>(() => ({ endMs, widthPx: width }), [endMs, width]);

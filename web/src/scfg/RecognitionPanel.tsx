@@ -8,6 +8,7 @@ import { Link } from 'react-router-dom';
 import { api, ApiError, type JobRequest } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
+import { useElementWidth } from '../hooks/useElementWidth';
 import { isFinished, useJob } from '../hooks/useJob';
 import { ActionSummary } from './ActionSummary';
 import { RecognitionTiers } from './RecognitionTiers';
@@ -26,7 +27,6 @@ export function RecognitionPanel({ demonstrationId, projectId, inTimeline, onRec
   const [error, setError] = useState<unknown>(null);
   const [jobId, setJobId] = useState<string | null>(null);
   const [generation, setGeneration] = useState(0);
-  const [width, setWidth] = useState(640);
   const axis = useRef<HTMLDivElement>(null);
   const job = useJob(jobId, () => {
     setGeneration((g) => g + 1);
@@ -53,17 +53,7 @@ export function RecognitionPanel({ demonstrationId, projectId, inTimeline, onRec
   }, [demonstrationId, generation, onRecognition]);
 
   // The panel's own axis spans its width.
-  useEffect(() => {
-    const el = axis.current;
-    if (!el || typeof ResizeObserver === 'undefined') return;
-    const observer = new ResizeObserver(() => {
-      setWidth(Math.max(200, el.clientWidth));
-    });
-    observer.observe(el);
-    return () => {
-      observer.disconnect();
-    };
-  }, [recognition]);
+  const width = useElementWidth(axis, 640, [recognition]);
 
   const recognise = async () => {
     setError(null);

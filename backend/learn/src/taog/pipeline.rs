@@ -135,23 +135,23 @@ pub struct Events {
     pub k: usize,
 }
 
-impl Events {
-    /// Per frame the label, sequence by sequence.
-    pub fn frame_labels(&self, lengths: &[usize]) -> Vec<Vec<usize>> {
-        self.segments
-            .iter()
-            .zip(lengths)
-            .map(|(segs, &n)| {
-                let mut out = vec![0; n];
-                for &(a, b, l) in segs {
-                    for x in &mut out[a..b.min(n)] {
-                        *x = l;
-                    }
+/// Per frame the label, sequence by sequence, from each sequence's
+/// `(start, end, label)` segments and its length (frames no segment covers
+/// get label 0).
+pub fn frame_labels(segments: &[Vec<(usize, usize, usize)>], lengths: &[usize]) -> Vec<Vec<usize>> {
+    segments
+        .iter()
+        .zip(lengths)
+        .map(|(segs, &n)| {
+            let mut out = vec![0; n];
+            for &(a, b, l) in segs {
+                for x in &mut out[a.min(n)..b.min(n)] {
+                    *x = l;
                 }
-                out
-            })
-            .collect()
-    }
+            }
+            out
+        })
+        .collect()
 }
 
 /// Step 2 of the pipeline: ACA per sequence (seeded by Ward), then one

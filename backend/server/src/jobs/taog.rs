@@ -31,7 +31,8 @@ use taskstudio_datasets::glove::FeatureSet;
 use taskstudio_learn::taog::induce::{InductionConfig, induce};
 use taskstudio_learn::taog::infer::AnnealConfig;
 use taskstudio_learn::taog::pipeline::{
-    EventConfig, event_name, label_strings, matched_accuracy, prepare, refine, segment_events,
+    EventConfig, event_name, frame_labels, label_strings, matched_accuracy, prepare, refine,
+    segment_events,
 };
 
 fn failed(e: impl std::fmt::Display) -> JobError {
@@ -121,24 +122,47 @@ fn spans(input: &GloveInput, segments: &[(usize, usize, usize)]) -> Vec<(i64, i6
         .collect()
 }
 
-/// Frame-wise accuracy against the `primitive` tier, where the demonstrations have one.
-async fn accuracy(
-    ctx: &JobContext,
-    inputs: &[&GloveInput],
-    labels: &[Vec<usize>],
-    k: usize,
-) -> Result<Option<f64>, JobError> {
-    let mut names = Vec::new();
-    let (mut mine, mut truth) = (Vec::new(), Vec::new());
-    for (input, l) in inputs.iter().zip(labels) {
-        let tier = tier_labels(&ctx.store, &input.id, TRUTH_TIER).await?;
-        if let Some(t) = window_classes(&input.recording, input.window, l.len(), &tier, &mut names)
-        {
-            mine.push(l.clone());
-            truth.push(t);
+/// The `primitive` tier per window of each input (`None` where a
+/// demonstration has none), read once so several labellings can be scored.
+struct Truth {
+    windows: Vec<Option<Vec<usize>>>,
+    classes: usize,
+}
+
+impl Truth {
+    async fn read(
+        ctx: &JobContext,
+        inputs: &[GloveInput],
+        lengths: &[usize],
+    ) -> Result<Truth, JobError> {
+        let mut names = Vec::new();
+        let mut windows = Vec::with_capacity(inputs.len());
+        for (input, &n) in inputs.iter().zip(lengths) {
+            let tier = tier_labels(&ctx.store, &input.id, TRUTH_TIER).await?;
+            windows.push(window_classes(
+                &input.recording,
+                input.window,
+                n,
+                &tier,
+                &mut names,
+            ));
         }
+        Ok(Truth {
+            windows,
+            classes: names.len(),
+        })
     }
-    Ok((!truth.is_empty()).then(|| matched_accuracy(&mine, &truth, k, names.len())))
+
+    /// Frame-wise accuracy of `labels` (per input, per window) with labels
+    /// matched to primitives one-to-one; `None` when no input has the tier.
+    fn accuracy(&self, labels: &[Vec<usize>], k: usize) -> Option<f64> {
+        let (mine, truth): (Vec<Vec<usize>>, Vec<Vec<usize>>) = labels
+            .iter()
+            .zip(&self.windows)
+            .filter_map(|(l, t)| Some((l.clone(), t.clone()?)))
+            .unzip();
+        (!truth.is_empty()).then(|| matched_accuracy(&mine, &truth, k, self.classes))
+    }
 }
 
 /// Runs `work` on a blocking thread, relaying its `(done, total)` reports
@@ -223,8 +247,9 @@ pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         )
         .await?;
     }
-    let all: Vec<&GloveInput> = inputs.iter().collect();
-    let accuracy = accuracy(ctx, &all, &events.frame_labels(&lengths), k).await?;
+    let accuracy = Truth::read(ctx, &inputs, &lengths)
+        .await?
+        .accuracy(&frame_labels(&events.segments, &lengths), k);
     let segments: usize = events.segments.iter().map(Vec::len).sum();
     Ok(JobSuccess {
         message: format!(
@@ -296,14 +321,17 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     ctx.progress(0.0, "reading the events tier").await;
     let inputs = glove_inputs(ctx, c.demonstration_ids.as_deref(), rate_hz).await?;
     let data = sequences(&inputs, set, c.z_score.unwrap_or(false));
-    let mut segments = Vec::new();
-    for (input, frames) in inputs.iter().zip(&data) {
+    // Only the demonstrations the events tier covers take part.
+    let (mut used, mut frames, mut segments) = (Vec::new(), Vec::new(), Vec::new());
+    for (input, f) in inputs.into_iter().zip(data) {
         let labels = tier_labels(&ctx.store, &input.id, EVENTS_TIER).await?;
-        segments.push(window_segments(input, &labels, frames.len()));
+        let segs = window_segments(&input, &labels, f.len());
+        if !segs.is_empty() {
+            used.push(input);
+            frames.push(f);
+            segments.push(segs);
+        }
     }
-    let used: Vec<usize> = (0..inputs.len())
-        .filter(|&i| !segments[i].is_empty())
-        .collect();
     if used.is_empty() {
         return Err(failed(
             "no demonstration has an events tier to learn from: run segment-glove first",
@@ -315,12 +343,7 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         .map(|s| s.2 + 1)
         .max()
         .unwrap_or(1);
-    let strings = label_strings(
-        &used
-            .iter()
-            .map(|&i| segments[i].clone())
-            .collect::<Vec<_>>(),
-    );
+    let strings = label_strings(&segments);
     ctx.progress(
         0.1,
         &format!("inducing a grammar from {} label strings", strings.len()),
@@ -350,7 +373,7 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
             "alpha": alpha, "restarts": restarts, "source": "induced",
         }),
         serde_json::json!({
-            "demonstration_ids": used.iter().map(|&i| inputs[i].id.clone()).collect::<Vec<_>>(),
+            "demonstration_ids": used.iter().map(|g| g.id.clone()).collect::<Vec<_>>(),
             "tier": EVENTS_TIER,
             "fragments": induced.fragments.len(),
             "gain": induced.gain,
@@ -365,14 +388,14 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     if c.refine != Some(false) {
         ctx.progress(0.4, "annealing the labels under the grammar")
             .await;
-        let sel_data: Vec<Vec<Vec<f64>>> = used.iter().map(|&i| data[i].clone()).collect();
-        let sel_segments: Vec<Vec<(usize, usize, usize)>> =
-            used.iter().map(|&i| segments[i].clone()).collect();
+        let lengths: Vec<usize> = frames.iter().map(Vec::len).collect();
+        let truth = Truth::read(ctx, &used, &lengths).await?;
+        let before = truth.accuracy(&frame_labels(&segments, &lengths), k);
         let g = grammar.clone();
         let refined = tokio::task::spawn_blocking(move || {
             refine(
-                &sel_data,
-                &sel_segments,
+                &frames,
+                &segments,
                 k,
                 &g,
                 &AnnealConfig::default(),
@@ -384,33 +407,18 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         .map_err(failed)?;
         ctx.check()?;
         ctx.progress(0.9, "writing the events_taog tier").await;
-        for (&i, segs) in used.iter().zip(&refined.segments) {
+        for (input, segs) in used.iter().zip(&refined.segments) {
             replace_tier(
                 &ctx.store,
                 &actor,
-                &inputs[i].id,
+                &input.id,
                 REFINED_TIER,
                 "taog",
-                &spans(&inputs[i], segs),
+                &spans(input, segs),
             )
             .await?;
         }
-        let selected: Vec<&GloveInput> = used.iter().map(|&i| &inputs[i]).collect();
-        let frame_labels = |segs: &[Vec<(usize, usize, usize)>]| -> Vec<Vec<usize>> {
-            used.iter()
-                .zip(segs)
-                .map(|(&i, s)| {
-                    let mut out = vec![0; data[i].len()];
-                    for &(a, b, l) in s {
-                        out[a..b].iter_mut().for_each(|x| *x = l);
-                    }
-                    out
-                })
-                .collect()
-        };
-        let before: Vec<_> = used.iter().map(|&i| segments[i].clone()).collect();
-        let before = accuracy(ctx, &selected, &frame_labels(&before), k).await?;
-        let after = accuracy(ctx, &selected, &frame_labels(&refined.segments), k).await?;
+        let after = truth.accuracy(&frame_labels(&refined.segments, &lengths), k);
         result["relabelled"] = refined.changed.into();
         result["segments"] = refined.segments.iter().map(Vec::len).sum::<usize>().into();
         result["accuracy_before"] = serde_json::json!(before);

@@ -5,7 +5,7 @@
 
 use crate::error::{ApiError, ApiResult, Problem};
 use crate::extract::{Actor, ApiJson, ApiQuery};
-use crate::grammar_cli::corpus_from_text;
+use crate::grammar_cli::{CorpusError, corpus_from_text, parse_names};
 use crate::state::AppState;
 use crate::taog_studio::{glove_view, jaog_to_scfg, read_recording, save_taog};
 use axum::Json;
@@ -14,7 +14,6 @@ use axum::http::StatusCode;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
-use std::collections::HashMap;
 use taskstudio_datasets::glove::POSE_STREAM;
 use taskstudio_learn::taog::induce::{InductionConfig, induce};
 use taskstudio_storage::ModelSummary;
@@ -84,26 +83,20 @@ async fn import_jaog(
     ApiJson(body): ApiJson<JaogImport>,
 ) -> ApiResult<(StatusCode, Json<ModelSummary>)> {
     app.store.project(&id).await?;
-    let names: HashMap<String, String> = match &body.names {
-        Some(text) => text
-            .lines()
-            .filter_map(|l| {
-                let (name, id) = l.rsplit_once(',')?;
-                let id: usize = id.trim().parse().ok().filter(|&i| i > 0)?;
-                Some(((id - 1).to_string(), name.trim().to_string()))
-            })
-            .collect(),
-        None => HashMap::new(),
+    let problem = |e: CorpusError| {
+        let at = if e.in_names { "names" } else { "corpus" };
+        ApiError::bad_request(format!("{at}:{}", e.message))
+    };
+    let names = match &body.names {
+        Some(text) => Some(parse_names(text).map_err(problem)?),
+        None => None,
     };
     let corpus = match &body.corpus {
-        Some(text) => corpus_from_text(text, body.names.as_deref()).map_err(|e| {
-            let at = if e.in_names { "names" } else { "corpus" };
-            ApiError::bad_request(format!("{at}:{}", e.message))
-        })?,
+        Some(text) => corpus_from_text(text, names.as_ref()).map_err(problem)?,
         None => Vec::new(),
     };
     let (grammar, source) = match &body.grammar {
-        Some(text) => (jaog_to_scfg(text, &names)?, "jaog"),
+        Some(text) => (jaog_to_scfg(text, &names.unwrap_or_default())?, "jaog"),
         None if !corpus.is_empty() => {
             let mut rng = ChaCha8Rng::seed_from_u64(body.seed.unwrap_or(2013));
             (
