@@ -275,6 +275,32 @@ pub fn safe_relative_path(p: &str) -> Result<PathBuf, String> {
     Ok(out)
 }
 
+/// The one way to open a file that an uploaded file names: `relative` must
+/// pass [`safe_relative_path`], no part of it below `root` may be a link,
+/// and the file, once canonicalised, must still be under `root`. A path
+/// that does not exist yet is returned as it is (the caller says "missing").
+pub fn confine(root: &Path, relative: &str) -> Result<PathBuf, String> {
+    let rel = safe_relative_path(relative)?;
+    let mut at = root.to_path_buf();
+    for part in rel.components() {
+        at.push(part);
+        match std::fs::symlink_metadata(&at) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                return Err(format!("{relative:?} goes through a link"));
+            }
+            Ok(_) => {}
+            Err(_) => return Ok(at),
+        }
+    }
+    let base = root
+        .canonicalize()
+        .map_err(|e| format!("the upload's folder cannot be read: {e}"))?;
+    match at.canonicalize() {
+        Ok(real) if !real.starts_with(&base) => Err(format!("{relative:?} leaves the upload")),
+        _ => Ok(at),
+    }
+}
+
 /// Reads and checks a bundle directory or `.tar` file.
 pub fn read(path: &Path) -> Result<Bundle, BundleError> {
     let meta = std::fs::metadata(path)
@@ -398,13 +424,12 @@ impl Checker<'_> {
 
     /// Checks a manifest path and that the file exists; returns the file.
     fn file(&mut self, location: &str, relative: &str) -> Option<PathBuf> {
-        match safe_relative_path(relative) {
+        match confine(self.root, relative) {
             Err(m) => {
                 self.problem(location, m);
                 None
             }
-            Ok(rel) => {
-                let full = self.root.join(rel);
+            Ok(full) => {
                 if full.is_file() {
                     Some(full)
                 } else {
@@ -770,6 +795,30 @@ mod tests {
             "demonstrations[0].utterances[0].end_ms: ends at 100, before its start 500",
             "demonstrations[0].utterances[1].id: duplicate id",
             "demonstrations[0].alignments[0].utterance_id",
+        ] {
+            assert!(text.contains(needle), "{needle:?} not in {text}");
+        }
+    }
+
+    #[test]
+    fn a_bundle_folder_may_not_link_out() {
+        let outside = tempfile::tempdir().unwrap();
+        std::fs::write(outside.path().join("secret.db"), "x").unwrap();
+        let m = manifest(serde_json::json!([{
+            "id": "d1", "name": "demo",
+            "video": {"path": "media/v.webm", "media_type": "video/webm"},
+            "audio": {"path": "linked/a.wav", "media_type": "audio/wav"}
+        }]));
+        let dir = bundle_dir(&m, &[]);
+        std::fs::create_dir(dir.path().join("media")).unwrap();
+        let secret = outside.path().join("secret.db");
+        std::os::unix::fs::symlink(&secret, dir.path().join("media/v.webm")).unwrap();
+        std::fs::write(outside.path().join("a.wav"), "x").unwrap();
+        std::os::unix::fs::symlink(outside.path(), dir.path().join("linked")).unwrap();
+        let text = read(dir.path()).unwrap_err().to_string();
+        for needle in [
+            "video.path: \"media/v.webm\" goes through a link",
+            "audio.path: \"linked/a.wav\" goes through a link",
         ] {
             assert!(text.contains(needle), "{needle:?} not in {text}");
         }

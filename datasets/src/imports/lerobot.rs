@@ -19,7 +19,7 @@ use super::bad;
 use super::columns::{int_column, names_table, numeric_rows, read_parquet};
 use crate::bundle::{
     BundleError, BundleWriter, DemonstrationEntry, FORMAT, LabelEntry, Manifest, MediaEntry,
-    ProjectEntry, StreamEntry, UtteranceEntry, VERSION,
+    ProjectEntry, StreamEntry, UtteranceEntry, VERSION, confine,
 };
 use crate::streams::write_csv;
 use serde_json::Value;
@@ -74,6 +74,12 @@ fn template(t: &str, key: Option<&str>, chunk: i64, file: i64) -> String {
         .replace("{file_index:03d}", &format!("{file:03}"))
 }
 
+/// A file of the dataset named by `name` (a fixed name or one expanded from
+/// the header's templates), confined to the dataset's folder.
+fn dataset_file(dataset: &Path, name: &str) -> Result<PathBuf, BundleError> {
+    confine(dataset, name).map_err(|m| bad(name, m))
+}
+
 fn runs(values: &[i64], times: &[i64], frame_ms: i64) -> Vec<(i64, i64, i64)> {
     let mut out: Vec<(i64, i64, i64)> = Vec::new();
     for (i, &v) in values.iter().enumerate() {
@@ -95,7 +101,7 @@ pub fn to_bundle(
     ffmpeg: Option<&Path>,
 ) -> Result<(Manifest, Vec<String>), BundleError> {
     let mut notes = Vec::new();
-    let info_path = dataset.join("meta/info.json");
+    let info_path = dataset_file(dataset, "meta/info.json")?;
     let info: Value = serde_json::from_slice(
         &std::fs::read(&info_path)
             .map_err(|e| bad("meta/info.json", format!("cannot read: {e}")))?,
@@ -190,12 +196,12 @@ pub fn to_bundle(
         }
     }
     let tasks = names_table(
-        &dataset.join("meta/tasks.parquet"),
+        &dataset_file(dataset, "meta/tasks.parquet")?,
         "meta/tasks.parquet",
         "task_index",
         "task",
     )?;
-    let subtasks_path = dataset.join("meta/subtasks.parquet");
+    let subtasks_path = dataset_file(dataset, "meta/subtasks.parquet")?;
     let subtasks = if subtasks_path.is_file() {
         names_table(
             &subtasks_path,
@@ -209,15 +215,20 @@ pub fn to_bundle(
 
     // The episode table.
     let mut episode_files: Vec<PathBuf> = Vec::new();
-    let chunks = std::fs::read_dir(dataset.join("meta/episodes"))
+    let chunks = std::fs::read_dir(dataset_file(dataset, "meta/episodes")?)
         .map_err(|e| bad("meta/episodes", format!("cannot list: {e}")))?;
-    for chunk in chunks.flatten() {
+    // DirEntry::file_type does not follow links, so a linked chunk or file is skipped.
+    for chunk in chunks
+        .flatten()
+        .filter(|c| c.file_type().is_ok_and(|t| t.is_dir()))
+    {
         for file in std::fs::read_dir(chunk.path())
             .into_iter()
             .flatten()
             .flatten()
         {
-            if file.path().extension().is_some_and(|e| e == "parquet") {
+            let plain = file.file_type().is_ok_and(|t| t.is_file());
+            if plain && file.path().extension().is_some_and(|e| e == "parquet") {
                 episode_files.push(file.path());
             }
         }
@@ -331,7 +342,7 @@ pub fn to_bundle(
     let frame_ms = (1000.0 / fps).round() as i64;
     for (chunk, file) in data_files {
         let name = template(data_path, None, chunk, file);
-        let batches = read_parquet(&dataset.join(&name), &name)?;
+        let batches = read_parquet(&dataset_file(dataset, &name)?, &name)?;
         let mut rows: BTreeMap<i64, EpisodeRows> = BTreeMap::new();
         for batch in &batches {
             for f in &numeric {
@@ -497,7 +508,7 @@ pub fn to_bundle(
             let video = match (e.video, &first_video) {
                 (Some((chunk, file, from, to)), Some(key)) => {
                     let src_name = template(video_path, Some(key), chunk, file);
-                    let src = dataset.join(&src_name);
+                    let src = dataset_file(dataset, &src_name)?;
                     if !src.is_file() {
                         return Err(bad(
                             &src_name,

@@ -156,6 +156,52 @@ fn broken_lerobot_datasets_are_refused_with_where() {
     assert!(import_error(&dir).contains("meta/tasks.parquet"));
 }
 
+/// The header's path templates name files of the upload and nothing else:
+/// an absolute path, a `..` or a link out of the dataset is refused before
+/// anything is read (the probe copied the server's own database this way).
+#[test]
+fn lerobot_paths_are_confined_to_the_dataset() {
+    let data = tempfile::tempdir().unwrap();
+    let secret = data.path().join("secret.db");
+    std::fs::write(&secret, b"the server's database").unwrap();
+    let fake_video = data.path().join("v.mp4");
+    std::fs::write(&fake_video, b"x").unwrap();
+    let fresh = |name: &str| {
+        let dir = data.path().join(name);
+        write_dataset(&dir, Some(&fake_video));
+        dir
+    };
+    let dir = fresh("absolute_video");
+    let target = secret.display().to_string();
+    edit_info(&dir, |i| i["video_path"] = json!(target));
+    let e = import_error(&dir);
+    assert!(e.contains("is absolute"), "{e}");
+
+    let dir = fresh("parent_video");
+    edit_info(&dir, |i| i["video_path"] = json!("../secret.db"));
+    let e = import_error(&dir);
+    assert!(e.contains("leaves the bundle"), "{e}");
+
+    let dir = fresh("parent_data");
+    edit_info(&dir, |i| {
+        i["data_path"] = json!("data/../../secret.db{chunk_index:03d}{file_index:03d}")
+    });
+    let e = import_error(&dir);
+    assert!(e.contains("leaves the bundle"), "{e}");
+
+    let dir = fresh("linked_video");
+    std::os::unix::fs::symlink(&secret, dir.join("linked.mp4")).unwrap();
+    edit_info(&dir, |i| i["video_path"] = json!("linked.mp4"));
+    let e = import_error(&dir);
+    assert!(e.contains("goes through a link"), "{e}");
+
+    let dir = fresh("linked_folder");
+    std::fs::rename(dir.join("videos"), data.path().join("elsewhere")).unwrap();
+    std::os::unix::fs::symlink(data.path().join("elsewhere"), dir.join("videos")).unwrap();
+    let e = import_error(&dir);
+    assert!(e.contains("goes through a link"), "{e}");
+}
+
 const LABEL_STUDIO: &str = r#"[
   {"id": 7, "data": {"video": "/data/upload/1/fold.mp4", "name": "fold 1",
     "dialogue": [{"author": "teacher", "text": "fold the left sleeve", "start": 1.0, "end": 2.5},
