@@ -9,12 +9,20 @@
 //! their linguistic type's constraint. Tiers the header marks as derived
 //! (a `taskstudio:derived-tier` property, as our export writes for parse
 //! levels) are left out. No DTD is accepted (roxmltree refuses one), so no
-//! entity can expand or reach outside the file.
+//! entity can expand or reach outside the file; the nesting depth is
+//! measured ([`xml_depth`](super::xml_depth)) before roxmltree, which
+//! recurses, parses the text.
 
+use super::xml_depth::{self, MAX_XML_DEPTH};
 use super::{Segment, Tier, TranscriptError};
 use crate::export::documents::DERIVED_TIER_PROPERTY;
-use roxmltree::{Document, Node};
+use roxmltree::{Document, Node, ParsingOptions};
 use std::collections::HashMap;
+
+/// The most XML nodes (elements, runs of text, comments, processing
+/// instructions) a document may have; roxmltree stops reading past it. A
+/// 1.9 MB ELAN file has about 75,000.
+pub const MAX_XML_NODES: u32 = 1 << 21;
 
 fn line_of(doc: &Document, node: Node) -> usize {
     doc.text_pos_at(node.range().start).row as usize
@@ -106,12 +114,26 @@ struct Reference {
 
 /// Reads the tiers of an EAF document.
 pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
-    let doc = Document::parse(text).map_err(|e| {
-        let pos = e.pos();
-        TranscriptError {
-            line: pos.row as usize,
-            column: Some(pos.col as usize),
-            message: format!("not well-formed XML: {e}"),
+    // roxmltree recurses once per level of nesting: measure it first.
+    xml_depth::max_depth(text, MAX_XML_DEPTH)?;
+    let options = ParsingOptions {
+        allow_dtd: false,
+        nodes_limit: MAX_XML_NODES,
+    };
+    let doc = Document::parse_with_options(text, options).map_err(|e| match e {
+        roxmltree::Error::NodesLimitReached => TranscriptError::at(
+            1,
+            format!(
+                "the document has more than {MAX_XML_NODES} XML nodes, more than an ELAN file holds"
+            ),
+        ),
+        e => {
+            let pos = e.pos();
+            TranscriptError {
+                line: pos.row as usize,
+                column: Some(pos.col as usize),
+                message: format!("not well-formed XML: {e}"),
+            }
         }
     })?;
     let root = doc.root_element();

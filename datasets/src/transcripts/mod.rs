@@ -12,6 +12,7 @@ pub mod eaf;
 pub mod subtitles;
 pub mod textgrid;
 pub mod write;
+pub mod xml_depth;
 
 use serde::Serialize;
 

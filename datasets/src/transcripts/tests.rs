@@ -357,3 +357,59 @@ fn enormous_counts_in_a_textgrid_header_are_not_believed() {
     let tiers = TEXTGRID_LONG.replacen("size = 2", "size = 18446744073709551615", 1);
     assert!(parse(&tiers, Some(Format::TextGrid), None).is_err());
 }
+
+/// An EAF whose body nests `depth` `<a>` elements inside the root.
+fn nested_eaf(depth: usize) -> String {
+    format!(
+        "<?xml version=\"1.0\"?>\n<ANNOTATION_DOCUMENT>\n{}{}\n</ANNOTATION_DOCUMENT>\n",
+        "<a>".repeat(depth),
+        "</a>".repeat(depth)
+    )
+}
+
+#[test]
+fn deeply_nested_xml_is_refused_before_it_is_parsed() {
+    // 200,000 levels overflowed the stack inside roxmltree and took the
+    // whole process down.
+    let started = std::time::Instant::now();
+    let e = parse(&nested_eaf(200_000), Some(Format::Eaf), None).unwrap_err();
+    assert!(started.elapsed().as_secs() < 5, "{e}");
+    assert!(e.message.contains("nested"), "{e}");
+    // The root is level 1 (line 2); the first <a> too deep is level 65.
+    let first_too_deep = xml_depth::MAX_XML_DEPTH;
+    assert_eq!((e.line, e.column), (3, Some(3 * (first_too_deep - 1) + 1)));
+    // At the limit the document is read (it has no tiers).
+    let at_limit = nested_eaf(xml_depth::MAX_XML_DEPTH - 1);
+    assert!(
+        parse(&at_limit, Some(Format::Eaf), None)
+            .unwrap()
+            .tiers
+            .is_empty()
+    );
+}
+
+#[test]
+fn the_depth_pre_pass_skips_what_is_not_an_element() {
+    let depth = |text: &str| xml_depth::max_depth(text, 100).unwrap();
+    assert_eq!(depth(""), 0);
+    assert_eq!(depth("<a/>"), 1);
+    assert_eq!(depth("<a><b/><b></b></a>"), 2);
+    assert_eq!(depth("<a>\n<b x=\"/>\" y='>'><c/></b></a>"), 3);
+    assert_eq!(depth("<a><!-- <b><c><d> --></a>"), 1);
+    assert_eq!(depth("<a><![CDATA[<b><c>]]></a>"), 1);
+    assert_eq!(depth("<?xml version=\"1.0\"?><?pi <b><c> ?><a/>"), 1);
+    assert_eq!(
+        depth("<!DOCTYPE a [<!ENTITY x \"<b>\"> <!-- ' --> <!ELEMENT a ANY>]><a><b/></a>"),
+        2
+    );
+    assert_eq!(depth("<a><b></b><b><c/></b></a>"), 3);
+    // Unterminated constructs end the scan; roxmltree reports them.
+    assert_eq!(depth("<a><b><!-- <c><d><e>"), 2);
+    assert_eq!(depth("<a><b x=\"<c><d>"), 2);
+    let e = xml_depth::max_depth("<a>\n  <b><c/></b></a>", 2).unwrap_err();
+    assert_eq!((e.line, e.column), (2, Some(6)));
+    assert!(e.message.contains("at most 2"), "{e}");
+    // Columns count characters, not bytes.
+    let e = xml_depth::max_depth("<é><b><c/></b></é>", 2).unwrap_err();
+    assert_eq!((e.line, e.column), (1, Some(7)));
+}
