@@ -11,27 +11,45 @@
 //! levels) are left out. No DTD is accepted (roxmltree refuses one), so no
 //! entity can expand or reach outside the file; the nesting depth is
 //! measured ([`xml_depth`](super::xml_depth)) before roxmltree, which
-//! recurses, parses the text.
+//! recurses, parses the text. Reading is linear in the file's size.
 
 use super::xml_depth::{self, MAX_XML_DEPTH};
 use super::{Segment, Tier, TranscriptError};
 use crate::export::documents::DERIVED_TIER_PROPERTY;
 use roxmltree::{Document, Node, ParsingOptions};
-use std::collections::HashMap;
+use std::collections::{HashMap, VecDeque};
 
 /// The most XML nodes (elements, runs of text, comments, processing
 /// instructions) a document may have; roxmltree stops reading past it. A
 /// 1.9 MB ELAN file has about 75,000.
 pub const MAX_XML_NODES: u32 = 1 << 21;
 
-fn line_of(doc: &Document, node: Node) -> usize {
-    doc.text_pos_at(node.range().start).row as usize
+/// The line of a node: binary search over the offsets of the text's line
+/// breaks, counted once (roxmltree's `text_pos_at` rescans the text on
+/// every call), giving the same row it does.
+struct Lines(Vec<usize>);
+
+impl Lines {
+    fn new(text: &str) -> Lines {
+        Lines(
+            text.bytes()
+                .enumerate()
+                .filter(|&(_, b)| b == b'\n')
+                .map(|(i, _)| i)
+                .collect(),
+        )
+    }
+
+    fn of(&self, node: Node) -> usize {
+        let at = node.range().start;
+        1 + self.0.partition_point(|&n| n < at)
+    }
 }
 
-fn attr<'a>(doc: &Document, node: Node<'a, '_>, name: &str) -> Result<&'a str, TranscriptError> {
+fn attr<'a>(lines: &Lines, node: Node<'a, '_>, name: &str) -> Result<&'a str, TranscriptError> {
     node.attribute(name).ok_or_else(|| {
         TranscriptError::at(
-            line_of(doc, node),
+            lines.of(node),
             format!("<{}> has no {name} attribute", node.tag_name().name()),
         )
     })
@@ -42,12 +60,12 @@ fn child<'a, 'i>(node: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
 }
 
 /// Slot id → ms, interpolating the slots without a value.
-fn time_slots(doc: &Document, root: Node) -> Result<HashMap<String, i64>, TranscriptError> {
+fn time_slots(lines: &Lines, root: Node) -> Result<HashMap<String, i64>, TranscriptError> {
     let mut slots: Vec<(String, Option<i64>, usize)> = Vec::new();
     if let Some(order) = child(root, "TIME_ORDER") {
         for slot in order.children().filter(|c| c.has_tag_name("TIME_SLOT")) {
-            let line = line_of(doc, slot);
-            let id = attr(doc, slot, "TIME_SLOT_ID")?.to_string();
+            let line = lines.of(slot);
+            let id = attr(lines, slot, "TIME_SLOT_ID")?.to_string();
             let value = match slot.attribute("TIME_VALUE") {
                 Some(v) => Some(v.trim().parse::<i64>().map_err(|_| {
                     TranscriptError::at(
@@ -80,12 +98,18 @@ fn time_slots(doc: &Document, root: Node) -> Result<HashMap<String, i64>, Transc
         }
     }
     let mut out = HashMap::with_capacity(slots.len());
+    // known[next] is the first valued slot after the current one, so one
+    // pass finds the valued neighbours of every slot without a value.
+    let mut next = 0;
     for (i, (id, value, line)) in slots.iter().enumerate() {
+        while known.get(next).is_some_and(|k| k.0 <= i) {
+            next += 1;
+        }
         let ms = match value {
             Some(v) => *v,
             None => {
-                let before = known.iter().rev().find(|k| k.0 < i);
-                let after = known.iter().find(|k| k.0 > i);
+                let before = next.checked_sub(1).map(|k| &known[k]);
+                let after = known.get(next);
                 match (before, after) {
                     (Some(&(a, ta)), Some(&(b, tb))) => {
                         ta + ((tb - ta) as f64 * (i - a) as f64 / (b - a) as f64).round() as i64
@@ -136,10 +160,11 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
             }
         }
     })?;
+    let lines = Lines::new(doc.input_text());
     let root = doc.root_element();
     if !root.has_tag_name("ANNOTATION_DOCUMENT") {
         return Err(TranscriptError::at(
-            line_of(&doc, root),
+            lines.of(root),
             "the root element must be <ANNOTATION_DOCUMENT>",
         ));
     }
@@ -148,11 +173,11 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
         && units != "milliseconds"
     {
         return Err(TranscriptError::at(
-            line_of(&doc, header),
+            lines.of(header),
             format!("TIME_UNITS {units:?} is not supported (only milliseconds)"),
         ));
     }
-    let slots = time_slots(&doc, root)?;
+    let slots = time_slots(&lines, root)?;
     let types: std::collections::HashSet<&str> = root
         .children()
         .filter(|c| c.has_tag_name("LINGUISTIC_TYPE"))
@@ -169,12 +194,9 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
         })
         .collect();
     let slot = |node: Node, name: &str| -> Result<i64, TranscriptError> {
-        let id = attr(&doc, node, name)?;
+        let id = attr(&lines, node, name)?;
         slots.get(id).copied().ok_or_else(|| {
-            TranscriptError::at(
-                line_of(&doc, node),
-                format!("{name} {id:?} names no time slot"),
-            )
+            TranscriptError::at(lines.of(node), format!("{name} {id:?} names no time slot"))
         })
     };
     let mut tiers = Vec::new();
@@ -191,13 +213,13 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
             let Some(inner) = annotation.children().find(|c| c.is_element()) else {
                 continue;
             };
-            let line = line_of(&doc, inner);
+            let line = lines.of(inner);
             let value = child(inner, "ANNOTATION_VALUE")
                 .and_then(|v| v.text())
                 .unwrap_or("")
                 .trim()
                 .to_string();
-            let id = attr(&doc, inner, "ANNOTATION_ID")?.to_string();
+            let id = attr(&lines, inner, "ANNOTATION_ID")?.to_string();
             match inner.tag_name().name() {
                 "ALIGNABLE_ANNOTATION" => {
                     let (start, end) = (
@@ -220,7 +242,7 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
                 }
                 "REF_ANNOTATION" => references.push(Reference {
                     tier: t,
-                    parent: attr(&doc, inner, "ANNOTATION_REF")?.to_string(),
+                    parent: attr(&lines, inner, "ANNOTATION_REF")?.to_string(),
                     previous: inner.attribute("PREVIOUS_ANNOTATION").map(str::to_string),
                     id,
                     text: value,
@@ -235,7 +257,7 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
             }
         }
         tiers.push(Tier {
-            name: attr(&doc, tier, "TIER_ID")?.to_string(),
+            name: attr(&lines, tier, "TIER_ID")?.to_string(),
             parent: tier.attribute("PARENT_REF").map(str::to_string),
             constraint: tier
                 .attribute("LINGUISTIC_TYPE_REF")
@@ -251,7 +273,7 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
             && !tier_names.contains(parent)
         {
             return Err(TranscriptError::at(
-                line_of(&doc, tier),
+                lines.of(tier),
                 format!(
                     "tier {:?} names the parent tier {parent:?}, which the file does not have",
                     tier.attribute("TIER_ID").unwrap_or_default()
@@ -262,7 +284,7 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
             && !types.contains(kind)
         {
             return Err(TranscriptError::at(
-                line_of(&doc, tier),
+                lines.of(tier),
                 format!("LINGUISTIC_TYPE_REF {kind:?} names no <LINGUISTIC_TYPE>"),
             ));
         }
@@ -285,67 +307,105 @@ pub fn parse(text: &str) -> Result<Vec<Tier>, TranscriptError> {
 
 /// Gives reference annotations their times, parents first (a reference may
 /// point at another reference), sharing a parent's interval among a chain.
+/// Each parent's references are taken once, when its times are known, so
+/// the work is linear however long the chains of references are.
 fn resolve_references(
     tiers: &mut [Tier],
     times: &mut HashMap<String, (i64, i64)>,
-    mut pending: Vec<Reference>,
+    pending: Vec<Reference>,
 ) -> Result<(), TranscriptError> {
-    while !pending.is_empty() {
-        let (ready, waiting): (Vec<Reference>, Vec<Reference>) = pending
-            .into_iter()
-            .partition(|r| times.contains_key(&r.parent));
-        if ready.is_empty() {
-            let r = &waiting[0];
-            return Err(TranscriptError::at(
-                r.line,
-                format!(
-                    "ANNOTATION_REF {:?} of {} names no annotation (or a cycle)",
-                    r.parent, r.id
-                ),
-            ));
+    // The references to each parent (file order), and the parents in the
+    // order the file first refers to them.
+    let mut by_parent: HashMap<String, Vec<(usize, Reference)>> = HashMap::new();
+    let mut parents = Vec::new();
+    for (i, r) in pending.into_iter().enumerate() {
+        let children = by_parent.entry(r.parent.clone()).or_default();
+        if children.is_empty() {
+            parents.push(r.parent.clone());
         }
-        let mut by_parent: HashMap<String, Vec<Reference>> = HashMap::new();
-        for r in ready {
-            by_parent.entry(r.parent.clone()).or_default().push(r);
-        }
-        for (parent, mut chain) in by_parent {
-            order_chain(&mut chain);
-            let (start, end) = times[&parent];
-            let n = chain.len() as i64;
-            for (i, r) in chain.into_iter().enumerate() {
-                let i = i as i64;
-                let (s, e) = (
-                    start + (end - start) * i / n,
-                    start + (end - start) * (i + 1) / n,
-                );
-                times.insert(r.id.clone(), (s, e));
-                tiers[r.tier].segments.push(Segment {
-                    start_ms: s,
-                    end_ms: e,
-                    text: r.text,
-                    speaker: String::new(),
-                });
-            }
-        }
-        pending = waiting;
+        children.push((i, r));
     }
-    Ok(())
+    let mut ready: VecDeque<String> = parents
+        .into_iter()
+        .filter(|p| times.contains_key(p))
+        .collect();
+    while let Some(parent) = ready.pop_front() {
+        let Some(chain) = by_parent.remove(&parent) else {
+            continue;
+        };
+        let chain = order_chain(chain.into_iter().map(|(_, r)| r).collect());
+        let (start, end) = times[&parent];
+        let n = chain.len() as i64;
+        for (i, r) in chain.into_iter().enumerate() {
+            let i = i as i64;
+            let (s, e) = (
+                start + (end - start) * i / n,
+                start + (end - start) * (i + 1) / n,
+            );
+            times.insert(r.id.clone(), (s, e));
+            tiers[r.tier].segments.push(Segment {
+                start_ms: s,
+                end_ms: e,
+                text: r.text,
+                speaker: String::new(),
+            });
+            ready.push_back(r.id);
+        }
+    }
+    // What is left names no annotation with times, or is in a cycle.
+    let first = by_parent.into_values().flatten().min_by_key(|&(i, _)| i);
+    match first {
+        None => Ok(()),
+        Some((_, r)) => Err(TranscriptError::at(
+            r.line,
+            format!(
+                "ANNOTATION_REF {:?} of {} names no annotation (or a cycle)",
+                r.parent, r.id
+            ),
+        )),
+    }
 }
 
 /// Orders references to one parent by their PREVIOUS_ANNOTATION chain (the
-/// file's order where the chain says nothing).
-fn order_chain(chain: &mut Vec<Reference>) {
-    let mut ordered: Vec<Reference> = Vec::with_capacity(chain.len());
-    let mut previous: Option<String> = None;
-    while !chain.is_empty() {
-        let next = chain
-            .iter()
-            .position(|r| r.previous == previous)
-            .or_else(|| chain.iter().position(|r| r.previous.is_none()))
-            .unwrap_or(0);
-        let r = chain.remove(next);
-        previous = Some(r.id.clone());
-        ordered.push(r);
+/// file's order where the chain says nothing): after each reference comes
+/// the first one naming it as previous, else the first naming none, else
+/// the first left. Linear: each reference waits in one queue.
+fn order_chain(chain: Vec<Reference>) -> Vec<Reference> {
+    let n = chain.len();
+    let mut after: HashMap<&str, VecDeque<usize>> = HashMap::new();
+    let mut heads = VecDeque::new();
+    for (i, r) in chain.iter().enumerate() {
+        match &r.previous {
+            Some(p) => after.entry(p.as_str()).or_default().push_back(i),
+            None => heads.push_back(i),
+        }
     }
-    *chain = ordered;
+    let mut taken = vec![false; n];
+    // The first reference of a queue not yet taken (taken ones are dropped).
+    let first = |queue: &mut VecDeque<usize>, taken: &[bool]| {
+        while queue.front().is_some_and(|&i| taken[i]) {
+            queue.pop_front();
+        }
+        queue.front().copied()
+    };
+    let (mut order, mut previous, mut first_left) = (Vec::with_capacity(n), None, 0);
+    for _ in 0..n {
+        let next = previous
+            .and_then(|p: usize| {
+                let queue = after.get_mut(chain[p].id.as_str())?;
+                first(queue, &taken)
+            })
+            .or_else(|| first(&mut heads, &taken))
+            .unwrap_or_else(|| {
+                while taken[first_left] {
+                    first_left += 1;
+                }
+                first_left
+            });
+        taken[next] = true;
+        order.push(next);
+        previous = Some(next);
+    }
+    let mut slots: Vec<Option<Reference>> = chain.into_iter().map(Some).collect();
+    order.into_iter().filter_map(|i| slots[i].take()).collect()
 }

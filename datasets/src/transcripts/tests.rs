@@ -413,3 +413,81 @@ fn the_depth_pre_pass_skips_what_is_not_an_element() {
     let e = xml_depth::max_depth("<é><b><c/></b></é>", 2).unwrap_err();
     assert_eq!((e.line, e.column), (1, Some(7)));
 }
+
+/// An ELAN file of `n` utterances whose every other time slot has no value,
+/// a tier of `n` references each naming the one before as its parent, and
+/// `words` subdivisions of the first utterance listed last to first.
+fn large_eaf(n: usize, words: usize) -> String {
+    let mut slots = String::new();
+    let mut speech = String::new();
+    let mut chain = String::new();
+    for i in 0..n {
+        slots += &format!(
+            "        <TIME_SLOT TIME_SLOT_ID=\"ts{}\" TIME_VALUE=\"{}\"/>\n        <TIME_SLOT TIME_SLOT_ID=\"ts{}\"/>\n",
+            2 * i,
+            1000 * i,
+            2 * i + 1
+        );
+        speech += &format!(
+            "        <ANNOTATION>\n            <ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a{i}\" TIME_SLOT_REF1=\"ts{}\" TIME_SLOT_REF2=\"ts{}\">\n                <ANNOTATION_VALUE>utterance {i}</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n",
+            2 * i,
+            2 * i + 1
+        );
+        let parent = if i == 0 {
+            "a0".to_string()
+        } else {
+            format!("r{}", i - 1)
+        };
+        chain += &format!(
+            "        <ANNOTATION>\n            <REF_ANNOTATION ANNOTATION_ID=\"r{i}\" ANNOTATION_REF=\"{parent}\">\n                <ANNOTATION_VALUE>note {i}</ANNOTATION_VALUE>\n            </REF_ANNOTATION>\n        </ANNOTATION>\n"
+        );
+    }
+    let mut parts = String::new();
+    for i in (0..words).rev() {
+        let previous = match i {
+            0 => String::new(),
+            _ => format!(" PREVIOUS_ANNOTATION=\"w{}\"", i - 1),
+        };
+        parts += &format!(
+            "        <ANNOTATION>\n            <REF_ANNOTATION ANNOTATION_ID=\"w{i}\" ANNOTATION_REF=\"a1\"{previous}>\n                <ANNOTATION_VALUE>w{i}</ANNOTATION_VALUE>\n            </REF_ANNOTATION>\n        </ANNOTATION>\n"
+        );
+    }
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ANNOTATION_DOCUMENT FORMAT=\"3.0\" VERSION=\"3.0\">\n    <HEADER MEDIA_FILE=\"\" TIME_UNITS=\"milliseconds\"/>\n    <TIME_ORDER>\n{slots}    </TIME_ORDER>\n    <TIER LINGUISTIC_TYPE_REF=\"utterance\" TIER_ID=\"speech\">\n{speech}    </TIER>\n    <TIER LINGUISTIC_TYPE_REF=\"note\" PARENT_REF=\"speech\" TIER_ID=\"notes\">\n{chain}    </TIER>\n    <TIER LINGUISTIC_TYPE_REF=\"words\" PARENT_REF=\"speech\" TIER_ID=\"words\">\n{parts}    </TIER>\n    <LINGUISTIC_TYPE LINGUISTIC_TYPE_ID=\"utterance\" TIME_ALIGNABLE=\"true\"/>\n    <LINGUISTIC_TYPE CONSTRAINTS=\"Symbolic_Association\" LINGUISTIC_TYPE_ID=\"note\" TIME_ALIGNABLE=\"false\"/>\n    <LINGUISTIC_TYPE CONSTRAINTS=\"Symbolic_Subdivision\" LINGUISTIC_TYPE_ID=\"words\" TIME_ALIGNABLE=\"false\"/>\n</ANNOTATION_DOCUMENT>\n"
+    )
+}
+
+#[test]
+fn a_large_elan_file_is_read_in_linear_time() {
+    // Lines were found by rescanning the text, slots interpolated by
+    // scanning every slot, references resolved a generation per pass over
+    // all of them: 1.7 MB took 40 s of a worker.
+    let (n, words) = (3_000, 1_000);
+    let text = large_eaf(n, words);
+    assert!(text.len() > 1_600_000, "{} bytes", text.len());
+    let started = std::time::Instant::now();
+    let t = parse(&text, Some(Format::Eaf), None).unwrap();
+    let took = started.elapsed();
+    assert!(took.as_secs_f64() < 5.0, "took {took:?}");
+    let speech = &t.tiers[0].segments;
+    assert_eq!(speech.len(), n);
+    assert_eq!((speech[7].start_ms, speech[7].end_ms), (7000, 7500));
+    // The last slot has no valued slot after it: it takes the one before.
+    let last = 1000 * (n as i64 - 1);
+    assert_eq!((speech[n - 1].start_ms, speech[n - 1].end_ms), (last, last));
+    let notes = &t.tiers[1].segments;
+    assert_eq!(notes.len(), n);
+    assert!(notes.iter().all(|s| (s.start_ms, s.end_ms) == (0, 500)));
+    // a1 (1000–1500 ms) shared out in chain order, not file order.
+    let parts = &t.tiers[2].segments;
+    assert_eq!(parts.len(), words);
+    assert_eq!(parts[0].text, "w0");
+    assert_eq!(parts[words - 1].text, format!("w{}", words - 1));
+    assert_eq!((parts[0].start_ms, parts[words - 1].end_ms), (1000, 1500));
+    // An error found late in a large file still has its line.
+    let last_ref = "TIME_SLOT_REF2=\"ts5999\"";
+    let broken = text.replacen(last_ref, "TIME_SLOT_REF2=\"ts99999\"", 1);
+    let e = parse(&broken, Some(Format::Eaf), None).unwrap_err();
+    let line = 1 + text[..text.find(last_ref).unwrap()].matches('\n').count();
+    assert_eq!(e.line, line, "{e}");
+}
