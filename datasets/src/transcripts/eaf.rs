@@ -14,7 +14,7 @@
 //! recurses, parses the text. Reading is linear in the file's size.
 
 use super::xml_depth::{self, MAX_XML_DEPTH};
-use super::{Segment, Tier, TranscriptError};
+use super::{Segment, Tier, TranscriptError, check_time};
 use crate::export::documents::DERIVED_TIER_PROPERTY;
 use roxmltree::{Document, Node, ParsingOptions};
 use std::collections::{HashMap, VecDeque};
@@ -67,12 +67,15 @@ fn time_slots(lines: &Lines, root: Node) -> Result<HashMap<String, i64>, Transcr
             let line = lines.of(slot);
             let id = attr(lines, slot, "TIME_SLOT_ID")?.to_string();
             let value = match slot.attribute("TIME_VALUE") {
-                Some(v) => Some(v.trim().parse::<i64>().map_err(|_| {
-                    TranscriptError::at(
-                        line,
-                        format!("TIME_VALUE {v:?} is not a whole number of ms"),
-                    )
-                })?),
+                Some(v) => {
+                    let ms = v.trim().parse::<i64>().map_err(|_| {
+                        TranscriptError::at(
+                            line,
+                            format!("TIME_VALUE {v:?} is not a whole number of ms"),
+                        )
+                    })?;
+                    Some(check_time(ms.into(), line, &format!("TIME_VALUE {v:?}"))?)
+                }
                 None => None,
             };
             slots.push((id, value, line));
@@ -111,6 +114,8 @@ fn time_slots(lines: &Lines, root: Node) -> Result<HashMap<String, i64>, Transcr
                 let before = next.checked_sub(1).map(|k| &known[k]);
                 let after = known.get(next);
                 match (before, after) {
+                    // Both within ±MAX_TIME_MS, so neither the difference
+                    // nor the result can overflow.
                     (Some(&(a, ta)), Some(&(b, tb))) => {
                         ta + ((tb - ta) as f64 * (i - a) as f64 / (b - a) as f64).round() as i64
                     }
@@ -335,13 +340,9 @@ fn resolve_references(
         };
         let chain = order_chain(chain.into_iter().map(|(_, r)| r).collect());
         let (start, end) = times[&parent];
-        let n = chain.len() as i64;
+        let n = chain.len();
         for (i, r) in chain.into_iter().enumerate() {
-            let i = i as i64;
-            let (s, e) = (
-                start + (end - start) * i / n,
-                start + (end - start) * (i + 1) / n,
-            );
+            let (s, e) = (share(start, end, i, n), share(start, end, i + 1, n));
             times.insert(r.id.clone(), (s, e));
             tiers[r.tier].segments.push(Segment {
                 start_ms: s,
@@ -364,6 +365,17 @@ fn resolve_references(
             ),
         )),
     }
+}
+
+/// Where the `i`th of `n` equal parts of `[start, end]` begins, in exact
+/// arithmetic (`(end - start) * i` overflows i64 for long intervals cut
+/// into many parts).
+fn share(start: i64, end: i64, i: usize, n: usize) -> i64 {
+    let (start, end) = (i128::from(start), i128::from(end));
+    let (i, n) = (i as i128, n as i128);
+    let at = start + (end - start) * i / n;
+    // Between start and end, so it fits.
+    i64::try_from(at).unwrap_or(i64::MAX)
 }
 
 /// Orders references to one parent by their PREVIOUS_ANNOTATION chain (the

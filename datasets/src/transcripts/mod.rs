@@ -234,9 +234,35 @@ pub fn parse(
     Ok(Transcript { format, tiers })
 }
 
-/// Seconds (as Praat and ELAN write them) to whole milliseconds.
-fn seconds_to_ms(s: f64) -> i64 {
-    (s * 1000.0).round() as i64
+/// The latest time (and, negated, the earliest) a transcript may give, in
+/// ms: 2^53, about 285,000 years, so every time is exact in a JSON number
+/// (an f64) and the difference of two times cannot overflow an i64.
+pub const MAX_TIME_MS: i64 = 1 << 53;
+
+/// `ms` as a time, or an error at `line` naming `what` (the time as the
+/// file wrote it) when it lies beyond ±[`MAX_TIME_MS`]. Callers compute in
+/// i128, so nothing wraps before the check.
+fn check_time(ms: i128, line: usize, what: &str) -> Result<i64, TranscriptError> {
+    if ms.unsigned_abs() > u128::from(MAX_TIME_MS.unsigned_abs()) {
+        return Err(TranscriptError::at(
+            line,
+            format!("{what} is out of range: times are at most {MAX_TIME_MS} ms"),
+        ));
+    }
+    Ok(ms as i64)
+}
+
+/// Seconds (as Praat writes them) to whole milliseconds, or an error at
+/// `line` beyond ±[`MAX_TIME_MS`].
+fn seconds_to_ms(s: f64, line: usize) -> Result<i64, TranscriptError> {
+    let ms = (s * 1000.0).round();
+    if !ms.is_finite() || ms.abs() > MAX_TIME_MS as f64 {
+        return Err(TranscriptError::at(
+            line,
+            format!("the time {s} s is out of range: times are at most {MAX_TIME_MS} ms"),
+        ));
+    }
+    Ok(ms as i64)
 }
 
 #[cfg(test)]

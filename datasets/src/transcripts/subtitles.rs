@@ -2,7 +2,7 @@
 //! an end and text. Both become one tier, "utterances"; WebVTT's `<v Name>`
 //! voice tag becomes the speaker, other markup is dropped.
 
-use super::{Segment, Tier, TranscriptError};
+use super::{Segment, Tier, TranscriptError, check_time};
 
 /// The blocks of a file (runs of non-blank lines), each with the 1-based
 /// line number of its first line.
@@ -24,7 +24,9 @@ fn blocks(text: &str) -> Vec<(usize, Vec<&str>)> {
     out
 }
 
-/// `[hh:]mm:ss.mmm` (WebVTT) or `hh:mm:ss,mmm` (SRT) in milliseconds.
+/// `[hh:]mm:ss.mmm` (WebVTT) or `hh:mm:ss,mmm` (SRT) in milliseconds; hours
+/// too many for a time ([`MAX_TIME_MS`](super::MAX_TIME_MS)) are an error,
+/// not a wrapped number.
 fn timestamp(s: &str, line: usize, decimal: char) -> Result<i64, TranscriptError> {
     let bad = || {
         let example = if decimal == ',' {
@@ -42,24 +44,32 @@ fn timestamp(s: &str, line: usize, decimal: char) -> Result<i64, TranscriptError
         return Err(bad());
     }
     let parts: Vec<&str> = clock.split(':').collect();
-    let digits = |p: &str, exact: bool| {
-        let ok = !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()) && (!exact || p.len() == 2);
-        ok.then(|| p.parse::<i64>().ok()).flatten()
+    let two_digits = |p: &str| {
+        let ok = p.len() == 2 && p.bytes().all(|b| b.is_ascii_digit());
+        ok.then(|| p.parse::<i128>().ok()).flatten()
     };
     let (h, m, sec) = match parts.as_slice() {
-        [m, s] if decimal == '.' => (0, digits(m, true), digits(s, true)),
-        [h, m, s] => (
-            digits(h, false).ok_or_else(bad)?,
-            digits(m, true),
-            digits(s, true),
-        ),
+        [m, s] if decimal == '.' => (0, two_digits(m), two_digits(s)),
+        [h, m, s] => {
+            if h.is_empty() || !h.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(bad());
+            }
+            // More digits than an i128 holds are out of range all the same.
+            let h = h.parse::<i128>().unwrap_or(i128::MAX);
+            (h, two_digits(m), two_digits(s))
+        }
         _ => return Err(bad()),
     };
     let (m, sec) = (m.ok_or_else(bad)?, sec.ok_or_else(bad)?);
     if m >= 60 || sec >= 60 {
         return Err(bad());
     }
-    Ok(((h * 60 + m) * 60 + sec) * 1000 + millis.parse::<i64>().map_err(|_| bad())?)
+    let millis: i128 = millis.parse().map_err(|_| bad())?;
+    let ms = h
+        .checked_mul(3_600_000)
+        .and_then(|h| h.checked_add((m * 60 + sec) * 1000 + millis))
+        .unwrap_or(i128::MAX);
+    check_time(ms, line, &format!("timestamp {s:?}"))
 }
 
 /// `start --> end [settings]`.

@@ -491,3 +491,55 @@ fn a_large_elan_file_is_read_in_linear_time() {
     let line = 1 + text[..text.find(last_ref).unwrap()].matches('\n').count();
     assert_eq!(e.line, line, "{e}");
 }
+
+#[test]
+fn times_out_of_range_are_errors_that_name_the_line() {
+    // 99999999999 h is 3.6e17 ms, past MAX_TIME_MS; 10^15 h overflowed
+    // an i64 (a panic in debug builds, a wrapped time in release).
+    let huge = "9".repeat(45);
+    for hours in ["99999999999", "999999999999999", huge.as_str()] {
+        let srt = format!(
+            "1\n00:00:01,000 --> 00:00:02,000\na\n\n2\n{hours}:00:00,000 --> {hours}:00:01,000\nb\n"
+        );
+        let e = parse(&srt, Some(Format::Srt), None).unwrap_err();
+        assert_eq!(e.line, 6, "{e}");
+        assert!(e.message.contains("out of range"), "{e}");
+        let vtt = format!("WEBVTT\n\n{hours}:00:00.000 --> {hours}:00:01.000\nb\n");
+        let e = parse(&vtt, Some(Format::Vtt), None).unwrap_err();
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.message.contains("out of range"), "{e}");
+    }
+    let h = MAX_TIME_MS / 3_600_000;
+    let latest = format!("1\n{h}:00:00,000 --> {h}:00:01,000\nlate\n");
+    let s = &parse(&latest, Some(Format::Srt), None).unwrap().tiers[0].segments[0];
+    assert_eq!(s.end_ms, h * 3_600_000 + 1000);
+
+    let value = EAF.replace("TIME_VALUE=\"4000\"", "TIME_VALUE=\"9223372036854775807\"");
+    let e = parse(&value, None, None).unwrap_err();
+    assert_eq!(e.line, 10, "{e}");
+    assert!(e.message.contains("out of range"), "{e}");
+    // The longest interval cut into many parts: (end - start) * i
+    // overflowed an i64.
+    let parts: String = (0..3000)
+        .map(|i| format!("<ANNOTATION><REF_ANNOTATION ANNOTATION_ID=\"p{i}\" ANNOTATION_REF=\"a2\"><ANNOTATION_VALUE>p</ANNOTATION_VALUE></REF_ANNOTATION></ANNOTATION>\n"))
+        .collect();
+    let wide = EAF
+        .replace("TIME_VALUE=\"1000\"", "TIME_VALUE=\"0\"")
+        .replace("TIME_VALUE=\"4000\"", &format!("TIME_VALUE=\"{MAX_TIME_MS}\""))
+        .replace(
+            "<TIER LINGUISTIC_TYPE_REF=\"words\" PARENT_REF=\"speech\" TIER_ID=\"words\">\n",
+            &format!(
+                "<TIER LINGUISTIC_TYPE_REF=\"words\" PARENT_REF=\"speech\" TIER_ID=\"words\">\n{parts}"
+            ),
+        );
+    let t = parse(&wide, None, None).unwrap();
+    let words = &t.tiers[2].segments;
+    assert_eq!(words.len(), 3002);
+    assert!(words.windows(2).all(|w| w[0].end_ms <= w[1].start_ms));
+    assert_eq!(words.last().unwrap().end_ms, MAX_TIME_MS);
+
+    let far = TEXTGRID_SHORT.replace("3.0005\n4.5\n\"in half\"", "3.0005\n1e300\n\"in half\"");
+    let e = parse(&far, None, None).unwrap_err();
+    assert_eq!(e.line, 19, "{e}");
+    assert!(e.message.contains("out of range"), "{e}");
+}

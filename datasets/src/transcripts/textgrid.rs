@@ -250,8 +250,8 @@ fn read(r: &mut Reader) -> Result<Vec<Tier>, TranscriptError> {
             }
             if !label.trim().is_empty() {
                 segments.push(Segment {
-                    start_ms: seconds_to_ms(start),
-                    end_ms: seconds_to_ms(end),
+                    start_ms: seconds_to_ms(start, line)?,
+                    end_ms: seconds_to_ms(end, line)?,
                     text: label.trim().to_string(),
                     speaker: String::new(),
                 });
