@@ -21,7 +21,8 @@ use std::collections::{HashMap, VecDeque};
 
 /// The most XML nodes (elements, runs of text, comments, processing
 /// instructions) a document may have; roxmltree stops reading past it. A
-/// 1.9 MB ELAN file has about 75,000.
+/// 1.9 MB ELAN file has about 75,000, so a real file of
+/// [`MAX_TRANSCRIPT_BYTES`](super::MAX_TRANSCRIPT_BYTES) stays well under.
 pub const MAX_XML_NODES: u32 = 1 << 21;
 
 /// The line of a node: binary search over the offsets of the text's line

@@ -5,6 +5,14 @@
 //! (and column where known) of the offending text, and nothing is returned
 //! on error, so an import either takes the whole file or none of it.
 //!
+//! Every reader is bounded before it allocates or recurses: a file over
+//! [`MAX_TRANSCRIPT_BYTES`] is refused unread, XML nested deeper than
+//! [`xml_depth::MAX_XML_DEPTH`] is refused before roxmltree (which
+//! recurses) sees it, an ELAN document may have at most
+//! [`eaf::MAX_XML_NODES`] nodes, a count in a header reserves no more than
+//! the file could hold, and a time beyond ±[`MAX_TIME_MS`] is an error at
+//! its line, never a wrapped number.
+//!
 //! [`Transcript::split`] decides which tier holds the utterances and which
 //! are label tiers; the server turns the result into rows in one transaction.
 
@@ -65,6 +73,21 @@ impl Format {
         let ext = file_name?.rsplit_once('.')?.1.to_ascii_lowercase();
         Format::from_name(&ext).ok().flatten()
     }
+}
+
+/// The largest transcript read, in bytes (of the file, and of its text as
+/// UTF-8): a long session in ELAN takes a few megabytes. A larger file is
+/// refused before it is decoded or parsed.
+pub const MAX_TRANSCRIPT_BYTES: usize = 16 << 20;
+
+fn too_large(bytes: usize) -> TranscriptError {
+    TranscriptError::at(
+        1,
+        format!(
+            "the transcript is {bytes} bytes; at most {MAX_TRANSCRIPT_BYTES} ({} MiB) are read",
+            MAX_TRANSCRIPT_BYTES >> 20
+        ),
+    )
 }
 
 /// Where and why a file was rejected.
@@ -181,6 +204,9 @@ impl Transcript {
 /// Reads `bytes` as text: UTF-8 (with or without a byte-order mark) or
 /// UTF-16 with a byte-order mark (Praat writes UTF-16 when a file needs it).
 pub fn decode_text(bytes: &[u8]) -> Result<String, TranscriptError> {
+    if bytes.len() > MAX_TRANSCRIPT_BYTES {
+        return Err(too_large(bytes.len()));
+    }
     let utf16 = |be: bool| -> Result<String, TranscriptError> {
         let units: Vec<u16> = bytes[2..]
             .chunks(2)
@@ -217,6 +243,9 @@ pub fn parse(
     format: Option<Format>,
     file_name: Option<&str>,
 ) -> Result<Transcript, TranscriptError> {
+    if text.len() > MAX_TRANSCRIPT_BYTES {
+        return Err(too_large(text.len()));
+    }
     let format = format
         .or_else(|| Format::detect(text, file_name))
         .ok_or_else(|| {

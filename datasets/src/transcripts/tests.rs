@@ -543,3 +543,22 @@ fn times_out_of_range_are_errors_that_name_the_line() {
     assert_eq!(e.line, 19, "{e}");
     assert!(e.message.contains("out of range"), "{e}");
 }
+
+#[test]
+fn oversize_transcripts_are_refused_before_they_are_read() {
+    let big = vec![b'\n'; MAX_TRANSCRIPT_BYTES + 1];
+    let e = decode_text(&big).unwrap_err();
+    assert!(e.message.contains("at most"), "{e}");
+    let text = format!("WEBVTT\n{}", " ".repeat(MAX_TRANSCRIPT_BYTES));
+    let e = parse(&text, None, None).unwrap_err();
+    assert_eq!(e.line, 1);
+    assert!(e.message.contains("at most"), "{e}");
+    // Under the size bound, an ELAN file may still not have more nodes
+    // than eaf::MAX_XML_NODES.
+    let crowded = format!(
+        "<ANNOTATION_DOCUMENT>{}</ANNOTATION_DOCUMENT>",
+        "<a/>".repeat(eaf::MAX_XML_NODES as usize)
+    );
+    let e = parse(&crowded, Some(Format::Eaf), None).unwrap_err();
+    assert!(e.message.contains("nodes"), "{e}");
+}

@@ -214,7 +214,8 @@ fn read(r: &mut Reader) -> Result<Vec<Tier>, TranscriptError> {
         }
     }
     let n_tiers = r.count("the number of tiers")?;
-    let mut tiers = Vec::with_capacity(n_tiers);
+    // The count is the file's claim: reserve no more than its tokens could hold.
+    let mut tiers = Vec::with_capacity(n_tiers.min(r.tokens.len() - r.at));
     for _ in 0..n_tiers {
         let class_line = r.line();
         let class = r.text("the tier class")?;
