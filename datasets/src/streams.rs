@@ -5,6 +5,10 @@ use serde::Deserialize;
 use std::fmt;
 use taskstudio_learn::Samples;
 
+/// The most values a stream's sample may have (its dimension), in CSV and
+/// JSON alike; LeRobot's import takes the same bound.
+pub const MAX_STREAM_DIM: usize = 100_000;
+
 /// A malformed stream or bundle file, located as precisely as the format allows.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FormatError {
@@ -131,6 +135,15 @@ pub fn parse_csv(data: &[u8]) -> Result<ParsedStream, FormatError> {
             "the header names no value columns after t_ms",
         ));
     }
+    if schema.len() > MAX_STREAM_DIM {
+        return Err(FormatError::at_line(
+            1,
+            format!(
+                "the header names {} value columns; at most {MAX_STREAM_DIM} are read",
+                schema.len()
+            ),
+        ));
+    }
     let mut samples = Samples::new(schema.len());
     let mut row = Vec::with_capacity(schema.len());
     let mut last_t: Option<i64> = None;
@@ -222,6 +235,12 @@ pub fn parse_json(data: &[u8]) -> Result<ParsedStream, FormatError> {
             "samples need at least one value",
         ));
     }
+    if dim > MAX_STREAM_DIM {
+        return Err(FormatError::in_field(
+            if s.dim.is_some() { "dim" } else { "values" },
+            format!("{dim} values per sample; at most {MAX_STREAM_DIM} are read"),
+        ));
+    }
     if let Some(schema) = &s.schema
         && schema.len() != dim
     {
@@ -231,7 +250,9 @@ pub fn parse_json(data: &[u8]) -> Result<ParsedStream, FormatError> {
         ));
     }
     let mut samples = Samples::new(dim);
-    let mut row = Vec::with_capacity(dim);
+    // `dim` may be only the body's claim: the row grows with the values
+    // actually read (and a row of another length is refused below).
+    let mut row = Vec::new();
     for (i, (t, values)) in s.t_ms.iter().zip(&s.values).enumerate() {
         if values.len() != dim {
             return Err(FormatError::in_field(
@@ -348,5 +369,29 @@ mod tests {
         .unwrap();
         assert_eq!(ok.samples.len(), 2);
         assert_eq!(ok.kind.as_deref(), Some("states"));
+    }
+
+    #[test]
+    fn a_claimed_dimension_reserves_nothing() {
+        // `dim` is the body's claim: reserving a row of 10^15 values
+        // aborted the process (allocation failure) before any row was read.
+        for rows in [
+            r#""t_ms": [0], "values": [[1]]"#,
+            r#""t_ms": [], "values": []"#,
+        ] {
+            let body = format!(r#"{{"dim": 1000000000000000, {rows}}}"#);
+            let e = parse_json(body.as_bytes()).unwrap_err();
+            assert_eq!(e.field.as_deref(), Some("dim"), "{e}");
+        }
+        let claim = format!(r#"{{"dim": {MAX_STREAM_DIM}, "t_ms": [0], "values": [[1]]}}"#);
+        let e = parse_json(claim.as_bytes()).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("values[0]"), "{e}");
+        let wide = format!(
+            "t_ms{}\n0{}\n",
+            ",a".repeat(MAX_STREAM_DIM + 1),
+            ",1".repeat(MAX_STREAM_DIM + 1)
+        );
+        let e = parse_csv(wide.as_bytes()).unwrap_err();
+        assert_eq!(e.line, Some(1), "{e}");
     }
 }
