@@ -58,6 +58,19 @@ pub struct Job {
     pub finished_at: Option<DateTime<Utc>>,
 }
 
+/// How many times a job that was running when the server stopped goes back
+/// in the queue; the next time it fails (so a job that crashes the server
+/// cannot bring it down again on every start).
+pub const MAX_JOB_RESTARTS: i64 = 3;
+
+/// What [`Store::requeue_interrupted_jobs`] did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Requeued {
+    pub requeued: Vec<String>,
+    /// Jobs that had been re-queued [`MAX_JOB_RESTARTS`] times already.
+    pub failed: Vec<String>,
+}
+
 /// What to queue.
 #[derive(Debug, Clone, Default)]
 pub struct NewJob {
@@ -311,16 +324,36 @@ impl Store {
     }
 
     /// At start-up: jobs left running by a process that died go back to the
-    /// queue (their work is redone from the start). Returns their ids.
-    pub async fn requeue_interrupted_jobs(&self) -> Result<Vec<String>> {
-        let rows: Vec<(String,)> = sqlx::query_as(
+    /// queue (their work is redone from the start), at most
+    /// [`MAX_JOB_RESTARTS`] times each; after that they fail with the reason.
+    pub async fn requeue_interrupted_jobs(&self) -> Result<Requeued> {
+        let failed: Vec<(String,)> = sqlx::query_as(
+            "UPDATE job SET status = 'failed', finished_at = ?1, error = ?2, message = ?2,
+                    log = log || ?3
+             WHERE status = 'running' AND restarts >= ?4 RETURNING id",
+        )
+        .bind(now())
+        .bind(format!(
+            "the server stopped {} times while this job ran; it is not re-queued again",
+            MAX_JOB_RESTARTS + 1
+        ))
+        .bind(log_line(
+            "the server stopped while this job ran; failed, too many restarts",
+        ))
+        .bind(MAX_JOB_RESTARTS)
+        .fetch_all(&self.write)
+        .await?;
+        let requeued: Vec<(String,)> = sqlx::query_as(
             "UPDATE job SET status = 'queued', progress = 0, started_at = NULL,
-                    message = 're-queued after a restart', log = log || ?
+                    restarts = restarts + 1, message = 're-queued after a restart', log = log || ?
              WHERE status = 'running' RETURNING id",
         )
         .bind(log_line("the server stopped while this job ran; re-queued"))
         .fetch_all(&self.write)
         .await?;
-        Ok(rows.into_iter().map(|(id,)| id).collect())
+        Ok(Requeued {
+            requeued: requeued.into_iter().map(|(id,)| id).collect(),
+            failed: failed.into_iter().map(|(id,)| id).collect(),
+        })
     }
 }

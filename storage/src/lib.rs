@@ -39,7 +39,7 @@ pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use db::{Store, WriteTx};
 pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
 pub use error::{NotFoundAsNone, StorageError};
-pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, NewJob};
+pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, MAX_JOB_RESTARTS, NewJob, Requeued};
 pub use page::{Page, PageRequest};
 pub use types::*;
 pub use undo::{UndoDirection, UndoReport};

@@ -114,7 +114,7 @@ async fn jobs_move_through_their_life_in_order() {
     store.close().await;
     let store = Store::open(dir.path(), None).await.unwrap();
     assert_eq!(
-        store.requeue_interrupted_jobs().await.unwrap(),
+        store.requeue_interrupted_jobs().await.unwrap().requeued,
         vec![third.id.clone()]
     );
     let j = store.job(&third.id).await.unwrap();
@@ -173,4 +173,41 @@ async fn jobs_move_through_their_life_in_order() {
         .await
         .unwrap();
     assert_eq!(cancelled.len(), 1);
+}
+
+/// A job that is running at every crash comes back MAX_JOB_RESTARTS times,
+/// then fails with the reason instead of being re-queued forever.
+#[tokio::test]
+async fn a_job_interrupted_too_often_fails() {
+    let (dir, mut store, p, _) = common::store_with_demonstration("ana").await;
+    let job = store
+        .create_job(NewJob {
+            kind: "learn-aog".into(),
+            project_id: Some(p.id.clone()),
+            ..NewJob::default()
+        })
+        .await
+        .unwrap();
+    for restart in 0..=MAX_JOB_RESTARTS {
+        let claimed = store.claim_next_job().await.unwrap().unwrap();
+        assert_eq!(claimed.id, job.id);
+        store.close().await;
+        store = Store::open(dir.path(), None).await.unwrap();
+        let done = store.requeue_interrupted_jobs().await.unwrap();
+        if restart < MAX_JOB_RESTARTS {
+            assert_eq!(done.requeued, vec![job.id.clone()], "restart {restart}");
+            assert!(done.failed.is_empty());
+        } else {
+            assert!(done.requeued.is_empty());
+            assert_eq!(done.failed, vec![job.id.clone()]);
+        }
+    }
+    let j = store.job(&job.id).await.unwrap();
+    assert_eq!(j.status, JobStatus::Failed);
+    assert!(
+        j.error.as_deref().unwrap().contains("not re-queued again"),
+        "{j:?}"
+    );
+    assert!(j.finished_at.is_some());
+    assert!(store.claim_next_job().await.unwrap().is_none());
 }

@@ -25,6 +25,8 @@
 //!   annealed inference, jAOG's formats, and the pipeline that runs them.
 //! - [`dialogue`]: dialogue-style correction of a parse: the act grammar,
 //!   corrections as parser constraints, narration, and a simulated teacher.
+//! - [`interrupt`]: how a caller stops a learner's loops early (cancel,
+//!   time or memory budgets); every long-running config carries one.
 //! - [`hmm`]: discrete hidden Markov models, the scaled forward algorithm and
 //!   Baum–Welch (the SCFG paper's approach/leave detectors, §III-C).
 
@@ -33,10 +35,12 @@ pub mod dialogue;
 pub mod frames;
 pub mod grammar;
 pub mod hmm;
+pub mod interrupt;
 pub mod parse;
 pub mod samples;
 pub mod taog;
 pub mod verb_frame;
 
+pub use interrupt::Interrupt;
 pub use samples::Samples;
 pub use verb_frame::{FrameArg, VerbFrame, VerbFrameError};

@@ -159,6 +159,39 @@ fn learning_is_deterministic_and_beam_search_runs() {
     }
 }
 
+/// An interrupt stops induction from inside its loop: asked to stop before
+/// the first step, it returns the grammar of no steps (what a cap of zero
+/// And-nodes gives), still well-formed, where uninterrupted learning goes on.
+#[test]
+fn an_interrupt_stops_induction_between_steps() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let data = two_strategies();
+    let (full, _) = induce(&data, &InductionConfig::tight());
+    let asked = Arc::new(AtomicUsize::new(0));
+    let counter = asked.clone();
+    let config = InductionConfig {
+        interrupt: taskstudio_learn::Interrupt::new(move || {
+            counter.fetch_add(1, Ordering::Relaxed);
+            true
+        }),
+        ..InductionConfig::tight()
+    };
+    let (stopped, root) = induce(&data, &config);
+    let capped = InductionConfig {
+        max_and_nodes: 0,
+        ..InductionConfig::tight()
+    };
+    let (none, _) = induce(&data, &capped);
+    assert_ne!(full, none, "the test needs at least one step");
+    assert_eq!(stopped, none, "stopped before the first step");
+    assert_eq!(asked.load(Ordering::Relaxed), 1);
+    let NodeKind::Or { branches } = &stopped[root].kind else {
+        panic!("the root is an Or-node")
+    };
+    assert_eq!(branches.iter().map(|b| b.count).sum::<usize>(), 6);
+}
+
 #[test]
 fn fit_clusters_then_induces_and_exports() {
     // States on a line, three demonstrations of 0→1→2 with small noise.

@@ -54,6 +54,7 @@ fn random_graph(rng: &mut Rng) -> AndOrGraph {
         threshold: 0.0,
         beam_width: 1 + rng.below(2),
         max_and_nodes: 8,
+        ..InductionConfig::default()
     };
     let (nodes, root) = induce(&sequences, &config);
     AndOrGraph {

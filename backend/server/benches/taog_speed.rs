@@ -217,6 +217,7 @@ fn main() {
         n_max: N_MAX,
         sigma: SIGMA,
         iterations: ITERATIONS,
+        ..AcaConfig::default()
     };
 
     let ours_dtak: Vec<(f64, f64)> = dtak_cases

@@ -41,9 +41,13 @@ pub fn router(state: AppState) -> Router {
             .fallback_service(ServeDir::new(dir).fallback(ServeFile::new(dir.join("index.html")))),
         None => app.fallback(ui_missing),
     };
-    app.layer(axum::middleware::from_fn(server_timing))
-        .layer(TraceLayer::new_for_http())
-        .with_state(state)
+    app.layer(axum::middleware::from_fn_with_state(
+        state.clone(),
+        crate::boundary::guard,
+    ))
+    .layer(axum::middleware::from_fn(server_timing))
+    .layer(TraceLayer::new_for_http())
+    .with_state(state)
 }
 
 /// Adds `Server-Timing: app;dur=<ms>`: the time the server spent before the

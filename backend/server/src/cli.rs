@@ -58,12 +58,24 @@ enum Command {
         /// Time limit for API requests other than media transfers, in seconds.
         #[arg(long, env = "TASKSTUDIO_REQUEST_TIMEOUT_S", default_value_t = 30)]
         request_timeout_s: u64,
+        /// The URL people use to reach the studio when it is not localhost
+        /// (e.g. https://studio.lab.example behind a reverse proxy); requests
+        /// naming another host are refused.
+        #[arg(long, env = "TASKSTUDIO_PUBLIC_URL")]
+        public_url: Option<String>,
         /// Do not load the sample project on first start.
         #[arg(long, env = "TASKSTUDIO_NO_SAMPLE")]
         no_sample: bool,
         /// Jobs that run at once.
         #[arg(long, env = "TASKSTUDIO_JOB_WORKERS", default_value_t = 2)]
         job_workers: usize,
+        /// A job that runs longer than this, in seconds, is stopped and fails.
+        #[arg(long, env = "TASKSTUDIO_JOB_MAX_SECONDS", default_value_t = 3600.0)]
+        job_max_seconds: f64,
+        /// A job is stopped and fails once the server's resident memory passes
+        /// this many MiB while it runs.
+        #[arg(long, env = "TASKSTUDIO_JOB_MAX_MEMORY_MIB", default_value_t = 4096)]
+        job_max_memory_mib: u64,
         /// A Python with PocketSphinx 5.1.1, for speech recognition jobs
         /// (`make run` creates one; without it recognition jobs fail and say so).
         #[arg(long, env = "TASKSTUDIO_SPEECH_PYTHON")]
@@ -383,6 +395,24 @@ fn die_quietly_on_broken_pipe() {
     }));
 }
 
+/// Without accounts anyone who reaches the port can change everything, so
+/// the studio listens only on loopback addresses.
+async fn refuse_open_network(addr: &str) -> anyhow::Result<()> {
+    let resolved: Vec<std::net::SocketAddr> = tokio::net::lookup_host(addr)
+        .await
+        .with_context(|| format!("cannot resolve the address {addr}"))?
+        .collect();
+    match resolved.iter().find(|a| !a.ip().is_loopback()) {
+        None => Ok(()),
+        Some(open) => anyhow::bail!(
+            "refusing to listen on {open}: the studio has no user accounts, so anyone who \
+             reaches it could change everything, and it listens only on loopback (127.0.0.1 \
+             or [::1]). To use it from another machine, forward a port to it (for example \
+             ssh -L 8080:127.0.0.1:8080 this-host)"
+        ),
+    }
+}
+
 async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
     Store::open(&store.data_dir, store.database_url.as_deref())
         .await
@@ -402,11 +432,15 @@ async fn run(command: Command) -> anyhow::Result<()> {
             rerun_viewer_dir,
             max_upload_bytes,
             request_timeout_s,
+            public_url,
             no_sample,
             job_workers,
+            job_max_seconds,
+            job_max_memory_mib,
             speech_python,
             store,
         } => {
+            refuse_open_network(&addr).await?;
             let db = open(&store).await?;
             let swept = db
                 .blobs()
@@ -429,20 +463,27 @@ async fn run(command: Command) -> anyhow::Result<()> {
             if !web_dir.join("index.html").is_file() {
                 tracing::warn!("no UI at {} (build it with `make web`)", web_dir.display());
             }
+            let listener = tokio::net::TcpListener::bind(&addr)
+                .await
+                .with_context(|| format!("cannot listen on {addr}"))?;
+            let bound = listener.local_addr()?;
             let config = ServerConfig {
                 max_upload_bytes,
                 request_timeout: Duration::from_secs(request_timeout_s),
                 web_dir: Some(web_dir),
                 rerun_viewer_dir: Some(rerun_viewer_dir),
+                public_url,
+                bound_addr: Some(bound),
                 ..ServerConfig::default()
             };
-            let listener = tokio::net::TcpListener::bind(&addr)
-                .await
-                .with_context(|| format!("cannot listen on {addr}"))?;
             tracing::info!("taskstudio listening on http://{}", listener.local_addr()?);
             let runner = crate::jobs::RunnerConfig {
                 workers: job_workers,
                 speech_python,
+                budget: crate::jobs::JobBudget {
+                    max_seconds: job_max_seconds,
+                    max_memory_bytes: job_max_memory_mib << 20,
+                },
             };
             let state = AppState::new(db.clone(), config, runner);
             state.jobs.start().await?;

@@ -2,14 +2,15 @@
 //! storage, datasets and the learners.
 //!
 //! - [`app`]: the router (API under `/api/v1`, `/healthz`, the OpenAPI document,
-//!   the built UI) and graceful serving.
+//!   the built UI) and graceful serving; [`boundary`]: the Host and Origin
+//!   checks every request passes first (DNS rebinding, other sites' pages).
 //! - [`routes`]: one module per resource; handlers extract, call storage, map.
 //! - [`error`]: the one error type, rendered as `application/problem+json`.
 //! - [`extract`]: JSON, query, `If-Match` and actor extractors.
 //! - [`bundle_io`]: bundle import and export; [`export`]: exports in other
 //!   tools' formats (LeRobot, EAF, TextGrid, WebVTT, SRT, Rerun, CSV/JSONL);
 //!   [`sample`]: the first-start samples (cloth, box study, glove).
-//! - [`jobs`]: the job queue's workers and the kinds of job (speech, learning,
+//! - [`jobs`]: the job queue's workers, their settings' ranges and budgets, and the kinds of job (speech, learning,
 //!   parsing, cross-validation, action recognition and EM, glove segmentation
 //!   and T-AOG learning); [`transcript_import`]: transcripts into a demonstration.
 //! - [`scfg`], [`scfg_studio`]: action grammars (read, check, parse detector
@@ -32,6 +33,7 @@ pub mod bench_boxes;
 pub mod bench_correct;
 pub mod bench_glove;
 pub mod bench_openbottle;
+pub mod boundary;
 pub mod bundle_io;
 pub mod cli;
 pub mod commands;

@@ -20,6 +20,11 @@ pub struct ServerConfig {
     /// The Rerun web viewer (0.36.3) served under `/rerun/`; `make
     /// rerun-viewer` unpacks it. `None` or missing: `/rerun/` answers 404.
     pub rerun_viewer_dir: Option<PathBuf>,
+    /// The URL people reach the studio by when it is not localhost (e.g.
+    /// behind a reverse proxy); its host is accepted in `Host` and `Origin`.
+    pub public_url: Option<String>,
+    /// The address the server listens on (set by `serve`), for the Host check.
+    pub bound_addr: Option<std::net::SocketAddr>,
 }
 
 impl Default for ServerConfig {
@@ -30,6 +35,8 @@ impl Default for ServerConfig {
             request_timeout: Duration::from_secs(30),
             web_dir: None,
             rerun_viewer_dir: None,
+            public_url: None,
+            bound_addr: None,
         }
     }
 }

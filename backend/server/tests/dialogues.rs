@@ -63,13 +63,15 @@ async fn learn_parse_correct_in_a_dialogue_and_undo() {
             "/api/v1/jobs",
             json!({"kind": "parse", "demonstration_id": held, "config": {}}),
         )
-        .await
-        .json();
-    let failed = s.finish_job(no_model).await;
-    assert_eq!(failed["status"], "failed");
+        .await;
+    assert_eq!(no_model.status, 400, "refused at the door");
     assert!(
-        failed["error"].as_str().unwrap().contains("model_id"),
-        "{failed}"
+        no_model.json()["detail"]
+            .as_str()
+            .unwrap()
+            .contains("model_id"),
+        "{}",
+        no_model.text()
     );
     let parsed = s
         .finish_job(

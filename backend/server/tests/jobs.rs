@@ -225,7 +225,7 @@ async fn detect_speech_proposes_the_spoken_regions() {
 #[tokio::test]
 async fn bad_job_requests_are_refused_and_cancelling_is_safe() {
     let s = TestServer::start().await;
-    let (_, did) = s.project_with_demonstration().await;
+    let (pid, did) = s.project_with_demonstration().await;
     let unknown = s
         .post(
             "/api/v1/jobs",
@@ -253,18 +253,58 @@ async fn bad_job_requests_are_refused_and_cancelling_is_safe() {
         )
         .await;
     assert_eq!(missing.status, 404);
+    // Settings are checked at the door, not when a worker reaches the job.
     let bad_config = s
         .post(
             "/api/v1/jobs",
             json!({"kind": "detect-speech", "demonstration_id": did, "config": {"margin": 3}}),
         )
+        .await;
+    assert_eq!(
+        (bad_config.status, bad_config.json()["field"].as_str()),
+        (400, Some("config"))
+    );
+    assert!(
+        bad_config.json()["detail"]
+            .as_str()
+            .unwrap()
+            .contains("margin")
+    );
+    // The probe's request: it grew to 21 GB in two minutes before ranges were checked.
+    let greedy = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "learn-aog", "project_id": pid,
+                   "config": {"beam": 1000000, "min_support": 1, "threshold": -1e9}}),
+        )
+        .await;
+    assert_eq!(greedy.status, 400);
+    assert!(
+        greedy.json()["detail"]
+            .as_str()
+            .unwrap()
+            .contains("must be between"),
+        "{}",
+        greedy.text()
+    );
+    let oversized = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "compute-peaks", "demonstration_id": did,
+                   "config": {"pad": "x".repeat(100_000)}}),
+        )
+        .await;
+    assert_eq!(oversized.status, 400);
+    // A job that fails on its own (the demonstration has no audio).
+    let no_audio = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "detect-speech", "demonstration_id": did}),
+        )
         .await
         .json();
-    let failed = wait_for(&s, bad_config["id"].as_str().unwrap()).await;
-    assert!(
-        failed["error"].as_str().unwrap().contains("margin"),
-        "{failed}"
-    );
+    let failed = wait_for(&s, no_audio["id"].as_str().unwrap()).await;
+    assert_eq!(failed["status"], "failed", "{failed}");
     let cancel = s
         .post(
             &format!("/api/v1/jobs/{}/cancel", failed["id"].as_str().unwrap()),
@@ -278,4 +318,41 @@ async fn bad_job_requests_are_refused_and_cancelling_is_safe() {
     );
     assert_eq!(s.get("/api/v1/jobs/nope").await.status, 404);
     assert_eq!(s.get("/api/v1/jobs/nope/events").await.status, 404);
+}
+
+/// A job over its time or memory budget is stopped and fails with the reason
+/// (the budgets here are ones any job exceeds at once).
+#[tokio::test]
+async fn a_job_over_its_budget_fails_with_the_reason() {
+    use taskstudio::jobs::JobBudget;
+    for (budget, reason) in [
+        (
+            JobBudget {
+                max_seconds: 0.0,
+                ..JobBudget::default()
+            },
+            "time budget of 0 s",
+        ),
+        (
+            JobBudget {
+                max_memory_bytes: 1 << 20,
+                ..JobBudget::default()
+            },
+            "past the job budget of 1 MiB",
+        ),
+    ] {
+        let s = TestServer::start_with_budget(taskstudio::ServerConfig::default(), budget).await;
+        let pid = s.import_sample().await;
+        let job = s
+            .post(
+                "/api/v1/jobs",
+                json!({"kind": "learn-aog", "project_id": pid}),
+            )
+            .await;
+        assert_eq!(job.status, 202, "{}", job.text());
+        let done = wait_for(&s, job.json()["id"].as_str().unwrap()).await;
+        assert_eq!(done["status"], "failed", "{done}");
+        assert!(done["error"].as_str().unwrap().contains(reason), "{done}");
+        assert!(done["model_id"].is_null(), "nothing is stored: {done}");
+    }
 }

@@ -72,10 +72,12 @@ async fn a_learning_job_stores_a_model_with_its_graph() {
             "/api/v1/jobs",
             json!({"kind": "learn-aog", "project_id": pid, "config": {"lamda": 1}}),
         )
-        .await
-        .json();
-    let j = s.finish_job(bad).await;
-    assert_eq!(j["status"], "failed", "{j}");
-    assert!(j["error"].as_str().unwrap().contains("lamda"), "{j}");
+        .await;
+    assert_eq!(bad.status, 400, "a misspelt setting is refused at the door");
+    assert!(
+        bad.json()["detail"].as_str().unwrap().contains("lamda"),
+        "{}",
+        bad.text()
+    );
     assert_eq!(s.get("/api/v1/models/nope").await.status, 404);
 }

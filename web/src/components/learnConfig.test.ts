@@ -17,6 +17,11 @@ describe('learn-aog settings', () => {
     expect(checkLearnFields({ ...DEFAULT_FIELDS, threshold: '-1' })).toMatchObject({ ok: false, field: 'threshold' });
     expect(checkLearnFields({ ...DEFAULT_FIELDS, minSupport: '1.5' })).toMatchObject({ ok: false, field: 'minSupport' });
     expect(checkLearnFields({ ...DEFAULT_FIELDS, beam: '0' })).toMatchObject({ ok: false, field: 'beam' });
+    // The server's ranges (docs/security.md): the probe's beam of a million is refused here too.
+    expect(checkLearnFields({ ...DEFAULT_FIELDS, beam: '1000000' })).toMatchObject({ ok: false, field: 'beam' });
+    expect(checkLearnFields({ ...DEFAULT_FIELDS, beam: '16' })).toMatchObject({ ok: true });
+    expect(checkLearnFields({ ...DEFAULT_FIELDS, threshold: '1.5' })).toMatchObject({ ok: false, field: 'threshold' });
+    expect(checkLearnFields({ ...DEFAULT_FIELDS, minSupport: '1001' })).toMatchObject({ ok: false, field: 'minSupport' });
   });
 
   it('recognises the presets', () => {

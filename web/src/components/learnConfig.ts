@@ -43,13 +43,17 @@ export function checkLearnFields(f: LearnFields): Checked {
   const lambda = number(f.lambda);
   if (lambda === null || lambda < 0 || lambda > 1) return { ok: false, field: 'lambda', message: 'λ is a number from 0 to 1' };
   const threshold = number(f.threshold);
-  if (threshold === null || threshold < 0) return { ok: false, field: 'threshold', message: 'the threshold is a number ≥ 0' };
+  if (threshold === null || threshold < 0 || threshold > 1) {
+    return { ok: false, field: 'threshold', message: 'the threshold is a number from 0 to 1' };
+  }
   const minSupport = number(f.minSupport);
-  if (minSupport === null || !Number.isInteger(minSupport) || minSupport < 1) {
-    return { ok: false, field: 'minSupport', message: 'min support is a whole number ≥ 1' };
+  if (minSupport === null || !Number.isInteger(minSupport) || minSupport < 1 || minSupport > 1000) {
+    return { ok: false, field: 'minSupport', message: 'min support is a whole number from 1 to 1000' };
   }
   const beam = number(f.beam);
-  if (beam === null || !Number.isInteger(beam) || beam < 1) return { ok: false, field: 'beam', message: 'the beam is a whole number ≥ 1' };
+  if (beam === null || !Number.isInteger(beam) || beam < 1 || beam > 16) {
+    return { ok: false, field: 'beam', message: 'the beam is a whole number from 1 to 16' };
+  }
   const config: LearnConfig = { lambda, threshold, min_support: minSupport, beam };
   if (f.parentModelId) config.parent_model_id = f.parentModelId;
   return { ok: true, config };

@@ -32,8 +32,8 @@
 //!   counts it on its branch (the wrapped instance). The most frequent frame
 //!   names a node.
 
-use crate::VerbFrame;
 use crate::aog::model::{Branch, LabelCount, Node, NodeId, NodeKind, StateId};
+use crate::{Interrupt, VerbFrame};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
 
@@ -64,6 +64,9 @@ pub struct InductionConfig {
     pub beam_width: usize,
     /// A cap on And-nodes added, so a pathological input cannot run forever.
     pub max_and_nodes: usize,
+    /// Checked before every step; when it says stop, the best grammar so far is finished.
+    #[serde(skip)]
+    pub interrupt: Interrupt,
 }
 
 impl Default for InductionConfig {
@@ -74,6 +77,7 @@ impl Default for InductionConfig {
             threshold: 0.25,
             beam_width: 1,
             max_and_nodes: 10_000,
+            interrupt: Interrupt::never(),
         }
     }
 }
@@ -326,6 +330,10 @@ pub fn induce(sequences: &[TrainingSequence], config: &InductionConfig) -> (Vec<
     let mut beam = vec![Grammar::new(sequences)];
     let mut finished: Vec<Grammar> = Vec::new();
     while !beam.is_empty() {
+        if config.interrupt.stop() {
+            finished.append(&mut beam);
+            break;
+        }
         let mut next: Vec<Grammar> = Vec::new();
         for g in beam {
             let usable: Vec<Candidate> = g

@@ -12,6 +12,7 @@
 //! member R_j grows one row per frame added, so all ends cost one table.
 
 use super::dtak::{dtak_with, frame_kernel};
+use crate::Interrupt;
 
 /// A stretch `start..end` (frames, end exclusive) with a cluster label.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,6 +33,8 @@ pub struct AcaConfig {
     pub sigma: f64,
     /// Coordinate-descent rounds at most (default 20).
     pub iterations: usize,
+    /// Checked before every round; stopping keeps the segmentation so far.
+    pub interrupt: Interrupt,
 }
 
 impl Default for AcaConfig {
@@ -41,6 +44,7 @@ impl Default for AcaConfig {
             n_max: 200,
             sigma: 1.0,
             iterations: 20,
+            interrupt: Interrupt::never(),
         }
     }
 }
@@ -223,7 +227,10 @@ pub fn aca(x: &[Vec<f64>], initial: &[usize], config: &AcaConfig) -> (Vec<Segmen
         })
         .collect();
     let mut energies = Vec::new();
-    for _ in 0..config.iterations.max(1) {
+    for round in 0..config.iterations.max(1) {
+        if round > 0 && config.interrupt.stop() {
+            break;
+        }
         let (next, energy) = segment(&kernel, &current, k, config.n_max);
         let stalled = energies.last().is_some_and(|&e: &f64| energy >= e - 1e-12);
         energies.push(energy);
@@ -333,6 +340,7 @@ mod tests {
             n_max: 12,
             sigma: 0.5,
             iterations: 10,
+            ..AcaConfig::default()
         };
         let (segments, energies) = aca(&x, &noisy, &config);
         assert!(

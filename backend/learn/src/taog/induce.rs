@@ -22,6 +22,7 @@
 //! With restarts > 1 the seed pairs are drawn among the most frequent, and
 //! the run with the largest total gain wins.
 
+use crate::Interrupt;
 use crate::grammar::{Scfg, ScfgRule, ScfgSymbol};
 use rand::Rng;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -45,6 +46,8 @@ pub struct InductionConfig {
     pub seed_pool: usize,
     /// At most this many fragments (default 200).
     pub max_fragments: usize,
+    /// Checked before every fragment and restart; stopping keeps the best run so far.
+    pub interrupt: Interrupt,
 }
 
 impl Default for InductionConfig {
@@ -58,6 +61,7 @@ impl Default for InductionConfig {
             restarts: 1,
             seed_pool: 5,
             max_fragments: 200,
+            interrupt: Interrupt::never(),
         }
     }
 }
@@ -217,7 +221,7 @@ fn run(
     let mut fragments = Vec::new();
     let mut total = 0.0;
     let mut next_id = first_id;
-    while fragments.len() < config.max_fragments {
+    while fragments.len() < config.max_fragments && !config.interrupt.stop() {
         let candidates = pairs(&corpus);
         if candidates.is_empty() {
             break;
@@ -265,6 +269,9 @@ pub fn induce(samples: &[Vec<String>], config: &InductionConfig, rng: &mut impl 
     let first_id = terminals.len();
     let mut best = run(corpus.clone(), first_id, config, |_| 0);
     for _ in 1..config.restarts {
+        if config.interrupt.stop() {
+            break;
+        }
         let candidate = run(corpus.clone(), first_id, config, |n| rng.random_range(0..n));
         if candidate.2 > best.2 {
             best = candidate;

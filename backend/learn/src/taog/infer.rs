@@ -6,6 +6,7 @@
 //! label is redrawn from the posterior raised to 1/T, T falls
 //! geometrically, and the best labelling seen (the start included) is kept.
 
+use crate::Interrupt;
 use crate::parse::{EarleyGrammar, parse_tokens};
 use rand::Rng;
 
@@ -95,6 +96,8 @@ pub struct AnnealConfig {
     pub sweeps: usize,
     /// … stopping early once T is below this and a sweep changed nothing (default 0.05).
     pub final_temperature: f64,
+    /// Checked before every sweep; stopping keeps the best labelling seen.
+    pub interrupt: Interrupt,
 }
 
 impl Default for AnnealConfig {
@@ -104,6 +107,7 @@ impl Default for AnnealConfig {
             cooling: 0.9,
             sweeps: 100,
             final_temperature: 0.05,
+            interrupt: Interrupt::never(),
         }
     }
 }
@@ -149,6 +153,9 @@ pub fn anneal(
     };
     let mut t = config.initial_temperature.max(1e-9);
     for _ in 0..config.sweeps {
+        if config.interrupt.stop() {
+            break;
+        }
         let mut changed = false;
         for k in 0..labels.len() {
             let scores: Vec<f64> = (0..names.len())

@@ -16,6 +16,7 @@ use super::aca::{AcaConfig, aca};
 use super::events::{SegmentRef, kernel_kmeans, segment_gram};
 use super::infer::{AnnealConfig, LabelGaussians, anneal};
 use super::ward::{cut, ward};
+use crate::Interrupt;
 use crate::grammar::Scfg;
 use crate::parse::EarleyGrammar;
 use rand::Rng;
@@ -32,6 +33,8 @@ pub struct EventConfig {
     pub aca_iterations: usize,
     /// Kernel k-means' Lloyd steps at most.
     pub kmeans_iterations: usize,
+    /// Checked inside ACA and before the clustering; stopping gives `None`.
+    pub interrupt: Interrupt,
 }
 
 impl Default for EventConfig {
@@ -41,6 +44,7 @@ impl Default for EventConfig {
             n_max: 200,
             aca_iterations: 10,
             kmeans_iterations: 100,
+            interrupt: Interrupt::never(),
         }
     }
 }
@@ -175,6 +179,7 @@ pub fn segment_events(
             n_max: config.n_max.div_ceil(window).max(1),
             sigma,
             iterations: config.aca_iterations,
+            interrupt: config.interrupt.clone(),
         };
         if !frames.is_empty() {
             let initial = cut(&ward(frames), frames.len(), config.k);
@@ -185,7 +190,7 @@ pub fn segment_events(
                 end: g.end,
             }));
         }
-        if !progress(s + 1, sequences.len()) {
+        if !progress(s + 1, sequences.len()) || config.interrupt.stop() {
             return None;
         }
     }

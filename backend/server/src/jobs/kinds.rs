@@ -78,11 +78,13 @@ pub const KINDS: [(&str, &str); 10] = [
     ),
 ];
 
-/// Checks a job request before it is queued.
+/// Checks a job request before it is queued: the kind, what it runs on,
+/// and every setting of `config` against its documented range.
 pub fn validate(
     kind: &str,
     project_id: Option<&str>,
     demonstration_id: Option<&str>,
+    config: &serde_json::Value,
 ) -> Result<(), String> {
     if !KINDS.iter().any(|(k, _)| *k == kind) {
         let known: Vec<&str> = KINDS.iter().map(|(k, _)| *k).collect();
@@ -107,7 +109,33 @@ pub fn validate(
     } else if demonstration_id.is_none() {
         return Err(format!("a {kind} job needs a demonstration_id"));
     }
-    Ok(())
+    check_config(kind, config)
+}
+
+/// The settings of each kind, checked as the job will read them.
+fn check_config(kind: &str, config: &serde_json::Value) -> Result<(), String> {
+    match kind {
+        "detect-speech" | "recognise-speech" => speech::check(config),
+        "learn-aog" | "cross-validate" => learn::check(config),
+        "parse" => parse::check(config),
+        "recognise-actions" => recognise::check_recognise(config),
+        "estimate-scfg" => recognise::check_estimate(config),
+        "segment-glove" => taog::check_segment(config),
+        "learn-taog" => taog::check_learn(config),
+        // compute-peaks has no settings.
+        _ => super::settings::read::<NoSettings>(config).map(drop),
+    }
+}
+
+/// A kind without settings takes `{}` or nothing.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NoSettings {}
+
+impl super::settings::Settings for NoSettings {
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// Runs one job to its end.

@@ -1,6 +1,7 @@
 //! `learn-aog`: an And-Or graph learned from a project's demonstrations (or a
 //! selection of them), stored as the project's next immutable `aog` model.
 
+use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
 use crate::learning::{LearnInput, learn_aog, store_aog_model};
 use serde::Deserialize;
@@ -51,17 +52,35 @@ impl Default for LearnConfig {
     }
 }
 
-fn read_config(ctx: &JobContext) -> Result<LearnConfig, JobError> {
-    if ctx.job.config.is_null() {
-        Ok(LearnConfig::default())
-    } else {
-        serde_json::from_value(ctx.job.config.clone())
-            .map_err(|e| JobError::Failed(format!("bad job config: {e}")))
+/// The documented ranges (h(A) lies in 0..=1, so does its threshold).
+impl Settings for LearnConfig {
+    fn check(&self) -> Result<(), String> {
+        range("lambda", Some(self.lambda), 0.0, 1.0)?;
+        range("threshold", Some(self.threshold), 0.0, 1.0)?;
+        range("min_support", Some(self.min_support), 1, 1_000)?;
+        range("beam", Some(self.beam), 1, 16)?;
+        range("cluster_threshold", Some(self.cluster_threshold), 0.0, 1.0)?;
+        range("bandwidth", Some(self.bandwidth), 1e-3, 1e3)?;
+        range("folds", Some(self.folds), 2, 20)?;
+        range("k", Some(self.k), 1, 50)?;
+        settings::selection(&self.demonstration_ids)
     }
 }
 
-/// The similarity and learner settings of a config.
-fn settings(c: &LearnConfig, learned_similarity: bool) -> (SimilarityConfig, AogConfig) {
+pub(super) fn check(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<LearnConfig>(config).map(drop)
+}
+
+fn read_config(ctx: &JobContext) -> Result<LearnConfig, JobError> {
+    settings::read(&ctx.job.config).map_err(JobError::Failed)
+}
+
+/// The similarity and learner settings of a config; the learner stops when the job should.
+fn settings(
+    c: &LearnConfig,
+    learned_similarity: bool,
+    ctx: &JobContext,
+) -> (SimilarityConfig, AogConfig) {
     let similarity = SimilarityConfig {
         kind: if learned_similarity {
             SimilarityKind::Learned
@@ -78,6 +97,7 @@ fn settings(c: &LearnConfig, learned_similarity: bool) -> (SimilarityConfig, Aog
             threshold: c.threshold,
             min_support: c.min_support,
             beam_width: c.beam,
+            interrupt: ctx.interrupt(),
             ..InductionConfig::default()
         },
     };
@@ -106,7 +126,7 @@ pub async fn learn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         None => None,
     };
     ctx.check()?;
-    let (similarity, config) = settings(&c, similarity_set.is_some());
+    let (similarity, config) = settings(&c, similarity_set.is_some(), ctx);
     ctx.progress(0.2, "clustering states and inducing the graph")
         .await;
     let (training, g) = tokio::task::spawn_blocking(move || {
@@ -161,7 +181,7 @@ pub async fn cross_validate(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         Some(p) => Some(LearnInput::from_project(&ctx.store, p).await?),
         None => None,
     };
-    let (similarity, config) = settings(&c, similarity_set.is_some());
+    let (similarity, config) = settings(&c, similarity_set.is_some(), ctx);
     let mut rows = Vec::new();
     let (mut med_sum, mut med_n, mut total, mut full) = (0.0, 0usize, Prf::default(), 0usize);
     for fold in 0..folds {

@@ -2,8 +2,12 @@
 //! database (oldest first), run them off the async runtime where they are
 //! CPU-heavy, report progress (stored, and broadcast to the server-sent
 //! event streams of `GET /jobs/{id}/events`), and record how they ended.
-//! Cancelling a running job sets a flag its work checks between steps. On
-//! start, jobs a dead process left running go back to the queue.
+//! Cancelling a running job sets a flag that its work checks between steps
+//! and, through [`JobContext::interrupt`], from inside the learners' loops;
+//! the same check stops a job that runs past its time budget or while the
+//! server's memory is past the memory budget ([`JobBudget`]). On start,
+//! jobs a dead process left running go back to the queue, at most
+//! [`taskstudio_storage::MAX_JOB_RESTARTS`] times; then they fail.
 //!
 //! The kinds of job, and what each does, are in [`kinds`].
 
@@ -11,6 +15,7 @@ pub mod kinds;
 mod learn;
 mod parse;
 mod recognise;
+pub mod settings;
 mod speech;
 mod taog;
 
@@ -30,6 +35,7 @@ pub struct RunnerConfig {
     pub workers: usize,
     /// The Python with PocketSphinx for the recogniser (see `make speech-venv`).
     pub speech_python: Option<std::path::PathBuf>,
+    pub budget: JobBudget,
 }
 
 impl Default for RunnerConfig {
@@ -37,8 +43,37 @@ impl Default for RunnerConfig {
         RunnerConfig {
             workers: 2,
             speech_python: None,
+            budget: JobBudget::default(),
         }
     }
+}
+
+/// What one job may use before it is stopped and failed with the reason.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JobBudget {
+    /// Wall-clock time from the job's start (default one hour).
+    pub max_seconds: f64,
+    /// The server process's resident memory while the job runs (default
+    /// 4 GiB): the process is measured, not the job, so with several
+    /// workers the job that notices pays for all of them.
+    pub max_memory_bytes: u64,
+}
+
+impl Default for JobBudget {
+    fn default() -> Self {
+        JobBudget {
+            max_seconds: 3600.0,
+            max_memory_bytes: 4 << 30,
+        }
+    }
+}
+
+/// This process's resident set size, from `/proc/self/statm` (Linux);
+/// `None` where that cannot be read.
+pub fn resident_bytes() -> Option<u64> {
+    let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
+    Some(pages * 4096)
 }
 
 /// Shared by the API (to queue, cancel and watch) and the workers.
@@ -65,6 +100,9 @@ pub struct JobContext {
     cancelled: Arc<AtomicBool>,
     updates: broadcast::Sender<JobUpdate>,
     last_report: Arc<Mutex<Instant>>,
+    started: Instant,
+    /// Why the job went over its budget, once it has.
+    over_budget: Arc<Mutex<Option<String>>>,
 }
 
 /// Why a job stopped early.
@@ -102,13 +140,49 @@ impl JobContext {
         self.cancelled.load(Ordering::Relaxed)
     }
 
-    /// `Err(Cancelled)` when cancelled: call between steps.
+    /// `Err(Cancelled)` when cancelled, `Err(Failed)` with the reason once
+    /// over budget: call between steps.
     pub fn check(&self) -> Result<(), JobError> {
         if self.is_cancelled() {
-            Err(JobError::Cancelled)
-        } else {
-            Ok(())
+            return Err(JobError::Cancelled);
         }
+        match self.budget_exceeded() {
+            Some(reason) => Err(JobError::Failed(reason)),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether the work should stop now: cancelled or over budget.
+    pub fn should_stop(&self) -> bool {
+        self.is_cancelled() || self.budget_exceeded().is_some()
+    }
+
+    /// The learners' handle on [`JobContext::should_stop`], for their configs.
+    pub fn interrupt(&self) -> taskstudio_learn::Interrupt {
+        let ctx = self.clone();
+        taskstudio_learn::Interrupt::new(move || ctx.should_stop())
+    }
+
+    /// The reason this job is over its budget, if it is (remembered once found).
+    fn budget_exceeded(&self) -> Option<String> {
+        let mut over = self.over_budget.lock().expect("not poisoned");
+        if over.is_none() {
+            let budget = self.config.budget;
+            let elapsed = self.started.elapsed().as_secs_f64();
+            if elapsed > budget.max_seconds {
+                *over = Some(format!(
+                    "stopped: the job ran past its time budget of {} s",
+                    budget.max_seconds
+                ));
+            } else if let Some(rss) = resident_bytes().filter(|&r| r > budget.max_memory_bytes) {
+                *over = Some(format!(
+                    "stopped: the server's memory reached {} MiB, past the job budget of {} MiB",
+                    rss >> 20,
+                    budget.max_memory_bytes >> 20
+                ));
+            }
+        }
+        over.clone()
     }
 
     /// Stores and broadcasts progress, at most every 200 ms (and always at 1).
@@ -155,11 +229,20 @@ impl JobRunner {
 
     /// Re-queues interrupted jobs and starts the workers.
     pub async fn start(&self) -> anyhow::Result<()> {
-        let requeued = self.inner.store.requeue_interrupted_jobs().await?;
-        if !requeued.is_empty() {
+        let done = self.inner.store.requeue_interrupted_jobs().await?;
+        if !done.requeued.is_empty() {
             tracing::info!(
-                "re-queued {} job(s) left running: {requeued:?}",
-                requeued.len()
+                "re-queued {} job(s) left running: {:?}",
+                done.requeued.len(),
+                done.requeued
+            );
+        }
+        if !done.failed.is_empty() {
+            tracing::warn!(
+                "failed {} job(s) that were running at {} restarts in a row: {:?}",
+                done.failed.len(),
+                taskstudio_storage::MAX_JOB_RESTARTS + 1,
+                done.failed
             );
         }
         for n in 0..self.inner.config.workers.max(1) {
@@ -233,6 +316,8 @@ impl JobRunner {
             cancelled,
             updates: self.inner.updates.clone(),
             last_report: Arc::new(Mutex::new(Instant::now() - Duration::from_secs(1))),
+            started: Instant::now(),
+            over_budget: Arc::new(Mutex::new(None)),
         };
         tracing::info!(job = %id, kind = %job.kind, "job started");
         // A panic in a job fails the job, not the worker.

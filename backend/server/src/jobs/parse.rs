@@ -2,6 +2,7 @@
 //! `model_id`, optional `k` and `temperature`); the parse is stored and the
 //! job's result names it (`parse_id`).
 
+use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
 use crate::learning::{ParseInput, describe_parse, parse_input};
 use serde::Deserialize;
@@ -15,9 +16,19 @@ struct ParseJobConfig {
     temperature: Option<f64>,
 }
 
+impl Settings for ParseJobConfig {
+    fn check(&self) -> Result<(), String> {
+        range("k", self.k, 1, 50)?;
+        range("temperature", self.temperature, 1e-3, 1e3)
+    }
+}
+
+pub(super) fn check(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<ParseJobConfig>(config).map(drop)
+}
+
 pub async fn run(ctx: &JobContext) -> Result<JobSuccess, JobError> {
-    let c: ParseJobConfig = serde_json::from_value(ctx.job.config.clone())
-        .map_err(|e| JobError::Failed(format!("bad job config (it needs a model_id): {e}")))?;
+    let c: ParseJobConfig = settings::read(&ctx.job.config).map_err(JobError::Failed)?;
     let demo_id = ctx.job.demonstration_id.clone().unwrap_or_default();
     ctx.progress(0.05, "reading the model and the demonstration")
         .await;
@@ -26,7 +37,7 @@ pub async fn run(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         .map_err(|e| JobError::Failed(e.message()))?;
     let defaults = ParseConfig::default();
     let config = ParseConfig {
-        k: c.k.unwrap_or(defaults.k).max(1),
+        k: c.k.unwrap_or(defaults.k),
         temperature: c.temperature.unwrap_or(defaults.temperature),
         ..defaults
     };

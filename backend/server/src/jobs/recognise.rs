@@ -9,6 +9,7 @@
 //! `model_id`, optional `iterations`, `demonstration_ids`), stored as the
 //! grammar's next version.
 
+use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
 use crate::export::project_demonstrations;
 use crate::scfg::DETECTORS_STREAM;
@@ -24,6 +25,17 @@ struct RecogniseConfig {
     model_id: String,
     min_logprob_per_step: Option<f64>,
     demonstration_ids: Option<Vec<String>>,
+}
+
+impl Settings for RecogniseConfig {
+    fn check(&self) -> Result<(), String> {
+        range("min_logprob_per_step", self.min_logprob_per_step, -1e3, 0.0)?;
+        settings::selection(&self.demonstration_ids)
+    }
+}
+
+pub(super) fn check_recognise(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<RecogniseConfig>(config).map(drop)
 }
 
 fn failed(e: impl std::fmt::Display) -> JobError {
@@ -47,8 +59,7 @@ async fn targets(
 }
 
 pub async fn recognise_actions(ctx: &JobContext) -> Result<JobSuccess, JobError> {
-    let c: RecogniseConfig = serde_json::from_value(ctx.job.config.clone())
-        .map_err(|e| failed(format!("bad job config (it needs a model_id): {e}")))?;
+    let c: RecogniseConfig = settings::read(&ctx.job.config).map_err(failed)?;
     let recognition = RecognitionConfig {
         min_logprob_per_step: c
             .min_logprob_per_step
@@ -115,9 +126,19 @@ struct EstimateConfig {
     demonstration_ids: Option<Vec<String>>,
 }
 
+impl Settings for EstimateConfig {
+    fn check(&self) -> Result<(), String> {
+        range("iterations", self.iterations, 1, 200)?;
+        settings::selection(&self.demonstration_ids)
+    }
+}
+
+pub(super) fn check_estimate(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<EstimateConfig>(config).map(drop)
+}
+
 pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
-    let c: EstimateConfig = serde_json::from_value(ctx.job.config.clone())
-        .map_err(|e| failed(format!("bad job config (it needs a model_id): {e}")))?;
+    let c: EstimateConfig = settings::read(&ctx.job.config).map_err(failed)?;
     let model = grammar_model(&ctx.store, &c.model_id)
         .await
         .map_err(|e| failed(e.message()))?;
@@ -147,10 +168,7 @@ pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         ));
     }
     let config = EmConfig {
-        iterations: c
-            .iterations
-            .unwrap_or(EmConfig::default().iterations)
-            .clamp(1, 200),
+        iterations: c.iterations.unwrap_or(EmConfig::default().iterations),
         ..EmConfig::default()
     };
     let grammar = model.grammar.clone();
@@ -160,7 +178,7 @@ pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let work = tokio::task::spawn_blocking(move || {
         estimate(&grammar, &inputs, &config, &mut |i, ll| {
             let _ = tx_progress.send((i, ll));
-            !cancelled.is_cancelled()
+            !cancelled.should_stop()
         })
     });
     while let Some((i, ll)) = rx_progress.recv().await {

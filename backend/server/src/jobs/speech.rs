@@ -1,6 +1,7 @@
 //! The speech jobs: voice-activity detection and PocketSphinx recognition
 //! over a demonstration's audio, written back as proposed utterances.
 
+use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
 use serde::Deserialize;
 use serde_json::json;
@@ -21,13 +22,27 @@ struct DetectConfig {
     words: Vec<String>,
 }
 
+impl Settings for DetectConfig {
+    fn check(&self) -> Result<(), String> {
+        range("margin_db", self.margin_db, 0.0, 60.0)?;
+        range("min_speech_ms", self.min_speech_ms, 0, 60_000)?;
+        range("min_silence_ms", self.min_silence_ms, 0, 60_000)?;
+        range("padding_ms", self.padding_ms, 0, 10_000)?;
+        range("words (how many)", Some(self.words.len()), 0, 1_000)?;
+        match self.words.iter().find(|w| w.chars().count() > 64) {
+            Some(w) => Err(format!("config.words: {w:?} is longer than 64 characters")),
+            None => Ok(()),
+        }
+    }
+}
+
+pub(super) fn check(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<DetectConfig>(config).map(drop)
+}
+
 impl DetectConfig {
     fn parse(config: &serde_json::Value) -> Result<DetectConfig, JobError> {
-        if config.is_null() {
-            return Ok(DetectConfig::default());
-        }
-        serde_json::from_value(config.clone())
-            .map_err(|e| JobError::Failed(format!("bad job config: {e}")))
+        settings::read(config).map_err(JobError::Failed)
     }
 
     fn vad(&self) -> VadConfig {

@@ -18,6 +18,7 @@
 //! the result reports frame-wise accuracy with labels matched to
 //! primitives one-to-one, as Table I does.
 
+use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
 use crate::export::project_demonstrations;
 use crate::taog_studio::{
@@ -42,12 +43,22 @@ fn failed(e: impl std::fmt::Display) -> JobError {
 const DEFAULT_SEED: u64 = 2018;
 
 /// The job's config; none at all means every default.
-fn config<T: serde::de::DeserializeOwned>(ctx: &JobContext) -> Result<T, JobError> {
-    let value = match &ctx.job.config {
-        serde_json::Value::Null => serde_json::json!({}),
-        v => v.clone(),
-    };
-    serde_json::from_value(value).map_err(|e| failed(format!("bad job config: {e}")))
+fn config<T: Settings>(ctx: &JobContext) -> Result<T, JobError> {
+    settings::read(&ctx.job.config).map_err(failed)
+}
+
+/// The settings both glove jobs share.
+fn check_common(features: Option<&str>, rate_hz: Option<f64>) -> Result<(), String> {
+    feature_set(features).map_err(|e| e.to_string())?;
+    range("rate_hz", rate_hz, 0.5, 100.0)
+}
+
+pub(super) fn check_segment(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<SegmentConfig>(config).map(drop)
+}
+
+pub(super) fn check_learn(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<LearnConfig>(config).map(drop)
 }
 
 fn feature_set(name: Option<&str>) -> Result<FeatureSet, JobError> {
@@ -178,7 +189,7 @@ async fn blocking_with_progress<T: Send + 'static>(
     let handle = tokio::task::spawn_blocking(move || {
         work(&mut |done, total| {
             let _ = tx.send((done, total));
-            !cancelled.is_cancelled()
+            !cancelled.should_stop()
         })
     });
     while let Some((done, total)) = rx.recv().await {
@@ -207,13 +218,23 @@ struct SegmentConfig {
     demonstration_ids: Option<Vec<String>>,
 }
 
+impl Settings for SegmentConfig {
+    fn check(&self) -> Result<(), String> {
+        check_common(self.features.as_deref(), self.rate_hz)?;
+        range("k", self.k, 2, 12)?;
+        range("n_max", self.n_max, 2, 1000)?;
+        settings::selection(&self.demonstration_ids)
+    }
+}
+
 pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let c: SegmentConfig = config(ctx)?;
     let set = feature_set(c.features.as_deref())?;
-    let rate_hz = c.rate_hz.unwrap_or(10.0).clamp(0.5, 100.0);
+    let rate_hz = c.rate_hz.unwrap_or(10.0);
     let config = EventConfig {
-        k: c.k.unwrap_or(5).clamp(2, 12),
-        n_max: c.n_max.unwrap_or(200).clamp(2, 1000),
+        k: c.k.unwrap_or(5),
+        n_max: c.n_max.unwrap_or(200),
+        interrupt: ctx.interrupt(),
         ..EventConfig::default()
     };
     let seed = c.seed.unwrap_or(DEFAULT_SEED);
@@ -286,6 +307,15 @@ struct LearnConfig {
     demonstration_ids: Option<Vec<String>>,
 }
 
+impl Settings for LearnConfig {
+    fn check(&self) -> Result<(), String> {
+        check_common(self.features.as_deref(), self.rate_hz)?;
+        range("alpha", self.alpha, 1e-3, 100.0)?;
+        range("restarts", self.restarts, 1, 50)?;
+        settings::selection(&self.demonstration_ids)
+    }
+}
+
 /// A demonstration's `events` labels as segments in windows (start, end,
 /// label index), skipping labels that are not `e<n>` with n < k.
 fn window_segments(
@@ -311,11 +341,12 @@ fn window_segments(
 pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let c: LearnConfig = config(ctx)?;
     let set = feature_set(c.features.as_deref())?;
-    let rate_hz = c.rate_hz.unwrap_or(10.0).clamp(0.5, 100.0);
+    let rate_hz = c.rate_hz.unwrap_or(10.0);
     let seed = c.seed.unwrap_or(DEFAULT_SEED);
     let induction = InductionConfig {
         alpha: c.alpha.unwrap_or(InductionConfig::default().alpha),
-        restarts: c.restarts.unwrap_or(1).clamp(1, 50),
+        restarts: c.restarts.unwrap_or(1),
+        interrupt: ctx.interrupt(),
         ..InductionConfig::default()
     };
     ctx.progress(0.0, "reading the events tier").await;
@@ -392,15 +423,12 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         let truth = Truth::read(ctx, &used, &lengths).await?;
         let before = truth.accuracy(&frame_labels(&segments, &lengths), k);
         let g = grammar.clone();
+        let anneal = AnnealConfig {
+            interrupt: ctx.interrupt(),
+            ..AnnealConfig::default()
+        };
         let refined = tokio::task::spawn_blocking(move || {
-            refine(
-                &frames,
-                &segments,
-                k,
-                &g,
-                &AnnealConfig::default(),
-                &mut rng,
-            )
+            refine(&frames, &segments, k, &g, &anneal, &mut rng)
         })
         .await
         .map_err(|e| failed(format!("annealing crashed: {e}")))?

@@ -72,8 +72,16 @@ async fn create_job(
         &request.kind,
         request.project_id.as_deref(),
         request.demonstration_id.as_deref(),
+        &request.config,
     )
-    .map_err(|e| ApiError::bad_request(e).with_field("kind"))?;
+    .map_err(|e| {
+        let field = if e.starts_with("config") || e.starts_with("bad job config") {
+            "config"
+        } else {
+            "kind"
+        };
+        ApiError::bad_request(e).with_field(field)
+    })?;
     let job = app
         .store
         .create_job(NewJob {

@@ -60,9 +60,10 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(media::router())
         .merge(exports::router())
         .merge(jobs::streaming_router());
-    let (router, doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
+    let (router, mut doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .nest("/api/v1", v1)
         .split_for_parts();
+    crate::boundary::document(&mut doc);
     (router.route("/api/{*rest}", any(api_not_found)), doc)
 }
 

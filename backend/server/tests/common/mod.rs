@@ -47,11 +47,20 @@ impl TestServer {
     }
 
     pub async fn start_with(config: ServerConfig) -> TestServer {
+        Self::start_with_budget(config, taskstudio::jobs::JobBudget::default()).await
+    }
+
+    /// A server whose jobs run under `budget`.
+    pub async fn start_with_budget(
+        config: ServerConfig,
+        budget: taskstudio::jobs::JobBudget,
+    ) -> TestServer {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path(), None).await.unwrap();
         let runner = taskstudio::jobs::RunnerConfig {
             workers: 1,
             speech_python: std::env::var_os("TASKSTUDIO_SPEECH_PYTHON").map(Into::into),
+            budget,
         };
         let state = AppState::new(store, config, runner);
         state.jobs.start().await.unwrap();
