@@ -10,7 +10,8 @@ use crate::{Result, StorageError, Store};
 use sqlx::SqliteConnection;
 use taskstudio_learn::VerbFrame;
 
-const MAX_TEXT: usize = 10_000;
+/// The longest utterance text or label value, in characters.
+pub const MAX_TEXT: usize = 10_000;
 
 #[derive(sqlx::FromRow)]
 struct UtteranceRow {

@@ -41,6 +41,7 @@ pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
 pub use error::{NotFoundAsNone, StorageError};
 pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, MAX_JOB_RESTARTS, NewJob, Requeued};
 pub use page::{Page, PageRequest};
+pub use annotations::MAX_TEXT;
 pub use types::*;
 pub use undo::{UndoDirection, UndoReport};
 

@@ -264,6 +264,14 @@ pub async fn answer(
             "say something: the turn's text is empty",
         ));
     }
+    // Checked before the text is read as a dialogue act (that costs time per character).
+    if text.chars().count() > taskstudio_storage::MAX_TEXT {
+        return Err(ApiError::bad_request(format!(
+            "the turn is longer than {} characters",
+            taskstudio_storage::MAX_TEXT
+        ))
+        .with_field("text"));
+    }
     let mut state = read_state(&d);
     let grammar = crate::frame_grammar::demonstration_grammar(store, &d.demonstration_id).await?;
     let ctx = load(store, &d.demonstration_id, &d.model_id).await?;

@@ -16,10 +16,16 @@ impl From<GrammarError> for ApiError {
     }
 }
 
+/// A grammar's text parsed off the async workers (a long or deeply nested
+/// text must not stall other requests).
+pub async fn parse_grammar(text: String) -> Result<FrameGrammar, ApiError> {
+    crate::blocking::off_runtime(move || FrameGrammar::parse(&text).map_err(ApiError::from)).await
+}
+
 /// The grammar a project parses with.
 pub async fn project_grammar(store: &Store, project_id: &str) -> Result<FrameGrammar, ApiError> {
     match store.frame_grammar(project_id).await? {
-        Some(text) => Ok(FrameGrammar::parse(&text)?),
+        Some(text) => parse_grammar(text).await,
         None => Ok(default_cloth_grammar()),
     }
 }
@@ -33,7 +39,8 @@ pub async fn demonstration_grammar(
     project_grammar(store, &demo.project_id).await
 }
 
-/// The frame of `text`, or `None` when the grammar cannot parse it.
+/// The frame of `text`, or `None` when the grammar cannot parse it (or the
+/// text is longer than the matcher reads, see `frames::MAX_UTTERANCE_WORDS`).
 pub fn frame_of(grammar: &FrameGrammar, text: &str) -> Option<VerbFrame> {
     grammar.parse_utterance(text).map(|p| p.frame)
 }

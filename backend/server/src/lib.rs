@@ -33,6 +33,7 @@ pub mod bench_boxes;
 pub mod bench_correct;
 pub mod bench_glove;
 pub mod bench_openbottle;
+pub mod blocking;
 pub mod boundary;
 pub mod bundle_io;
 pub mod cli;

@@ -59,7 +59,10 @@ pub async fn save_grammar(
     normalise: bool,
     parent_id: Option<&str>,
 ) -> Result<ModelSummary, ApiError> {
-    let report = check_scfg(text, ScfgOptions { normalise });
+    let owned = text.to_string();
+    let report =
+        crate::blocking::off_runtime(move || Ok(check_scfg(&owned, ScfgOptions { normalise })))
+            .await?;
     let Some(grammar) = report.grammar.clone() else {
         let errors: Vec<&Diagnostic> = report
             .diagnostics

@@ -8,6 +8,7 @@ use axum::http::StatusCode;
 use serde::Serialize;
 use taskstudio_datasets::transcripts::{self, Format, TranscriptError};
 use taskstudio_learn::VerbFrame;
+use taskstudio_learn::frames::FrameGrammar;
 use taskstudio_storage::{NewLabel, NewUtterance, Store, UtteranceSource};
 use utoipa::ToSchema;
 
@@ -45,6 +46,13 @@ pub struct ImportOptions {
     pub utterance_tier: Option<String>,
 }
 
+/// What a file turns into, made off the async workers before the write.
+struct Plan {
+    summary: TranscriptImport,
+    utterances: Vec<NewUtterance>,
+    labels: Vec<NewLabel>,
+}
+
 /// Parses `bytes` and adds its tiers to `demonstration_id` as `actor`.
 pub async fn import(
     store: &Store,
@@ -53,6 +61,21 @@ pub async fn import(
     bytes: &[u8],
     options: &ImportOptions,
 ) -> Result<TranscriptImport, ApiError> {
+    let grammar = crate::frame_grammar::demonstration_grammar(store, demonstration_id).await?;
+    let (bytes, options) = (bytes.to_vec(), options.clone());
+    let plan = crate::blocking::off_runtime(move || plan(&bytes, &options, &grammar)).await?;
+    let mut tx = store.write(actor).await?;
+    for u in plan.utterances {
+        tx.create_utterance(demonstration_id, u).await?;
+    }
+    for l in plan.labels {
+        tx.create_label(demonstration_id, l).await?;
+    }
+    tx.commit().await?;
+    Ok(plan.summary)
+}
+
+fn plan(bytes: &[u8], options: &ImportOptions, grammar: &FrameGrammar) -> Result<Plan, ApiError> {
     let text = transcripts::decode_text(bytes)?;
     let transcript = transcripts::parse(&text, options.format, options.file_name.as_deref())?;
     let split = transcript
@@ -60,61 +83,56 @@ pub async fn import(
         .map_err(ApiError::bad_request)?;
     let format = crate::enum_text(&transcript.format);
     let source = format!("imported:{format}");
-    let grammar = crate::frame_grammar::demonstration_grammar(store, demonstration_id).await?;
-    let mut tx = store.write(actor).await?;
-    let (mut utterances, mut labels, mut frames) = (0, 0, 0);
-    if let Some(tier) = split.utterances {
-        for s in &tier.segments {
-            // A frame annotation belongs to the utterance whose span holds it.
-            let frame = split
-                .frames
-                .into_iter()
-                .flat_map(|f| &f.segments)
-                .find(|f| s.start_ms <= f.start_ms && f.end_ms <= s.end_ms)
-                .and_then(|f| VerbFrame::parse(&f.text).ok());
-            frames += usize::from(frame.is_some());
-            // Without a frame in the file, the project's grammar reads one.
-            let frame = frame.or_else(|| crate::frame_grammar::frame_of(&grammar, &s.text));
-            tx.create_utterance(
-                demonstration_id,
-                NewUtterance {
-                    start_ms: s.start_ms,
-                    end_ms: s.end_ms,
-                    text: s.text.clone(),
-                    speaker: s.speaker.clone(),
-                    source: UtteranceSource::Imported,
-                    verb_frame: frame,
-                    proposed: false,
-                },
-            )
-            .await?;
-            utterances += 1;
-        }
+    // Frame annotations by start, so each utterance finds the earliest one
+    // inside its span without scanning them all.
+    let mut frame_segments: Vec<_> = split.frames.iter().flat_map(|f| &f.segments).collect();
+    frame_segments.sort_by_key(|f| (f.start_ms, f.end_ms));
+    let mut utterances = Vec::new();
+    let mut frames = 0;
+    for s in split.utterances.iter().flat_map(|t| &t.segments) {
+        let first = frame_segments.partition_point(|f| f.start_ms < s.start_ms);
+        let frame = frame_segments[first..]
+            .iter()
+            .take_while(|f| f.start_ms <= s.end_ms)
+            .find(|f| f.end_ms <= s.end_ms)
+            .and_then(|f| VerbFrame::parse(&f.text).ok());
+        frames += usize::from(frame.is_some());
+        // Without a frame in the file, the project's grammar reads one.
+        let frame = frame.or_else(|| crate::frame_grammar::frame_of(grammar, &s.text));
+        utterances.push(NewUtterance {
+            start_ms: s.start_ms,
+            end_ms: s.end_ms,
+            text: s.text.clone(),
+            speaker: s.speaker.clone(),
+            source: UtteranceSource::Imported,
+            verb_frame: frame,
+            proposed: false,
+        });
     }
-    for tier in &split.labels {
-        for s in &tier.segments {
-            tx.create_label(
-                demonstration_id,
-                NewLabel {
-                    tier: tier.name.clone(),
-                    unit: Default::default(),
-                    start: s.start_ms,
-                    end: s.end_ms,
-                    value: s.text.clone(),
-                    source: source.clone(),
-                },
-            )
-            .await?;
-            labels += 1;
-        }
-    }
-    tx.commit().await?;
-    Ok(TranscriptImport {
-        format,
+    let labels: Vec<NewLabel> = split
+        .labels
+        .iter()
+        .flat_map(|tier| {
+            tier.segments.iter().map(|s| NewLabel {
+                tier: tier.name.clone(),
+                unit: Default::default(),
+                start: s.start_ms,
+                end: s.end_ms,
+                value: s.text.clone(),
+                source: source.clone(),
+            })
+        })
+        .collect();
+    Ok(Plan {
+        summary: TranscriptImport {
+            format,
+            utterances: utterances.len(),
+            labels: labels.len(),
+            tiers: transcript.tiers.iter().map(|t| t.name.clone()).collect(),
+            utterance_tier: split.utterances.map(|t| t.name.clone()),
+            frames,
+        },
         utterances,
         labels,
-        tiers: transcript.tiers.iter().map(|t| t.name.clone()).collect(),
-        utterance_tier: split.utterances.map(|t| t.name.clone()),
-        frames,
     })
 }

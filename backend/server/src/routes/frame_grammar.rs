@@ -3,7 +3,7 @@
 
 use crate::error::{ApiResult, Problem};
 use crate::extract::{Actor, ApiJson};
-use crate::frame_grammar::{frame_of, project_grammar};
+use crate::frame_grammar::{frame_of, parse_grammar, project_grammar};
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
@@ -94,7 +94,7 @@ async fn get_grammar(
 ) -> ApiResult<Json<GrammarView>> {
     match app.store.frame_grammar(&id).await? {
         Some(text) => {
-            let g = FrameGrammar::parse(&text)?;
+            let g = parse_grammar(text.clone()).await?;
             Ok(Json(GrammarView {
                 text,
                 ..view(&g, false)
@@ -116,7 +116,10 @@ async fn put_grammar(
     Actor(actor): Actor,
     ApiJson(body): ApiJson<GrammarText>,
 ) -> ApiResult<Json<GrammarView>> {
-    let parsed = body.text.as_deref().map(FrameGrammar::parse).transpose()?;
+    let parsed = match &body.text {
+        Some(text) => Some(parse_grammar(text.clone()).await?),
+        None => None,
+    };
     let mut tx = app.store.write(&actor).await?;
     tx.set_frame_grammar(&id, body.text.as_deref()).await?;
     tx.commit().await?;
@@ -134,7 +137,8 @@ async fn put_grammar(
     responses((status = 200, body = GrammarCheck)))]
 async fn check_grammar(ApiJson(body): ApiJson<GrammarText>) -> ApiResult<Json<GrammarCheck>> {
     let text = body.text.unwrap_or_default();
-    Ok(Json(match FrameGrammar::parse(&text) {
+    let parsed = crate::blocking::off_runtime(move || Ok(FrameGrammar::parse(&text))).await?;
+    Ok(Json(match parsed {
         Ok(g) => GrammarCheck {
             ok: true,
             line: None,
@@ -166,7 +170,7 @@ async fn try_grammar(
     let grammar = match body.grammar {
         Some(text) => {
             app.store.project(&id).await?;
-            FrameGrammar::parse(&text)?
+            parse_grammar(text).await?
         }
         None => project_grammar(&app.store, &id).await?,
     };

@@ -77,8 +77,10 @@ fn summary(report: ScfgReport) -> ScfgCheck {
 /// Check a draft grammar: every error and warning with its line and column.
 #[utoipa::path(post, path = "/scfg/check", tag = "scfg", request_body = ScfgText,
     responses((status = 200, body = ScfgCheck)))]
-async fn check_grammar(ApiJson(body): ApiJson<ScfgText>) -> Json<ScfgCheck> {
-    Json(summary(read(&body.text, body.normalise)))
+async fn check_grammar(ApiJson(body): ApiJson<ScfgText>) -> ApiResult<Json<ScfgCheck>> {
+    let report =
+        crate::blocking::off_runtime(move || Ok(summary(read(&body.text, body.normalise)))).await?;
+    Ok(Json(report))
 }
 
 #[derive(Debug, Deserialize, ToSchema)]

@@ -51,9 +51,9 @@ async fn put_stream(
         .unwrap_or("")
         .to_ascii_lowercase();
     let parsed = if content_type.starts_with("text/csv") {
-        parse_csv(&body)?
+        crate::blocking::off_runtime(move || parse_csv(&body).map_err(ApiError::from)).await?
     } else if content_type.starts_with("application/json") {
-        parse_json(&body)?
+        crate::blocking::off_runtime(move || parse_json(&body).map_err(ApiError::from)).await?
     } else {
         return Err(ApiError::new(
             StatusCode::UNSUPPORTED_MEDIA_TYPE,

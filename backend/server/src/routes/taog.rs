@@ -75,7 +75,8 @@ pub struct JaogImport {
 /// induced from the corpus. 400 says what is wrong and where.
 #[utoipa::path(post, path = "/projects/{id}/taog/import", tag = "taog", params(("id" = String, Path)),
     request_body = JaogImport,
-    responses((status = 201, body = ModelSummary), (status = 400, body = Problem), (status = 404, body = Problem)))]
+    responses((status = 201, body = ModelSummary), (status = 400, body = Problem), (status = 404, body = Problem),
+        (status = 408, body = Problem)))]
 async fn import_jaog(
     State(app): State<AppState>,
     Path(id): Path<String>,
@@ -83,33 +84,51 @@ async fn import_jaog(
     ApiJson(body): ApiJson<JaogImport>,
 ) -> ApiResult<(StatusCode, Json<ModelSummary>)> {
     app.store.project(&id).await?;
-    let problem = |e: CorpusError| {
-        let at = if e.in_names { "names" } else { "corpus" };
-        ApiError::bad_request(format!("{at}:{}", e.message))
-    };
-    let names = match &body.names {
-        Some(text) => Some(parse_names(text).map_err(problem)?),
-        None => None,
-    };
-    let corpus = match &body.corpus {
-        Some(text) => corpus_from_text(text, names.as_ref()).map_err(problem)?,
-        None => Vec::new(),
-    };
-    let (grammar, source) = match &body.grammar {
-        Some(text) => (jaog_to_scfg(text, &names.unwrap_or_default())?, "jaog"),
-        None if !corpus.is_empty() => {
-            let mut rng = ChaCha8Rng::seed_from_u64(body.seed.unwrap_or(2013));
-            (
-                induce(&corpus, &InductionConfig::default(), &mut rng).to_scfg(),
-                "induced",
-            )
-        }
-        None => {
-            return Err(ApiError::bad_request(
-                "give a grammar, a corpus, or both".to_string(),
-            ));
-        }
-    };
+    let started = std::time::Instant::now();
+    let limit = app.config.request_timeout;
+    let (names, corpus, grammar_text, seed) = (body.names, body.corpus, body.grammar, body.seed);
+    // Parsing and induction run off the async workers, and induction stops
+    // when the request's time is up.
+    let (grammar, source, corpus) = crate::blocking::off_runtime(move || {
+        let problem = |e: CorpusError| {
+            let at = if e.in_names { "names" } else { "corpus" };
+            ApiError::bad_request(format!("{at}:{}", e.message))
+        };
+        let names = match &names {
+            Some(text) => Some(parse_names(text).map_err(problem)?),
+            None => None,
+        };
+        let corpus = match &corpus {
+            Some(text) => corpus_from_text(text, names.as_ref()).map_err(problem)?,
+            None => Vec::new(),
+        };
+        let (grammar, source) = match &grammar_text {
+            Some(text) => (jaog_to_scfg(text, &names.unwrap_or_default())?, "jaog"),
+            None if !corpus.is_empty() => {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed.unwrap_or(2013));
+                let config = InductionConfig {
+                    interrupt: taskstudio_learn::Interrupt::new(move || started.elapsed() > limit),
+                    ..InductionConfig::default()
+                };
+                (induce(&corpus, &config, &mut rng).to_scfg(), "induced")
+            }
+            None => {
+                return Err(ApiError::bad_request(
+                    "give a grammar, a corpus, or both".to_string(),
+                ));
+            }
+        };
+        Ok((grammar, source, corpus))
+    })
+    .await?;
+    if started.elapsed() > limit {
+        return Err(ApiError::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "request-timeout",
+            "inducing a grammar from this corpus takes longer than a request may; \
+             run a learn-taog job instead",
+        ));
+    }
     let model = save_taog(
         &app.store,
         &actor,
