@@ -2,10 +2,44 @@
 //! when missing): encoding rendered RGB frames into a WebM (VP9), adding an
 //! audio track, probing a file's duration and frame rate, and the peaks a
 //! waveform view draws.
+//!
+//! Every command that reads an uploaded file names it with [`input`]:
+//! plain files only, in the containers of [`MEDIA_FORMATS`], so a
+//! "video" that is really a playlist (HLS, concat) cannot make ffmpeg read
+//! other files; and error texts say "the file", never its path.
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+
+/// The demuxers ffmpeg may use on uploaded media: the containers the studio
+/// takes (MP4/MOV, Matroska/WebM, Ogg, WAV, MP3, FLAC, AAC, AVI, MPEG-TS).
+pub const MEDIA_FORMATS: &str =
+    "mov,mp4,m4a,3gp,3g2,mj2,matroska,webm,ogg,wav,mp3,flac,aac,avi,mpegts";
+
+/// The input options and `-i FILE` for an uploaded file (ffmpeg and ffprobe both take them).
+pub fn input(file: &Path) -> Vec<std::ffi::OsString> {
+    let mut args: Vec<std::ffi::OsString> = [
+        "-protocol_whitelist",
+        "file",
+        "-format_whitelist",
+        MEDIA_FORMATS,
+        "-i",
+    ]
+    .iter()
+    .map(Into::into)
+    .collect();
+    args.push(file.as_os_str().to_owned());
+    args
+}
+
+/// A tool's error output with `file`'s path replaced, for messages a client sees.
+pub fn scrub(stderr: &[u8], file: &Path) -> String {
+    let text = String::from_utf8_lossy(stderr);
+    text.replace(&file.display().to_string(), "the file")
+        .trim()
+        .to_string()
+}
 
 /// The `ffmpeg` to use: `$TASKSTUDIO_FFMPEG`, else the first `ffmpeg` on `PATH`.
 pub fn find_ffmpeg() -> Option<PathBuf> {
@@ -128,8 +162,8 @@ pub fn find_ffprobe() -> Option<PathBuf> {
 /// which read MP4 only. The audio is left out.
 pub fn remux_mp4(ffmpeg: &Path, src: &Path, dst: &Path) -> std::io::Result<()> {
     let out = Command::new(ffmpeg)
-        .args(["-nostdin", "-y", "-loglevel", "error", "-i"])
-        .arg(src)
+        .args(["-nostdin", "-y", "-loglevel", "error"])
+        .args(input(src))
         .args([
             "-map",
             "0:v:0",
@@ -146,9 +180,8 @@ pub fn remux_mp4(ffmpeg: &Path, src: &Path, dst: &Path) -> std::io::Result<()> {
         .output()?;
     if !out.status.success() {
         return Err(std::io::Error::other(format!(
-            "ffmpeg cannot copy {} into an MP4: {}",
-            src.display(),
-            String::from_utf8_lossy(&out.stderr).trim()
+            "ffmpeg cannot copy the video into an MP4: {}",
+            scrub(&out.stderr, src)
         )));
     }
     Ok(())
@@ -167,7 +200,7 @@ pub fn video_codec(ffprobe: &Path, file: &Path) -> Option<String> {
             "-of",
             "csv=p=0",
         ])
-        .arg(file)
+        .args(input(file))
         .stdin(Stdio::null())
         .output()
         .ok()?;
@@ -204,13 +237,13 @@ pub fn probe(ffprobe: &Path, file: &Path) -> std::io::Result<Probe> {
             "-show_format",
             "-show_streams",
         ])
-        .arg(file)
+        .args(input(file))
         .stdin(Stdio::null())
         .output()?;
     if !out.status.success() {
         return Err(std::io::Error::other(format!(
             "ffprobe cannot read the file: {}",
-            String::from_utf8_lossy(&out.stderr).trim()
+            scrub(&out.stderr, file)
         )));
     }
     let v: serde_json::Value =
@@ -241,8 +274,8 @@ pub fn probe(ffprobe: &Path, file: &Path) -> std::io::Result<Probe> {
 pub fn peaks(ffmpeg: &Path, file: &Path, per_second: u32) -> std::io::Result<Vec<f32>> {
     const RATE: u32 = 8000;
     let mut child = Command::new(ffmpeg)
-        .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-i"])
-        .arg(file)
+        .args(["-hide_banner", "-loglevel", "error", "-nostdin"])
+        .args(input(file))
         .args([
             "-vn",
             "-ac",
@@ -295,7 +328,7 @@ pub fn peaks(ffmpeg: &Path, file: &Path, per_second: u32) -> std::io::Result<Vec
         }
         return Err(std::io::Error::other(format!(
             "ffmpeg cannot decode the audio: {}",
-            err.trim()
+            scrub(err.as_bytes(), file)
         )));
     }
     Ok(out)
@@ -307,8 +340,7 @@ pub fn thumbnail(ffmpeg: &Path, file: &Path, t_ms: i64, width: u32) -> std::io::
     let out = Command::new(ffmpeg)
         .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-ss"])
         .arg(format!("{:.3}", t_ms.max(0) as f64 / 1000.0))
-        .arg("-i")
-        .arg(file)
+        .args(input(file))
         .args(["-frames:v", "1", "-vf"])
         .arg(format!("scale={width}:-2"))
         .args(["-f", "image2", "-c:v", "mjpeg", "-q:v", "5", "pipe:1"])
@@ -317,7 +349,7 @@ pub fn thumbnail(ffmpeg: &Path, file: &Path, t_ms: i64, width: u32) -> std::io::
     if !out.status.success() || out.stdout.is_empty() {
         return Err(std::io::Error::other(format!(
             "ffmpeg made no frame at {t_ms} ms: {}",
-            String::from_utf8_lossy(&out.stderr).trim()
+            scrub(&out.stderr, file)
         )));
     }
     Ok(out.stdout)
@@ -377,6 +409,31 @@ mod tests {
         assert!(w[12..18].iter().all(|&x| x > 0.3), "{w:?}");
         let jpeg = thumbnail(&ffmpeg, &clip, 1500, 64).unwrap();
         assert_eq!(&jpeg[..2], &[0xFF, 0xD8], "a JPEG");
-        assert!(thumbnail(&ffmpeg, &dir.path().join("missing.webm"), 0, 64).is_err());
+        let missing = dir.path().join("missing.webm");
+        let e = thumbnail(&ffmpeg, &missing, 0, 64).unwrap_err().to_string();
+        assert!(!e.contains(&dir.path().display().to_string()), "{e}");
+    }
+
+    /// A playlist uploaded as a video is not followed to the files it names
+    /// (before, ffprobe read the `file://` entries of an HLS playlist).
+    #[test]
+    fn playlists_and_paths_stay_out() {
+        let Some(ffprobe) = find_ffprobe() else {
+            eprintln!("ffmpeg is not installed; skipping");
+            return;
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let secret = dir.path().join("secret.ts");
+        std::fs::write(&secret, [0x47u8; 188 * 4]).unwrap();
+        let playlist = dir.path().join("upload.webm");
+        let text = format!(
+            "#EXTM3U\n#EXT-X-TARGETDURATION:10\n#EXTINF:10,\nfile://{}\n#EXT-X-ENDLIST\n",
+            secret.display()
+        );
+        std::fs::write(&playlist, text).unwrap();
+        let e = probe(&ffprobe, &playlist).unwrap_err().to_string();
+        assert!(e.contains("not on whitelist"), "{e}");
+        assert!(!e.contains(&dir.path().display().to_string()), "{e}");
+        assert!(video_codec(&ffprobe, &playlist).is_none());
     }
 }

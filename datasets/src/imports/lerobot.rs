@@ -541,9 +541,8 @@ pub fn to_bundle(
                                 &format!("{from:.3}"),
                                 "-to",
                                 &format!("{to:.3}"),
-                                "-i",
                             ])
-                            .arg(&src)
+                            .args(crate::video::input(&src))
                             .args(["-c", "copy", "-an"])
                             .arg(&target)
                             .status()

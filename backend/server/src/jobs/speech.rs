@@ -71,8 +71,8 @@ async fn decode_audio(ctx: &JobContext, out: &Path) -> Result<(), JobError> {
     let ffmpeg = taskstudio_datasets::video::find_ffmpeg()
         .ok_or_else(|| JobError::Failed("ffmpeg is not installed (make run installs it)".into()))?;
     let output = tokio::process::Command::new(ffmpeg)
-        .args(["-y", "-loglevel", "error", "-i"])
-        .arg(&source)
+        .args(["-y", "-loglevel", "error"])
+        .args(taskstudio_datasets::video::input(&source))
         .args(["-vn", "-ac", "1", "-ar", &RATE.to_string(), "-f", "wav"])
         .arg(out)
         .output()
@@ -84,7 +84,10 @@ async fn decode_audio(ctx: &JobContext, out: &Path) -> Result<(), JobError> {
             if err.contains("does not contain any stream") || err.contains("matches no streams") {
                 "the demonstration's media has no audio track".to_string()
             } else {
-                format!("ffmpeg could not decode the audio: {}", err.trim())
+                format!(
+                    "ffmpeg could not decode the audio: {}",
+                    taskstudio_datasets::video::scrub(&output.stderr, &source)
+                )
             };
         return Err(JobError::Failed(reason));
     }
