@@ -1,11 +1,17 @@
 //! Derived facts about media: what ffprobe reads from a file (stored with
 //! its blob, so the editor knows the frame rate), waveform peaks and frame
-//! thumbnails (computed once, cached beside the blobs).
+//! thumbnails (computed once, cached beside the blobs). At most
+//! [`DECODERS`] ffmpeg processes decode for requests at once, and the
+//! thumbnail cache keeps at most [`MAX_CACHED_THUMBNAILS`] files (the oldest
+//! go first), so a flood of distinct frame requests costs neither every core
+//! nor the disk.
 
 use crate::error::ApiError;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use taskstudio_datasets::video;
 use taskstudio_storage::{MediaProbe, Store};
+use tokio::sync::Semaphore;
 
 /// Probes blob `sha256` with ffprobe and stores the result. Without ffprobe
 /// (or for a file it cannot read) the blob stays unprobed; that is logged,
@@ -51,6 +57,51 @@ pub async fn probe_unprobed(store: &Store) {
     }
 }
 
+/// ffmpeg processes decoding peaks or thumbnails at once; more requests wait.
+pub const DECODERS: usize = 4;
+static DECODER_SLOTS: Semaphore = Semaphore::const_new(DECODERS);
+
+/// Thumbnails kept in the cache; past it the oldest are removed.
+pub const MAX_CACHED_THUMBNAILS: usize = 5_000;
+static THUMBNAILS_WRITTEN: AtomicUsize = AtomicUsize::new(0);
+
+/// Runs one decoding on the blocking pool once a decoder slot is free.
+async fn decode<T: Send + 'static>(
+    what: &str,
+    work: impl FnOnce() -> std::io::Result<T> + Send + 'static,
+) -> Result<std::io::Result<T>, ApiError> {
+    let _slot = DECODER_SLOTS
+        .acquire()
+        .await
+        .map_err(|e| ApiError::internal(format!("no decoder: {e}")))?;
+    tokio::task::spawn_blocking(work)
+        .await
+        .map_err(|e| ApiError::internal(format!("{what} crashed: {e}")))
+}
+
+/// Removes the oldest thumbnails once the cache holds more than its bound
+/// (checked every hundred writes; a scan costs a directory listing).
+fn prune_thumbnails(dir: &Path, limit: usize) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut files: Vec<(std::time::SystemTime, PathBuf)> = entries
+        .flatten()
+        .filter_map(|e| {
+            let modified = e.metadata().ok()?.modified().ok()?;
+            Some((modified, e.path()))
+        })
+        .collect();
+    if files.len() <= limit {
+        return;
+    }
+    files.sort();
+    let excess = files.len() - limit * 9 / 10;
+    for (_, path) in files.into_iter().take(excess) {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
 /// The rate the editor asks for (and the `compute-peaks` job caches).
 pub const EDITOR_PEAKS_PER_SECOND: u32 = 100;
 
@@ -75,16 +126,17 @@ pub async fn peaks(store: &Store, sha256: &str, per_second: u32) -> Result<Vec<f
             "ffmpeg is not installed, so the server cannot read audio (make run installs it)",
         )
     })?;
-    let computed = tokio::task::spawn_blocking(move || video::peaks(&ffmpeg, &source, per_second))
-        .await
-        .map_err(|e| anyhow::anyhow!("decoding crashed: {e}"))?
-        .map_err(|e| {
-            ApiError::new(
-                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
-                "no-audio",
-                e.to_string(),
-            )
-        })?;
+    let computed = decode("decoding", move || {
+        video::peaks(&ffmpeg, &source, per_second)
+    })
+    .await?
+    .map_err(|e| {
+        ApiError::new(
+            axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+            "no-audio",
+            e.to_string(),
+        )
+    })?;
     // Written whole, then renamed, so a reader never sees half a file.
     if let Some(dir) = cache.parent() {
         let tmp = cache.with_extension("part");
@@ -121,16 +173,17 @@ pub async fn thumbnail(
             "ffmpeg is not installed, so the server cannot read frames (make run installs it)",
         )
     })?;
-    let jpeg = tokio::task::spawn_blocking(move || video::thumbnail(&ffmpeg, &source, t_ms, width))
-        .await
-        .map_err(|e| anyhow::anyhow!("thumbnailing crashed: {e}"))?
-        .map_err(|e| {
-            ApiError::new(
-                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
-                "no-frame",
-                e.to_string(),
-            )
-        })?;
+    let jpeg = decode("thumbnailing", move || {
+        video::thumbnail(&ffmpeg, &source, t_ms, width)
+    })
+    .await?
+    .map_err(|e| {
+        ApiError::new(
+            axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+            "no-frame",
+            e.to_string(),
+        )
+    })?;
     if let Some(dir) = cache.parent() {
         let tmp = cache.with_extension("part");
         if tokio::fs::create_dir_all(dir).await.is_ok()
@@ -138,6 +191,47 @@ pub async fn thumbnail(
         {
             let _ = tokio::fs::rename(&tmp, &cache).await;
         }
+        if THUMBNAILS_WRITTEN.fetch_add(1, Ordering::Relaxed) % 100 == 99 {
+            let dir = dir.to_path_buf();
+            tokio::task::spawn_blocking(move || prune_thumbnails(&dir, MAX_CACHED_THUMBNAILS));
+        }
     }
     Ok(jpeg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_thumbnail_cache_keeps_the_newest() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = std::time::SystemTime::now() - std::time::Duration::from_secs(3600);
+        for i in 0..30u64 {
+            let path = dir.path().join(format!("t{i:02}.jpg"));
+            std::fs::write(&path, b"x").unwrap();
+            let f = std::fs::File::options().write(true).open(&path).unwrap();
+            f.set_modified(base + std::time::Duration::from_secs(i))
+                .unwrap();
+        }
+        prune_thumbnails(dir.path(), 40);
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            30,
+            "under the bound"
+        );
+        prune_thumbnails(dir.path(), 20);
+        let mut left: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().to_string())
+            .collect();
+        left.sort();
+        assert_eq!(left.len(), 18, "down to 90 % of the bound");
+        assert_eq!(
+            left.first().map(String::as_str),
+            Some("t12.jpg"),
+            "the oldest went"
+        );
+    }
 }
