@@ -147,16 +147,25 @@ pub(crate) fn new_id() -> String {
     uuid::Uuid::now_v7().to_string()
 }
 
-/// Rejects empty or over-long names, returning the trimmed value.
+/// Rejects empty or over-long names and names with control characters
+/// (NUL, newlines, escapes), returning the trimmed value.
 pub(crate) fn require_name(field: &str, value: &str) -> Result<String> {
     let v = value.trim();
     if v.is_empty() {
         return Err(StorageError::invalid(field, "must not be empty"));
     }
+    if let Some(c) = v.chars().find(|c| c.is_control()) {
+        return Err(StorageError::invalid(
+            field,
+            format!("must not contain the control character U+{:04X}", c as u32),
+        ));
+    }
     limit_len(field, v, 500)?;
     Ok(v.to_string())
 }
 
+/// Rejects text longer than `max` characters, or holding a NUL (which
+/// other tools' formats cannot carry).
 pub(crate) fn limit_len(field: &str, value: &str, max: usize) -> Result<()> {
     if value.chars().count() > max {
         return Err(StorageError::invalid(
@@ -164,5 +173,25 @@ pub(crate) fn limit_len(field: &str, value: &str, max: usize) -> Result<()> {
             format!("is longer than {max} characters"),
         ));
     }
+    if value.contains('\0') {
+        return Err(StorageError::invalid(
+            field,
+            "must not contain NUL (U+0000)",
+        ));
+    }
     Ok(())
+}
+
+/// A `LIKE … ESCAPE '\'` pattern matching `text` anywhere, lower-cased,
+/// with `%`, `_` and `\` in it taken literally.
+pub(crate) fn contains_pattern(text: &str) -> String {
+    let mut p = String::from("%");
+    for c in text.to_lowercase().chars() {
+        if matches!(c, '%' | '_' | '\\') {
+            p.push('\\');
+        }
+        p.push(c);
+    }
+    p.push('%');
+    p
 }

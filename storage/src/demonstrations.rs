@@ -142,7 +142,8 @@ impl Store {
         }
         if let Some(text) = &filter.q {
             q.push(" AND lower(d.name) LIKE ")
-                .push_bind(format!("%{}%", text.to_lowercase()));
+                .push_bind(crate::db::contains_pattern(text))
+                .push(" ESCAPE '\\'");
         }
         q.push(" ORDER BY d.id LIMIT ").push_bind(size as i64 + 1);
         let rows: Vec<DemonstrationRow> = q.build_query_as().fetch_all(&mut *conn).await?;

@@ -47,7 +47,8 @@ impl Store {
         if let Some(text) = q {
             query
                 .push(" AND lower(p.name) LIKE ")
-                .push_bind(format!("%{}%", text.to_lowercase()));
+                .push_bind(crate::db::contains_pattern(text))
+                .push(" ESCAPE '\\'");
         }
         query
             .push(" ORDER BY p.id LIMIT ")

@@ -146,3 +146,42 @@ async fn deleting_a_project_hides_its_demonstrations() {
         Err(StorageError::NotFound { .. })
     ));
 }
+
+/// The name filter takes `%` and `_` literally (before, `q=%` matched every
+/// project and `q=_` any name), and names may not carry control characters.
+#[tokio::test]
+async fn name_filters_are_literal_and_names_have_no_control_characters() {
+    let (_dir, store) = open().await;
+    let mut tx = store.write("ana").await.unwrap();
+    for name in ["100% cotton", "fold_shirt", "fold shirt", "plain"] {
+        tx.create_project(project(name)).await.unwrap();
+    }
+    for bad in ["nul\0name", "two\nlines", "bell\u{7}"] {
+        let e = tx
+            .create_project(project(bad))
+            .await
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("control character"), "{bad:?}: {e}");
+    }
+    tx.commit().await.unwrap();
+    let names = |q: &'static str| {
+        let store = store.clone();
+        async move {
+            let mut n: Vec<String> = store
+                .projects(Some(q), &PageRequest::default())
+                .await
+                .unwrap()
+                .items
+                .into_iter()
+                .map(|p| p.name)
+                .collect();
+            n.sort();
+            n
+        }
+    };
+    assert_eq!(names("%").await, ["100% cotton"]);
+    assert_eq!(names("_").await, ["fold_shirt"]);
+    assert_eq!(names("FOLD").await, ["fold shirt", "fold_shirt"]);
+    assert_eq!(names("\\").await, Vec::<String>::new());
+}
