@@ -153,6 +153,14 @@ fn log_line(line: &str) -> String {
 impl Store {
     /// Queues a job. The project and demonstration, when named, must exist
     /// (the demonstration's project is filled in when only it is named).
+    /// How many jobs wait in the queue.
+    pub async fn queued_job_count(&self) -> Result<i64> {
+        let (n,): (i64,) = sqlx::query_as("SELECT count(*) FROM job WHERE status = 'queued'")
+            .fetch_one(&self.read)
+            .await?;
+        Ok(n)
+    }
+
     pub async fn create_job(&self, new: NewJob) -> Result<Job> {
         let kind = new.kind.trim();
         if kind.is_empty() || kind.len() > 100 {

@@ -356,3 +356,32 @@ async fn a_job_over_its_budget_fails_with_the_reason() {
         assert!(done["model_id"].is_null(), "nothing is stored: {done}");
     }
 }
+
+/// The queue has a cap: past it `POST /jobs` answers 429 and queues nothing.
+#[tokio::test]
+async fn a_full_queue_refuses_more_jobs() {
+    let s = TestServer::start_without_workers().await;
+    let (pid, _) = s.project_with_demonstration().await;
+    for _ in 0..taskstudio::jobs::settings::MAX_QUEUED {
+        s.state
+            .store
+            .create_job(taskstudio_storage::NewJob {
+                kind: "learn-aog".into(),
+                project_id: Some(pid.clone()),
+                ..Default::default()
+            })
+            .await
+            .unwrap();
+    }
+    let r = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "learn-aog", "project_id": pid}),
+        )
+        .await;
+    assert_eq!(r.status, 429, "{}", r.text());
+    assert_eq!(
+        s.state.store.queued_job_count().await.unwrap(),
+        taskstudio::jobs::settings::MAX_QUEUED
+    );
+}

@@ -9,6 +9,8 @@ use std::fmt::Display;
 
 /// The largest `config` a job may carry, as JSON text.
 pub const MAX_CONFIG_BYTES: usize = 64 * 1024;
+/// The most jobs that may wait in the queue; `POST /jobs` answers 429 past it.
+pub const MAX_QUEUED: i64 = 1_000;
 /// The most demonstrations a job's `demonstration_ids` may list.
 pub const MAX_SELECTED: usize = 10_000;
 

@@ -63,7 +63,8 @@ struct JobQuery {
 
 /// Queue a job; a worker picks it up in order.
 #[utoipa::path(post, path = "/jobs", tag = "jobs", request_body = JobRequest,
-    responses((status = 202, body = Job), (status = 400, body = Problem), (status = 404, body = Problem)))]
+    responses((status = 202, body = Job), (status = 400, body = Problem), (status = 404, body = Problem),
+        (status = 429, body = Problem)))]
 async fn create_job(
     State(app): State<AppState>,
     ApiJson(request): ApiJson<JobRequest>,
@@ -82,6 +83,14 @@ async fn create_job(
         };
         ApiError::bad_request(e).with_field(field)
     })?;
+    let queued = app.store.queued_job_count().await?;
+    if queued >= crate::jobs::settings::MAX_QUEUED {
+        return Err(ApiError::new(
+            StatusCode::TOO_MANY_REQUESTS,
+            "queue-full",
+            format!("{queued} jobs are waiting already; wait for some to finish, or cancel some"),
+        ));
+    }
     let job = app
         .store
         .create_job(NewJob {

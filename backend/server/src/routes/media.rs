@@ -110,16 +110,19 @@ async fn put_media(
     // decode the waveform in the background.
     crate::media_probe::probe_blob(&app.store, &blob.sha256).await;
     let d = app.store.demonstration(&d.id).await?;
-    let peaks_job = app
-        .store
-        .create_job(taskstudio_storage::NewJob {
-            kind: "compute-peaks".into(),
-            demonstration_id: Some(d.id.clone()),
-            ..Default::default()
-        })
-        .await?;
-    app.jobs.announce(&peaks_job);
-    app.jobs.wake();
+    // With the queue full the editor still gets peaks, decoded on request.
+    if app.store.queued_job_count().await? < crate::jobs::settings::MAX_QUEUED {
+        let peaks_job = app
+            .store
+            .create_job(taskstudio_storage::NewJob {
+                kind: "compute-peaks".into(),
+                demonstration_id: Some(d.id.clone()),
+                ..Default::default()
+            })
+            .await?;
+        app.jobs.announce(&peaks_job);
+        app.jobs.wake();
+    }
     Ok(versioned(StatusCode::OK, d.revision, d))
 }
 

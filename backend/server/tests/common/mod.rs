@@ -55,6 +55,20 @@ impl TestServer {
         config: ServerConfig,
         budget: taskstudio::jobs::JobBudget,
     ) -> TestServer {
+        Self::start_inner(config, budget, true).await
+    }
+
+    /// A server whose job runner never starts: queued jobs stay queued.
+    pub async fn start_without_workers() -> TestServer {
+        let budget = taskstudio::jobs::JobBudget::default();
+        Self::start_inner(ServerConfig::default(), budget, false).await
+    }
+
+    async fn start_inner(
+        config: ServerConfig,
+        budget: taskstudio::jobs::JobBudget,
+        workers: bool,
+    ) -> TestServer {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path(), None).await.unwrap();
         let runner = taskstudio::jobs::RunnerConfig {
@@ -63,7 +77,9 @@ impl TestServer {
             budget,
         };
         let state = AppState::new(store, config, runner);
-        state.jobs.start().await.unwrap();
+        if workers {
+            state.jobs.start().await.unwrap();
+        }
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
         let base = format!("http://{}", listener.local_addr().unwrap());
         let app = taskstudio::app::router(state.clone());
