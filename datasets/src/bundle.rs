@@ -193,6 +193,54 @@ pub struct Problem {
     pub message: String,
 }
 
+/// The most problems one error lists; past it they are counted, not kept
+/// (a hostile tar of a million bad entries once made a 189 MB error).
+pub const MAX_PROBLEMS: usize = 100;
+
+/// Problems as they are found: the first [`MAX_PROBLEMS`] kept, the rest counted.
+#[derive(Debug, Default)]
+struct Problems {
+    kept: Vec<Problem>,
+    more: usize,
+}
+
+impl Problems {
+    fn push(&mut self, p: Problem) {
+        if self.kept.len() < MAX_PROBLEMS {
+            self.kept.push(p);
+        } else {
+            self.more += 1;
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.kept.is_empty()
+    }
+
+    fn into_error(mut self) -> BundleError {
+        if self.more > 0 {
+            self.kept.push(Problem {
+                location: "bundle".into(),
+                line: None,
+                column: None,
+                message: format!("and {} more problems, not listed", self.more),
+            });
+        }
+        BundleError {
+            problems: self.kept,
+        }
+    }
+}
+
+/// A file's name for messages: its last part, not the folder it sits in
+/// (for an upload that is the server's temporary folder).
+fn shown(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().to_string(),
+    )
+}
+
 /// Everything wrong with a bundle (never empty).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BundleError {
@@ -304,7 +352,7 @@ pub fn confine(root: &Path, relative: &str) -> Result<PathBuf, String> {
 /// Reads and checks a bundle directory or `.tar` file.
 pub fn read(path: &Path) -> Result<Bundle, BundleError> {
     let meta = std::fs::metadata(path)
-        .map_err(|e| BundleError::one(path.display().to_string(), format!("cannot open: {e}")))?;
+        .map_err(|e| BundleError::one(shown(path), format!("cannot open: {e}")))?;
     let (root, unpacked) = if meta.is_dir() {
         (path.to_path_buf(), None)
     } else {
@@ -331,13 +379,11 @@ pub fn read(path: &Path) -> Result<Bundle, BundleError> {
     })?;
     let mut checker = Checker {
         root: &root,
-        problems: Vec::new(),
+        problems: Problems::default(),
     };
     let streams = checker.check(&manifest);
     if !checker.problems.is_empty() {
-        return Err(BundleError {
-            problems: checker.problems,
-        });
+        return Err(checker.problems.into_error());
     }
     Ok(Bundle {
         root,
@@ -350,7 +396,7 @@ pub fn read(path: &Path) -> Result<Bundle, BundleError> {
 /// Unpacks a `.tar` into a temporary folder, refusing links, devices and
 /// paths that leave it.
 pub fn unpack_tar(path: &Path) -> Result<tempfile::TempDir, BundleError> {
-    let loc = path.display().to_string();
+    let loc = shown(path);
     let file = std::fs::File::open(path)
         .map_err(|e| BundleError::one(&loc, format!("cannot open: {e}")))?;
     let dir = tempfile::tempdir()
@@ -359,7 +405,7 @@ pub fn unpack_tar(path: &Path) -> Result<tempfile::TempDir, BundleError> {
     let entries = archive
         .entries()
         .map_err(|e| BundleError::one(&loc, format!("not a tar file: {e}")))?;
-    let mut problems = Vec::new();
+    let mut problems = Problems::default();
     for entry in entries {
         let mut entry = entry.map_err(|e| BundleError::one(&loc, format!("corrupt tar: {e}")))?;
         let name = String::from_utf8_lossy(&entry.path_bytes()).to_string();
@@ -403,13 +449,13 @@ pub fn unpack_tar(path: &Path) -> Result<tempfile::TempDir, BundleError> {
     if problems.is_empty() {
         Ok(dir)
     } else {
-        Err(BundleError { problems })
+        Err(problems.into_error())
     }
 }
 
 struct Checker<'a> {
     root: &'a Path,
-    problems: Vec<Problem>,
+    problems: Problems,
 }
 
 impl Checker<'_> {
@@ -858,6 +904,34 @@ mod tests {
         let e = read(&tar_path).unwrap_err();
         assert!(e.to_string().contains("leaves the bundle"), "{e}");
         assert!(!dir.path().join("evil.webm").exists());
+    }
+
+    /// A tar of many bad entries gets an error of bounded size that names
+    /// the archive by its file name, not the folder it was uploaded to.
+    #[test]
+    fn a_tar_of_many_bad_entries_lists_a_bounded_number() {
+        let dir = tempfile::tempdir().unwrap();
+        let tar_path = dir.path().join("b.tar");
+        let mut builder = tar::Builder::new(std::fs::File::create(&tar_path).unwrap());
+        for i in 0..1000 {
+            let mut header = tar::Header::new_gnu();
+            header.set_size(1);
+            let name = format!("../evil{i:04}.webm");
+            header.as_old_mut().name[..name.len()].copy_from_slice(name.as_bytes());
+            header.set_cksum();
+            builder.append(&header, &b"x"[..]).unwrap();
+        }
+        builder.finish().unwrap();
+        drop(builder);
+        let e = read(&tar_path).unwrap_err();
+        assert_eq!(e.problems.len(), MAX_PROBLEMS + 1);
+        assert_eq!(
+            e.problems.last().unwrap().message,
+            format!("and {} more problems, not listed", 1000 - MAX_PROBLEMS)
+        );
+        let text = e.to_string();
+        assert!(text.starts_with("b.tar: ../evil0000.webm"), "{text}");
+        assert!(!text.contains(&dir.path().display().to_string()), "{text}");
     }
 
     #[test]
