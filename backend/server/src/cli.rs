@@ -442,16 +442,13 @@ async fn run(command: Command) -> anyhow::Result<()> {
         } => {
             refuse_open_network(&addr).await?;
             let db = open(&store).await?;
-            let swept = db
-                .blobs()
-                .sweep(&db.referenced_blobs().await?, Duration::from_secs(3600))?;
-            if swept.partial_files + swept.orphan_blobs > 0 {
-                tracing::info!(
-                    "removed {} unfinished upload(s) and {} unreferenced blob(s)",
-                    swept.partial_files,
-                    swept.orphan_blobs
-                );
+            let (scratch, left) = crate::housekeeping::prepare_scratch(&store.data_dir)
+                .context("preparing the scratch folder")?;
+            if left > 0 {
+                tracing::info!("removed {left} scratch folder(s) a previous run left");
             }
+            crate::housekeeping::sweep(&db, &scratch).await?;
+            crate::housekeeping::spawn(db.clone(), scratch);
             if !no_sample {
                 sample::load_if_first_start(&db)
                     .await

@@ -10,6 +10,8 @@
 //! - [`bundle_io`]: bundle import and export; [`export`]: exports in other
 //!   tools' formats (LeRobot, EAF, TextGrid, WebVTT, SRT, Rerun, CSV/JSONL);
 //!   [`sample`]: the first-start samples (cloth, box study, glove).
+//! - [`housekeeping`]: the sweeps of unfinished uploads, unreferenced blobs
+//!   and stale scratch folders.
 //! - [`jobs`]: the job queue's workers, their settings' ranges and budgets, and the kinds of job (speech, learning,
 //!   parsing, cross-validation, action recognition and EM, glove segmentation
 //!   and T-AOG learning); [`transcript_import`]: transcripts into a demonstration.
@@ -45,6 +47,7 @@ pub mod extract;
 pub mod failpoint;
 pub mod frame_grammar;
 pub mod grammar_cli;
+pub mod housekeeping;
 pub mod job_cli;
 pub mod jobs;
 pub mod learning;

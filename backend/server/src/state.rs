@@ -25,6 +25,12 @@ pub struct ServerConfig {
     pub public_url: Option<String>,
     /// The address the server listens on (set by `serve`), for the Host check.
     pub bound_addr: Option<std::net::SocketAddr>,
+    /// How long a client may take to send a request's headers, counted from
+    /// the connection's start or the previous response's end: idle and slow
+    /// connections are closed after it.
+    pub header_read_timeout: Duration,
+    /// Connections served at once; more wait in the listen backlog.
+    pub max_connections: usize,
 }
 
 impl Default for ServerConfig {
@@ -37,6 +43,8 @@ impl Default for ServerConfig {
             rerun_viewer_dir: None,
             public_url: None,
             bound_addr: None,
+            header_read_timeout: Duration::from_secs(30),
+            max_connections: 1024,
         }
     }
 }

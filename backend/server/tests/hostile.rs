@@ -153,3 +153,128 @@ async fn other_origins_and_other_host_names_are_refused() {
     assert_eq!(ui.status, 421);
     still_up(&s).await;
 }
+
+/// Deep nesting is refused before anything recurses: before the bounds one
+/// EAF of 200,000 nested elements or a frame grammar of 100,000 `(` (or a
+/// million `?`) overflowed the stack and killed the whole process.
+#[tokio::test]
+async fn deeply_nested_input_is_refused_and_the_server_stays_up() {
+    let s = TestServer::start().await;
+    let (pid, did) = s.project_with_demonstration().await;
+    let depth = 200_000;
+    let eaf = format!(
+        "<?xml version=\"1.0\"?><ANNOTATION_DOCUMENT>{}{}</ANNOTATION_DOCUMENT>",
+        "<a>".repeat(depth),
+        "</a>".repeat(depth)
+    );
+    let r = s
+        .post_raw(
+            &format!("/api/v1/demonstrations/{did}/transcripts?format=eaf"),
+            "application/xml",
+            eaf,
+        )
+        .await;
+    assert_eq!(r.status, 400, "{}", r.text());
+    still_up(&s).await;
+
+    for grammar in [
+        format!(
+            "FRAME F\n  verb: {}x{}\n",
+            "(".repeat(100_000),
+            ")".repeat(100_000)
+        ),
+        format!("FRAME F\n  verb: a{}\n", "?".repeat(1_000_000)),
+    ] {
+        let check = s
+            .post("/api/v1/frame-grammar/check", json!({"text": grammar}))
+            .await;
+        assert_eq!(check.status, 200, "{}", check.text());
+        assert_eq!(check.json()["ok"], false);
+        let save = s
+            .put_json(
+                &format!("/api/v1/projects/{pid}/frame-grammar"),
+                json!({"text": grammar}),
+            )
+            .await;
+        assert_eq!(save.status, 400);
+        still_up(&s).await;
+    }
+}
+
+/// Text too long to be an utterance is refused before the frame grammar
+/// reads it (a 6 MB text cost 18 s of matching before the length check).
+#[tokio::test]
+async fn an_oversized_utterance_is_refused_before_it_is_parsed() {
+    let s = TestServer::start().await;
+    let (_, did) = s.project_with_demonstration().await;
+    let text = "fold the left sleeve to the middle ".repeat(180_000);
+    let started = std::time::Instant::now();
+    let r = s
+        .post(
+            &format!("/api/v1/demonstrations/{did}/utterances"),
+            json!({"start_ms": 0, "end_ms": 1000, "text": text}),
+        )
+        .await;
+    assert_eq!(r.status, 400, "{}", r.text());
+    assert!(r.text().contains("longer than"), "{}", r.text());
+    // Generous for a debug build on two cores; the matching took far longer.
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+    still_up(&s).await;
+}
+
+/// Idle and slow connections are closed once the header-read timeout runs
+/// out, and past the connection cap new ones wait instead of using up every
+/// descriptor (19,990 idle sockets once did).
+#[tokio::test]
+async fn idle_connections_are_closed_and_capped() {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let config = taskstudio::ServerConfig {
+        header_read_timeout: std::time::Duration::from_millis(800),
+        max_connections: 2,
+        ..Default::default()
+    };
+    let s = TestServer::start_with(config).await;
+    let addr = s.base.trim_start_matches("http://").to_string();
+    let idle_a = tokio::net::TcpStream::connect(&addr).await.unwrap();
+    let mut slow = tokio::net::TcpStream::connect(&addr).await.unwrap();
+    // A slowloris: half a header, then nothing.
+    slow.write_all(b"GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n")
+        .await
+        .unwrap();
+    // Both slots are taken: a third client waits until the timeout frees one.
+    let started = std::time::Instant::now();
+    let mut third = tokio::net::TcpStream::connect(&addr).await.unwrap();
+    third
+        .write_all(b"GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n")
+        .await
+        .unwrap();
+    let mut answer = String::new();
+    tokio::time::timeout(
+        std::time::Duration::from_secs(10),
+        third.read_to_string(&mut answer),
+    )
+    .await
+    .expect("answered once a slot is free")
+    .unwrap();
+    assert!(answer.starts_with("HTTP/1.1 200"), "{answer}");
+    assert!(
+        started.elapsed() >= std::time::Duration::from_millis(600),
+        "it waited for a slot: {:?}",
+        started.elapsed()
+    );
+    // The idle and the slow connection were closed by the server.
+    for mut c in [idle_a, slow] {
+        let mut buf = Vec::new();
+        let read = tokio::time::timeout(std::time::Duration::from_secs(5), c.read_to_end(&mut buf))
+            .await
+            .expect("closed by the server");
+        assert!(read.is_ok());
+        let text = String::from_utf8_lossy(&buf);
+        assert!(!text.contains("200 OK"), "{text}");
+    }
+    still_up(&s).await;
+}

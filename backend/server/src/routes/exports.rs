@@ -246,7 +246,8 @@ pub struct ProjectImport {
 /// created in one transaction.
 #[utoipa::path(post, path = "/projects/import", tag = "export", params(ImportQuery),
     request_body(content = Vec<u8>, content_type = "application/x-tar", description = "the bundle or dataset as a tar archive, or the Label Studio JSON"),
-    responses((status = 201, body = ProjectImport), (status = 400, body = Problem), (status = 413, body = Problem)))]
+    responses((status = 201, body = ProjectImport), (status = 400, body = Problem), (status = 408, body = Problem),
+        (status = 413, body = Problem)))]
 async fn import_project(
     State(app): State<AppState>,
     Query(query): Query<ImportQuery>,
@@ -279,9 +280,7 @@ async fn import_project(
         .await
         .map_err(internal("cannot store the upload"))?;
     let (mut size, mut stream) = (0u64, body.into_data_stream());
-    while let Some(chunk) = stream.next().await {
-        let chunk =
-            chunk.map_err(|e| ApiError::bad_request(format!("the upload broke off: {e}")))?;
+    while let Some(chunk) = super::media::next_chunk(&mut stream).await? {
         size += chunk.len() as u64;
         if size > limit {
             return Err(super::media::too_large(limit));

@@ -34,6 +34,27 @@ fn media_kind(kind: &str) -> ApiResult<MediaKind> {
     }
 }
 
+/// An upload that sends nothing for this long is dropped with 408 (uploads
+/// have no overall time limit: a large file on a slow link may take hours).
+pub(super) const UPLOAD_IDLE: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// The next piece of an upload, or `None` at its end; 408 after
+/// [`UPLOAD_IDLE`] without data, 400 when the client broke off.
+pub(super) async fn next_chunk(
+    stream: &mut axum::body::BodyDataStream,
+) -> ApiResult<Option<bytes::Bytes>> {
+    match tokio::time::timeout(UPLOAD_IDLE, stream.next()).await {
+        Err(_) => Err(ApiError::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "upload-stalled",
+            format!("the upload sent nothing for {} s", UPLOAD_IDLE.as_secs()),
+        )),
+        Ok(None) => Ok(None),
+        Ok(Some(Ok(chunk))) => Ok(Some(chunk)),
+        Ok(Some(Err(e))) => Err(ApiError::bad_request(format!("the upload broke off: {e}"))),
+    }
+}
+
 pub(super) fn too_large(limit: u64) -> ApiError {
     ApiError::new(
         StatusCode::PAYLOAD_TOO_LARGE,
@@ -48,7 +69,8 @@ pub(super) fn too_large(limit: u64) -> ApiError {
         ("If-Match" = Option<String>, Header, description = "the demonstration's ETag, to refuse a stale replace")),
     request_body(content = Vec<u8>, content_type = "video/webm", description = "the file, as is; its Content-Type is kept"),
     responses((status = 200, body = Demonstration, headers(("ETag" = String))), (status = 404, body = Problem),
-        (status = 412, body = Problem), (status = 413, body = Problem), (status = 415, body = Problem)))]
+        (status = 408, body = Problem), (status = 412, body = Problem), (status = 413, body = Problem),
+        (status = 415, body = Problem)))]
 async fn put_media(
     State(app): State<AppState>,
     Path((id, kind)): Path<(String, String)>,
@@ -92,9 +114,7 @@ async fn put_media(
     // Dropping the writer on any early return deletes the partial file.
     let mut writer = app.store.blobs().begin().await?;
     let mut stream = body.into_data_stream();
-    while let Some(chunk) = stream.next().await {
-        let chunk =
-            chunk.map_err(|e| ApiError::bad_request(format!("the upload broke off: {e}")))?;
+    while let Some(chunk) = next_chunk(&mut stream).await? {
         if writer.size() + chunk.len() as u64 > limit {
             return Err(too_large(limit));
         }

@@ -82,8 +82,10 @@ impl TestServer {
         }
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
         let base = format!("http://{}", listener.local_addr().unwrap());
-        let app = taskstudio::app::router(state.clone());
-        tokio::spawn(async move { axum::serve(listener, app).await });
+        let serving = state.clone();
+        tokio::spawn(async move {
+            taskstudio::app::serve_until(listener, serving, std::future::pending()).await
+        });
         TestServer {
             base,
             state,
