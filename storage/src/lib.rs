@@ -20,6 +20,7 @@
 //! # Ok(()) }
 //! ```
 
+mod accounts;
 mod annotations;
 mod blobs;
 mod db;
@@ -41,6 +42,7 @@ pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
 pub use error::{NotFoundAsNone, StorageError};
 pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, MAX_JOB_RESTARTS, NewJob, Requeued};
 pub use page::{Page, PageRequest};
+pub use accounts::{Member, Owned, Role, User, secret_hash};
 pub use annotations::MAX_TEXT;
 pub use types::*;
 pub use undo::{UndoDirection, UndoReport};
