@@ -2,7 +2,11 @@
 //! validated [`FrameGrammar`], with line and column on every error.
 
 use super::matcher::{check, tokenize};
-use super::{Element, Frame, FrameGrammar, GrammarError, MAX_SLOTS, Net, Rule, Sequence, Slot};
+use super::{
+    Element, Frame, FrameGrammar, GrammarError, MAX_GRAMMAR_BYTES, MAX_GROUP_DEPTH, MAX_SLOTS, Net,
+    Rule, Sequence, Slot,
+};
+use std::collections::{HashMap, HashSet};
 
 type Res<T> = Result<T, GrammarError>;
 
@@ -16,13 +20,15 @@ pub(super) struct Ref {
 }
 
 /// One line being read; `pos` indexes `chars`, columns count from 1. The
-/// references it reads go to `refs`, as made from net `from`.
+/// references it reads go to `refs`, as made from net `from`; `groups`
+/// counts the `(` open around `pos`.
 struct Cursor {
     chars: Vec<char>,
     pos: usize,
     line: usize,
     from: Option<usize>,
     refs: Vec<Ref>,
+    groups: usize,
 }
 
 pub(super) fn error<T>(at: (usize, usize), message: impl Into<String>) -> Res<T> {
@@ -139,8 +145,15 @@ impl Cursor {
         let mut e = match self.peek() {
             Some('[') => Element::Net(self.net_ref(None)?),
             Some('(') => {
+                // Reading a group recurses: bound it before going in.
+                if self.groups == MAX_GROUP_DEPTH {
+                    let why = format!("groups may be nested at most {MAX_GROUP_DEPTH} deep");
+                    return self.fail(format!("this '(' is nested too deeply: {why}"));
+                }
                 self.pos += 1;
+                self.groups += 1;
                 let inner = self.alternatives()?;
+                self.groups -= 1;
                 if self.peek() != Some(')') {
                     let at = start + 1;
                     return self.fail(format!("expected ')' to close the '(' at column {at}"));
@@ -159,8 +172,11 @@ impl Cursor {
             Some(c) => return self.fail(format!("unexpected '{c}'")),
             None => return self.fail("unexpected end of line"),
         };
-        while self.peek() == Some('?') {
-            self.pos += 1;
+        // `x??` is `x?`: one Optional however many `?` (no deeper tree).
+        if self.peek() == Some('?') {
+            while self.peek() == Some('?') {
+                self.pos += 1;
+            }
             e = Element::Optional(Box::new(e));
         }
         Ok(e)
@@ -169,10 +185,19 @@ impl Cursor {
 
 /// Reads a grammar text; see the module docs of [`super`] for the format.
 pub(super) fn parse(text: &str) -> Res<FrameGrammar> {
+    if text.len() > MAX_GRAMMAR_BYTES {
+        let size = text.len();
+        return error(
+            (1, 1),
+            format!("the grammar is {size} bytes; at most {MAX_GRAMMAR_BYTES} are read"),
+        );
+    }
     let (mut frames, mut nets) = (Vec::<Frame>::new(), Vec::<Net>::new());
     // Header lines, for "empty block" errors.
     let (mut frame_lines, mut net_lines) = (Vec::new(), Vec::new());
     let mut refs: Vec<Ref> = Vec::new();
+    // Names defined so far, to find a second definition without a scan.
+    let (mut frame_names, mut net_names) = (HashSet::new(), HashMap::new());
     enum Block {
         None,
         Frame(usize),
@@ -196,11 +221,12 @@ pub(super) fn parse(text: &str) -> Res<FrameGrammar> {
             line,
             from,
             refs: refs_here,
+            groups: 0,
         };
         if first == 0 && cur.peek() == Some('[') {
             let name = cur.net_ref(None)?;
             cur.end("nothing may follow a net header")?;
-            if nets.iter().any(|n| n.name == name) {
+            if net_names.insert(name.clone(), nets.len()).is_some() {
                 return cur.fail_at(0, format!("net [{name}] is defined twice"));
             }
             nets.push(Net {
@@ -217,7 +243,7 @@ pub(super) fn parse(text: &str) -> Res<FrameGrammar> {
                 return cur.fail("expected a frame name after FRAME");
             }
             cur.end("nothing may follow the frame name")?;
-            if frames.iter().any(|f| f.name == name) {
+            if !frame_names.insert(name.clone()) {
                 return cur.fail_at(0, format!("frame {name} is defined twice"));
             }
             frames.push(Frame {
@@ -275,7 +301,7 @@ pub(super) fn parse(text: &str) -> Res<FrameGrammar> {
         }
         refs.append(&mut cur.refs);
     }
-    check(&frames, &nets, &frame_lines, &net_lines, &refs)?;
+    check(&frames, &nets, &net_names, &frame_lines, &net_lines, &refs)?;
     Ok(FrameGrammar { frames, nets })
 }
 

@@ -4,7 +4,10 @@
 //! the checks, made as a grammar is read, that matching relies on.
 
 use super::grammar::{Ref, error};
-use super::{Element, Frame, FrameGrammar, FrameParse, GrammarError, Net, Sequence};
+use super::{
+    Element, Frame, FrameGrammar, FrameParse, GrammarError, MAX_NET_DEPTH, MAX_UTTERANCE_WORDS,
+    Net, Sequence,
+};
 use crate::{FrameArg, VerbFrame};
 use std::collections::HashMap;
 
@@ -41,9 +44,14 @@ type Matches = Vec<(usize, String)>;
 type Piece = (usize, usize, Option<usize>, String);
 
 struct Matcher<'a> {
-    grammar: &'a FrameGrammar,
+    /// The grammar's nets by name.
+    nets: HashMap<&'a str, &'a Net>,
     words: &'a [String],
     memo: HashMap<(&'a str, usize), Matches>,
+    /// The matches of each `( … )` group (by its address) from a start:
+    /// groups nested in optional elements were otherwise matched 2^depth
+    /// times.
+    groups: HashMap<(usize, usize), Matches>,
 }
 
 fn join(a: &str, b: &str) -> String {
@@ -71,9 +79,10 @@ impl<'a> Matcher<'a> {
             return m.clone();
         }
         let mut out = Vec::new();
-        // A validated grammar defines every net it names and has no recursion.
-        let grammar = self.grammar;
-        if let Some(net) = grammar.net(name) {
+        // A validated grammar defines every net it names and has no
+        // recursion, and nets lead at most MAX_NET_DEPTH deep, so this
+        // recursion ends, and soon.
+        if let Some(net) = self.nets.get(name).copied() {
             for rule in &net.rules {
                 for (end, v) in self.alternatives(&rule.alternatives, start) {
                     add(&mut out, end, rule.value.clone().unwrap_or(v));
@@ -118,7 +127,15 @@ impl<'a> Matcher<'a> {
                 _ => Vec::new(),
             },
             Element::Net(name) => self.net(name, start),
-            Element::Group(alternatives) => self.alternatives(alternatives, start),
+            Element::Group(alternatives) => {
+                let key = (alternatives.as_ptr() as usize, start);
+                if let Some(m) = self.groups.get(&key) {
+                    return m.clone();
+                }
+                let out = self.alternatives(alternatives, start);
+                self.groups.insert(key, out.clone());
+                out
+            }
             Element::Optional(inner) => {
                 let mut out = self.element(inner, start);
                 add(&mut out, start, String::new());
@@ -198,10 +215,18 @@ impl<'a> Matcher<'a> {
 
 pub(super) fn parse_utterance(grammar: &FrameGrammar, text: &str) -> Option<FrameParse> {
     let words = tokenize(text);
+    if words.len() > MAX_UTTERANCE_WORDS {
+        return None;
+    }
     let mut m = Matcher {
-        grammar,
+        nets: grammar
+            .nets()
+            .iter()
+            .map(|n| (n.name.as_str(), n))
+            .collect(),
         words: &words,
         memo: HashMap::new(),
+        groups: HashMap::new(),
     };
     let mut best: Option<(usize, usize, &Frame, Vec<_>)> = None;
     for frame in grammar.frames() {
@@ -235,10 +260,13 @@ pub(super) fn parse_utterance(grammar: &FrameGrammar, text: &str) -> Option<Fram
 
 /// What matching needs of a grammar, checked as it is read: every frame has
 /// something to match, every net an alternative, every net named is defined,
-/// and no net is recursive (so matching ends).
+/// no net is recursive (so matching ends), and no net leads through more
+/// than [`MAX_NET_DEPTH`] nets (so matching recurses a bounded depth). Each
+/// check is linear in the grammar.
 pub(super) fn check(
     frames: &[Frame],
     nets: &[Net],
+    net_index: &HashMap<String, usize>,
     frame_lines: &[usize],
     net_lines: &[usize],
     refs: &[Ref],
@@ -259,7 +287,7 @@ pub(super) fn check(
     // (from, to, where) for each reference made from a net.
     let mut edges = Vec::new();
     for r in refs {
-        let Some(to) = nets.iter().position(|n| n.name == r.name) else {
+        let Some(&to) = net_index.get(&r.name) else {
             let what = match &r.slot {
                 Some(role) => format!("slot {role} names an unknown net"),
                 None => "undefined net".to_string(),
@@ -270,21 +298,16 @@ pub(super) fn check(
             edges.push((from, to, r.at));
         }
     }
-    // A reference from n to a net that leads back to n closes a cycle.
-    let reaches = |start: usize, target: usize| {
-        let (mut seen, mut stack) = (vec![false; nets.len()], vec![start]);
-        while let Some(n) = stack.pop() {
-            if n == target {
-                return true;
-            }
-            if !std::mem::replace(&mut seen[n], true) {
-                stack.extend(edges.iter().filter(|e| e.0 == n).map(|e| e.1));
-            }
-        }
-        false
-    };
+    let (mut out, mut into) = (vec![Vec::new(); nets.len()], vec![Vec::new(); nets.len()]);
+    for &(from, to, _) in &edges {
+        out[from].push(to);
+        into[to].push(from);
+    }
+    // A reference from n to a net that leads back to n closes a cycle: it
+    // joins two nets of one strongly connected component (or n to itself).
+    let component = components(&out, &into);
     for &(from, to, at) in &edges {
-        if reaches(to, from) {
+        if component[from] == component[to] {
             let (a, b) = (&nets[from].name, &nets[to].name);
             return error(
                 at,
@@ -292,5 +315,85 @@ pub(super) fn check(
             );
         }
     }
+    let (depth, via) = depths(&out, &into);
+    if let Some(n) = (0..nets.len()).find(|&n| depth[n] > MAX_NET_DEPTH) {
+        let inner = via[n].map_or(String::new(), |m| format!(" (through [{}])", nets[m].name));
+        return error(
+            (net_lines[n], 1),
+            format!(
+                "net [{}] leads {} nets deep{inner}: nets may be nested at most {MAX_NET_DEPTH} deep",
+                nets[n].name, depth[n]
+            ),
+        );
+    }
     Ok(())
+}
+
+/// The strongly connected component of each net (Kosaraju's two passes,
+/// with explicit stacks): `out` and `into` are the references from and to
+/// each net.
+fn components(out: &[Vec<usize>], into: &[Vec<usize>]) -> Vec<usize> {
+    let n = out.len();
+    let (mut seen, mut finished) = (vec![false; n], Vec::with_capacity(n));
+    for start in 0..n {
+        if std::mem::replace(&mut seen[start], true) {
+            continue;
+        }
+        let mut stack = vec![(start, 0)];
+        while let Some(&(v, i)) = stack.last() {
+            match out[v].get(i) {
+                Some(&w) => {
+                    stack.last_mut().expect("not empty").1 += 1;
+                    if !std::mem::replace(&mut seen[w], true) {
+                        stack.push((w, 0));
+                    }
+                }
+                None => {
+                    finished.push(v);
+                    stack.pop();
+                }
+            }
+        }
+    }
+    let mut component = vec![usize::MAX; n];
+    let mut count = 0;
+    for &root in finished.iter().rev() {
+        if component[root] != usize::MAX {
+            continue;
+        }
+        component[root] = count;
+        let mut stack = vec![root];
+        while let Some(v) = stack.pop() {
+            for &w in &into[v] {
+                if component[w] == usize::MAX {
+                    component[w] = count;
+                    stack.push(w);
+                }
+            }
+        }
+        count += 1;
+    }
+    component
+}
+
+/// For each net of an acyclic grammar, how many nets a match through it
+/// may lead (1: it names no net), and the net it names that leads deepest.
+fn depths(out: &[Vec<usize>], into: &[Vec<usize>]) -> (Vec<usize>, Vec<Option<usize>>) {
+    let n = out.len();
+    let (mut depth, mut via) = (vec![1; n], vec![None; n]);
+    // Nets whose every named net has its depth, leaves first.
+    let mut left: Vec<usize> = out.iter().map(Vec::len).collect();
+    let mut ready: Vec<usize> = (0..n).filter(|&v| left[v] == 0).collect();
+    while let Some(w) = ready.pop() {
+        for &v in &into[w] {
+            if depth[w] + 1 > depth[v] {
+                (depth[v], via[v]) = (depth[w] + 1, Some(w));
+            }
+            left[v] -= 1;
+            if left[v] == 0 {
+                ready.push(v);
+            }
+        }
+    }
+    (depth, via)
 }

@@ -40,13 +40,18 @@
 //!   slot, so different phrasings fill a slot alike. Without it, a match's
 //!   value is its words, each nested net contributing its own value.
 //! - Nets may be used before they are defined, but not recursively.
+//! - `x??` is `x?`: an element is optional once, however many `?` follow it.
+//! - Bounds: a text of at most [`MAX_GRAMMAR_BYTES`], groups nested at most
+//!   [`MAX_GROUP_DEPTH`] deep, a net leading through at most
+//!   [`MAX_NET_DEPTH`] nets; utterances of more than [`MAX_UTTERANCE_WORDS`]
+//!   words are not matched.
 //! - Matching takes each slot's (and the verb's) longest match at a word, so
 //!   a verb phrase should not swallow a slot's first word (no `fold in` when
 //!   `in half` is a manner).
 //!
 //! Errors carry line and column: undefined net, net or frame defined twice,
-//! a slot naming an unknown net, empty alternative or value, recursion, bad
-//! syntax. `Display` writes the text back; `parse(display(g)) == g`.
+//! a slot naming an unknown net, empty alternative or value, recursion,
+//! nesting past a bound, bad syntax. `Display` writes the text back; `parse(display(g)) == g`.
 //!
 //! Serde stores a grammar as its text (deserialising parses and validates).
 
@@ -63,6 +68,21 @@ use std::fmt;
 
 /// The most slots one frame may have (the matcher tracks used slots as bits).
 pub const MAX_SLOTS: usize = 12;
+
+/// The largest grammar text read, in bytes (the cloth grammar is about 2 KB).
+pub const MAX_GRAMMAR_BYTES: usize = 64 * 1024;
+
+/// How deeply `( … )` groups may nest in one line: the reader and the
+/// matcher recurse once per group.
+pub const MAX_GROUP_DEPTH: usize = 32;
+
+/// How many nets one match may lead through, a net inside a net (the
+/// matcher recurses once per net): a net that names no net is 1 deep.
+pub const MAX_NET_DEPTH: usize = 32;
+
+/// The most words of an utterance matched; a longer one is left unparsed
+/// (the matcher's table grows with the words times 2^(slots + 1)).
+pub const MAX_UTTERANCE_WORDS: usize = 200;
 
 /// A validated frame grammar: frames in grammar order and the nets they use.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -165,7 +185,8 @@ impl FrameGrammar {
     /// Robust parse of an utterance: the frame covering the most words (ties:
     /// fewer slot fills, then grammar order), each slot filled at most once by
     /// its longest match, fillers skipped. `None` when no verb phrase and no
-    /// slot matched anything: the utterance is unparsed.
+    /// slot matched anything, or the utterance has more than
+    /// [`MAX_UTTERANCE_WORDS`] words: the utterance is unparsed.
     pub fn parse_utterance(&self, text: &str) -> Option<FrameParse> {
         matcher::parse_utterance(self, text)
     }

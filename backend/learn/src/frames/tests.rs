@@ -307,3 +307,94 @@ fn serde_stores_the_grammar_as_text() {
     let back: FrameParse = serde_json::from_value(serde_json::to_value(&p).unwrap()).unwrap();
     assert_eq!(back, p);
 }
+
+#[test]
+fn deeply_nested_groups_are_refused_where_they_go_too_deep() {
+    // 100,000 `(` overflowed the parser's stack; so did 30,000, which fit
+    // in MAX_GRAMMAR_BYTES.
+    for n in [100_000, 30_000] {
+        let text = format!("[P]\n  {}a{}\n", "(".repeat(n), ")".repeat(n));
+        let started = std::time::Instant::now();
+        let e = FrameGrammar::parse(&text).unwrap_err();
+        assert!(started.elapsed().as_secs() < 2, "{e}");
+        if text.len() > MAX_GRAMMAR_BYTES {
+            assert!(e.message.contains("bytes"), "{e}");
+        } else {
+            assert_eq!((e.line, e.column), (2, 3 + MAX_GROUP_DEPTH), "{e}");
+            assert!(e.message.contains("nested"), "{e}");
+        }
+    }
+    // At the limit the groups read, match and print back.
+    let deepest = format!(
+        "FRAME F\n  slot X: [P]\n[P]\n  {}a?{}\n",
+        "(b? ".repeat(MAX_GROUP_DEPTH),
+        ")?".repeat(MAX_GROUP_DEPTH)
+    );
+    let g = FrameGrammar::parse(&deepest).unwrap();
+    // Each group is matched once per start (this took 2^32 group matches).
+    let started = std::time::Instant::now();
+    let p = g.parse_utterance(&"b ".repeat(MAX_GROUP_DEPTH)).unwrap();
+    assert!(started.elapsed().as_secs() < 2);
+    assert_eq!(p.covered, [(0, MAX_GROUP_DEPTH)]);
+    assert_eq!(FrameGrammar::parse(&g.to_string()).unwrap(), g);
+}
+
+#[test]
+fn stacked_question_marks_make_an_element_optional_once() {
+    // `a` and 1,000,000 `?` built a tree a million deep, which overflowed
+    // the stack (dropping it, if nothing before); such a text is also
+    // larger than a grammar may be.
+    let text = format!("[P]\n  a{}\n", "?".repeat(1_000_000));
+    let started = std::time::Instant::now();
+    let e = FrameGrammar::parse(&text).unwrap_err();
+    assert!(started.elapsed().as_secs() < 2, "{e}");
+    assert_eq!((e.line, e.column), (1, 1));
+    assert!(e.message.contains("bytes"), "{e}");
+    let text = format!("FRAME F\n  slot X: [P]\n[P]\n  b a{}\n", "?".repeat(50_000));
+    let g = FrameGrammar::parse(&text).unwrap();
+    let optional_a = Element::Optional(Box::new(Element::Word("a".into())));
+    assert_eq!(g.nets()[0].rules[0].alternatives[0][1], optional_a);
+    assert_eq!(
+        g.parse_utterance("b").unwrap().frame.to_string(),
+        "F [X: b]"
+    );
+    assert_eq!(g.to_string(), "FRAME F\n  slot X: [P]\n\n[P]\n  b a?\n");
+}
+
+/// A frame whose slot net leads through `n` nets, one inside the next.
+fn net_chain(n: usize) -> String {
+    let mut text = String::from("FRAME F\n  slot X: [N0]\n");
+    for i in 0..n - 1 {
+        text += &format!("[N{i}]\n  [N{}]\n", i + 1);
+    }
+    text + &format!("[N{}]\n  a\n", n - 1)
+}
+
+#[test]
+fn nets_lead_through_at_most_max_net_depth_nets() {
+    let g = FrameGrammar::parse(&net_chain(MAX_NET_DEPTH)).unwrap();
+    assert_eq!(
+        g.parse_utterance("a").unwrap().frame.to_string(),
+        "F [X: a]"
+    );
+    let e = FrameGrammar::parse(&net_chain(MAX_NET_DEPTH + 1)).unwrap_err();
+    assert_eq!((e.line, e.column), (3, 1), "{e}");
+    assert!(e.message.contains("deep"), "{e}");
+    // 3,000 nets in a chain: the recursion check was quadratic in the
+    // references and matching would have recursed 3,000 nets deep.
+    let started = std::time::Instant::now();
+    let e = FrameGrammar::parse(&net_chain(3_000)).unwrap_err();
+    assert!(started.elapsed().as_secs() < 2, "{e}");
+    assert!(e.message.contains("deep"), "{e}");
+}
+
+#[test]
+fn an_utterance_longer_than_max_utterance_words_is_left_unparsed() {
+    let g = small();
+    let words = |n: usize| format!("fold the right sleeve{}", " um".repeat(n - 4));
+    assert!(g.parse_utterance(&words(MAX_UTTERANCE_WORDS)).is_some());
+    assert_eq!(g.parse_utterance(&words(MAX_UTTERANCE_WORDS + 1)), None);
+    let started = std::time::Instant::now();
+    assert_eq!(g.parse_utterance(&words(1_000_000)), None);
+    assert!(started.elapsed().as_secs() < 5);
+}
