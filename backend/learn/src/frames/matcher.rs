@@ -5,8 +5,8 @@
 
 use super::grammar::{Ref, error};
 use super::{
-    Element, Frame, FrameGrammar, FrameParse, GrammarError, MAX_NET_DEPTH, MAX_UTTERANCE_WORDS,
-    Net, Sequence,
+    Element, Frame, FrameGrammar, FrameParse, GrammarError, MAX_MATCH_WORK, MAX_NET_DEPTH,
+    MAX_UTTERANCE_WORDS, Net, Sequence,
 };
 use crate::{FrameArg, VerbFrame};
 use std::collections::HashMap;
@@ -52,6 +52,15 @@ struct Matcher<'a> {
     /// groups nested in optional elements were otherwise matched 2^depth
     /// times.
     groups: HashMap<(usize, usize), Matches>,
+    /// Work left of [`MAX_MATCH_WORK`]; at 0 every match comes back empty
+    /// and the utterance is left unparsed.
+    fuel: u64,
+}
+
+/// The work of handing out a copy of `m`: one step per match and per 16
+/// bytes of value.
+fn copy_work(m: &Matches) -> usize {
+    m.iter().map(|(_, v)| 1 + v.len() / 16).sum()
 }
 
 fn join(a: &str, b: &str) -> String {
@@ -74,9 +83,17 @@ fn add(out: &mut Matches, end: usize, value: String) {
 }
 
 impl<'a> Matcher<'a> {
+    /// Takes `work` steps from the fuel; false once it is spent.
+    fn spend(&mut self, work: usize) -> bool {
+        self.fuel = self.fuel.saturating_sub(work as u64);
+        self.fuel > 0
+    }
+
     fn net(&mut self, name: &'a str, start: usize) -> Matches {
         if let Some(m) = self.memo.get(&(name, start)) {
-            return m.clone();
+            let m = m.clone();
+            self.spend(copy_work(&m));
+            return m;
         }
         let mut out = Vec::new();
         // A validated grammar defines every net it names and has no
@@ -85,6 +102,7 @@ impl<'a> Matcher<'a> {
         if let Some(net) = self.nets.get(name).copied() {
             for rule in &net.rules {
                 for (end, v) in self.alternatives(&rule.alternatives, start) {
+                    self.spend(1 + out.len());
                     add(&mut out, end, rule.value.clone().unwrap_or(v));
                 }
             }
@@ -97,6 +115,7 @@ impl<'a> Matcher<'a> {
         let mut out = Vec::new();
         for seq in alternatives {
             for (end, v) in self.sequence(seq, start) {
+                self.spend(1 + out.len());
                 add(&mut out, end, v);
             }
         }
@@ -109,11 +128,19 @@ impl<'a> Matcher<'a> {
             let mut next = Vec::new();
             for (pos, value) in &states {
                 for (end, v) in self.element(element, *pos) {
-                    add(&mut next, end, join(value, &v));
+                    // The first way to reach `end` gives its value: join
+                    // only then.
+                    if !next.iter().any(|(e, _)| *e == end) {
+                        let value = join(value, &v);
+                        self.spend(1 + next.len() + value.len() / 16);
+                        next.push((end, value));
+                    } else {
+                        self.spend(1 + next.len());
+                    }
                 }
             }
             states = next;
-            if states.is_empty() {
+            if states.is_empty() || self.fuel == 0 {
                 break;
             }
         }
@@ -121,6 +148,9 @@ impl<'a> Matcher<'a> {
     }
 
     fn element(&mut self, element: &'a Element, start: usize) -> Matches {
+        if !self.spend(1) {
+            return Vec::new();
+        }
         match element {
             Element::Word(w) => match self.words.get(start) {
                 Some(x) if x == w => vec![(start + 1, w.clone())],
@@ -130,7 +160,9 @@ impl<'a> Matcher<'a> {
             Element::Group(alternatives) => {
                 let key = (alternatives.as_ptr() as usize, start);
                 if let Some(m) = self.groups.get(&key) {
-                    return m.clone();
+                    let m = m.clone();
+                    self.spend(copy_work(&m));
+                    return m;
                 }
                 let out = self.alternatives(alternatives, start);
                 self.groups.insert(key, out.clone());
@@ -227,6 +259,7 @@ pub(super) fn parse_utterance(grammar: &FrameGrammar, text: &str) -> Option<Fram
         words: &words,
         memo: HashMap::new(),
         groups: HashMap::new(),
+        fuel: MAX_MATCH_WORK,
     };
     let mut best: Option<(usize, usize, &Frame, Vec<_>)> = None;
     for frame in grammar.frames() {
@@ -237,6 +270,10 @@ pub(super) fn parse_utterance(grammar: &FrameGrammar, text: &str) -> Option<Fram
         {
             best = Some((covered, fills, frame, pieces));
         }
+    }
+    // Out of fuel, some matches were cut short: no parse to trust.
+    if m.fuel == 0 {
+        return None;
     }
     let (covered, _, frame, pieces) = best?;
     let args = pieces

@@ -44,7 +44,7 @@
 //! - Bounds: a text of at most [`MAX_GRAMMAR_BYTES`], groups nested at most
 //!   [`MAX_GROUP_DEPTH`] deep, a net leading through at most
 //!   [`MAX_NET_DEPTH`] nets; utterances of more than [`MAX_UTTERANCE_WORDS`]
-//!   words are not matched.
+//!   words, or needing more than [`MAX_MATCH_WORK`] steps, are not matched.
 //! - Matching takes each slot's (and the verb's) longest match at a word, so
 //!   a verb phrase should not swallow a slot's first word (no `fold in` when
 //!   `in half` is a manner).
@@ -79,6 +79,13 @@ pub const MAX_GROUP_DEPTH: usize = 32;
 /// How many nets one match may lead through, a net inside a net (the
 /// matcher recurses once per net): a net that names no net is 1 deep.
 pub const MAX_NET_DEPTH: usize = 32;
+
+/// The most work matching one utterance may take, in steps (a match
+/// carried over one element, or 16 bytes of value copied); an utterance
+/// that needs more is left unparsed. The cloth grammar takes about 5,000
+/// steps for an utterance of 200 words, a tenth of a second's worth in a
+/// debug build.
+pub const MAX_MATCH_WORK: u64 = 10_000_000;
 
 /// The most words of an utterance matched; a longer one is left unparsed
 /// (the matcher's table grows with the words times 2^(slots + 1)).
@@ -186,7 +193,8 @@ impl FrameGrammar {
     /// fewer slot fills, then grammar order), each slot filled at most once by
     /// its longest match, fillers skipped. `None` when no verb phrase and no
     /// slot matched anything, or the utterance has more than
-    /// [`MAX_UTTERANCE_WORDS`] words: the utterance is unparsed.
+    /// [`MAX_UTTERANCE_WORDS`] words, or matching it would take more than
+    /// [`MAX_MATCH_WORK`] steps: the utterance is unparsed.
     pub fn parse_utterance(&self, text: &str) -> Option<FrameParse> {
         matcher::parse_utterance(self, text)
     }

@@ -398,3 +398,17 @@ fn an_utterance_longer_than_max_utterance_words_is_left_unparsed() {
     assert_eq!(g.parse_utterance(&words(1_000_000)), None);
     assert!(started.elapsed().as_secs() < 5);
 }
+
+#[test]
+fn matching_stops_when_its_work_is_spent() {
+    // 2,000 optional words and 200 words to match: every prefix of the
+    // utterance is a state at every element, hundreds of millions of
+    // steps (seconds of a worker per utterance) without a budget.
+    let text = format!("FRAME F\n  slot X: [P]\n[P]\n  {}\n", "a? ".repeat(2_000));
+    let g = FrameGrammar::parse(&text).unwrap();
+    let started = std::time::Instant::now();
+    assert_eq!(g.parse_utterance(&"a ".repeat(200)), None);
+    assert!(started.elapsed().as_secs() < 2);
+    // Within the budget the same grammar matches.
+    assert!(g.parse_utterance("a a a").is_some());
+}
