@@ -30,6 +30,8 @@
 //! [`parse_scfg`] reports every problem it finds with its line and column
 //! (counted from 1): syntax, undefined and unreachable nonterminals, ones
 //! that never finish, duplicated alternatives and sums. There are no ε rules.
+//! Reading is linear in the text, which may be at most [`MAX_SCFG_BYTES`];
+//! a report lists at most [`MAX_DIAGNOSTICS`] problems.
 
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, HashMap, HashSet};
@@ -40,6 +42,13 @@ pub const SKIP: &str = "SKIP";
 
 /// How far the probabilities of one left-hand side may stray from 1.
 pub const SUM_TOLERANCE: f64 = 1e-6;
+
+/// The largest grammar text read, in bytes; a larger one is refused unread.
+pub const MAX_SCFG_BYTES: usize = 1 << 20;
+
+/// The most diagnostics a report lists (in text order); one more says how
+/// many were left out.
+pub const MAX_DIAGNOSTICS: usize = 100;
 
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -161,6 +170,21 @@ pub fn parse_scfg(
 
 /// Reads a grammar and reports everything wrong with it, for the editor.
 pub fn check_scfg(text: &str, options: ScfgOptions) -> ScfgReport {
+    if text.len() > MAX_SCFG_BYTES {
+        let at = Span {
+            line: 1,
+            column: 1,
+            end: 1,
+        };
+        let message = format!(
+            "the grammar is {} bytes; at most {MAX_SCFG_BYTES} are read",
+            text.len()
+        );
+        return ScfgReport {
+            grammar: None,
+            diagnostics: vec![diagnostic(at, Severity::Error, message)],
+        };
+    }
     let mut reader = Reader::default();
     for (n, line) in text.lines().enumerate() {
         reader.line(n + 1, line);
@@ -496,6 +520,24 @@ impl Reader {
             .diagnostics
             .iter()
             .any(|d| d.severity == Severity::Error);
+        if self.diagnostics.len() > MAX_DIAGNOSTICS {
+            let left_out = self.diagnostics.split_off(MAX_DIAGNOSTICS);
+            let first = &left_out[0];
+            let severity = match left_out.iter().any(|d| d.severity == Severity::Error) {
+                true => Severity::Error,
+                false => Severity::Warning,
+            };
+            let message = format!(
+                "{} more problems from here on are not listed (a report lists {MAX_DIAGNOSTICS})",
+                left_out.len()
+            );
+            let at = Span {
+                line: first.line,
+                column: first.column,
+                end: first.end_column,
+            };
+            self.diagnostics.push(diagnostic(at, severity, message));
+        }
         let grammar = (syntax_ok && !has_error).then(|| grammar_of(&alternatives, options));
         ScfgReport {
             grammar,
@@ -510,12 +552,13 @@ impl Reader {
         };
         let mut order: Vec<&str> = Vec::new();
         let mut by_lhs: HashMap<&str, Vec<&Alternative>> = HashMap::new();
+        let mut seen: HashSet<(&str, Vec<&ScfgSymbol>)> = HashSet::new();
         for a in alternatives {
             let entry = by_lhs.entry(&a.lhs).or_default();
             if entry.is_empty() {
                 order.push(&a.lhs);
             }
-            if entry.iter().any(|b| symbols(b) == symbols(a)) {
+            if !seen.insert((&a.lhs, symbols(a))) {
                 self.error(a.at, format!("{} has this alternative twice", a.lhs));
             }
             entry.push(a);
@@ -590,22 +633,31 @@ impl Reader {
                 _ => None,
             })
             .collect();
-        loop {
-            let before = productive.len();
-            for a in alternatives {
-                if productive.contains(a.lhs.as_str()) {
-                    continue;
-                }
-                let done = a.rhs.iter().all(|(s, _)| match s {
-                    ScfgSymbol::Nonterminal(m) => productive.contains(m.as_str()),
-                    _ => true,
-                });
-                if done {
-                    productive.insert(&a.lhs);
+        // Each alternative waits for its nonterminals not yet known to be
+        // productive; each one found productive is taken once, so this is
+        // linear (a pass per round took a round per link of a chain).
+        let mut missing = vec![0usize; alternatives.len()];
+        let mut uses: HashMap<&str, Vec<usize>> = HashMap::new();
+        let mut found = Vec::new();
+        for (i, a) in alternatives.iter().enumerate() {
+            for (s, _) in &a.rhs {
+                if let ScfgSymbol::Nonterminal(m) = s
+                    && !productive.contains(m.as_str())
+                {
+                    missing[i] += 1;
+                    uses.entry(m).or_default().push(i);
                 }
             }
-            if productive.len() == before {
-                break;
+            if missing[i] == 0 && productive.insert(&a.lhs) {
+                found.push(a.lhs.as_str());
+            }
+        }
+        while let Some(m) = found.pop() {
+            for &i in uses.get(m).into_iter().flatten() {
+                missing[i] -= 1;
+                if missing[i] == 0 && productive.insert(&alternatives[i].lhs) {
+                    found.push(&alternatives[i].lhs);
+                }
             }
         }
         for lhs in &order {
@@ -660,11 +712,11 @@ impl Scfg {
     /// A PCFG in NLTK's form as an SCFG (names kept as they are; its rules
     /// grouped by left-hand side in the order they first appear).
     pub fn from_pcfg(p: &crate::grammar::Pcfg) -> Scfg {
-        let mut order: Vec<&str> = Vec::new();
+        // Each left-hand side's place in the order of first appearance.
+        let mut order: HashMap<&str, usize> = HashMap::new();
         for r in &p.rules {
-            if !order.contains(&r.lhs.as_str()) {
-                order.push(&r.lhs);
-            }
+            let next = order.len();
+            order.entry(&r.lhs).or_insert(next);
         }
         let mut rules: Vec<ScfgRule> = p
             .rules
@@ -684,7 +736,7 @@ impl Scfg {
                 probability: r.probability,
             })
             .collect();
-        rules.sort_by_key(|r| order.iter().position(|l| *l == r.lhs));
+        rules.sort_by_key(|r| order[r.lhs.as_str()]);
         Scfg {
             start: p.start.clone(),
             rules,
@@ -806,3 +858,72 @@ impl fmt::Display for Scfg {
 #[cfg(test)]
 #[path = "scfg_tests.rs"]
 mod tests;
+
+/// The bounds of reading a grammar text (the other tests of the format are
+/// in `scfg_tests.rs`).
+#[cfg(test)]
+mod bound_tests {
+    use super::*;
+    use std::time::Instant;
+
+    /// A grammar of `n` alternatives of one left-hand side.
+    fn wide(n: usize) -> String {
+        let p = 1.0 / n as f64;
+        let mut text = format!("S -> t0 [{p}]\n");
+        for i in 1..n {
+            text += &format!("  | t{i} [{p}]\n");
+        }
+        text
+    }
+
+    #[test]
+    fn many_alternatives_of_one_side_are_checked_in_linear_time() {
+        // The duplicate check compared each alternative with every one
+        // before it (20,000 took 26 s in a debug build).
+        let n = 20_000;
+        let text = wide(n);
+        let started = Instant::now();
+        let (g, _) = parse_scfg(&text, ScfgOptions::default()).unwrap();
+        assert!(started.elapsed().as_secs() < 5, "{:?}", started.elapsed());
+        assert_eq!(g.rules.len(), n);
+        let twice = format!("{text}  | t7 [0]\n");
+        let e = parse_scfg(&twice, ScfgOptions::default()).unwrap_err();
+        assert_eq!(e.len(), 1, "{e:?}");
+        assert_eq!((e[0].line, e[0].column), (n + 1, 5));
+        assert!(e[0].message.contains("twice"), "{}", e[0]);
+    }
+
+    #[test]
+    fn a_long_chain_of_nonterminals_is_checked_in_linear_time() {
+        // Each nonterminal needs the next: finding the productive ones took
+        // a pass over every rule per link of the chain.
+        let n = 20_000;
+        let mut chain = String::new();
+        for i in 0..n {
+            chain += &format!("A{i} -> A{} [1]\n", i + 1);
+        }
+        chain += &format!("A{n} -> a [1]\n");
+        let started = Instant::now();
+        let (g, _) = parse_scfg(&chain, ScfgOptions::default()).unwrap();
+        assert!(started.elapsed().as_secs() < 5, "{:?}", started.elapsed());
+        assert_eq!(g.rules.len(), n + 1);
+        // The same chain closed into a loop never finishes: 20,001 errors,
+        // of which the report lists the first MAX_DIAGNOSTICS.
+        let looped = chain.replace(&format!("A{n} -> a [1]"), &format!("A{n} -> A0 [1]"));
+        let e = parse_scfg(&looped, ScfgOptions::default()).unwrap_err();
+        assert!(e[0].message.contains("never finishes"), "{}", e[0]);
+        assert_eq!(e.len(), MAX_DIAGNOSTICS + 1);
+        let last = &e[MAX_DIAGNOSTICS];
+        assert_eq!(last.line, MAX_DIAGNOSTICS + 1);
+        assert!(last.message.starts_with("19901 more problems"), "{last}");
+    }
+
+    #[test]
+    fn a_text_over_max_scfg_bytes_is_refused_unread() {
+        let text = format!("S -> a [1]\n{}", "# padding\n".repeat(MAX_SCFG_BYTES / 10));
+        let e = parse_scfg(&text, ScfgOptions::default()).unwrap_err();
+        assert_eq!(e.len(), 1);
+        assert_eq!((e[0].line, e[0].column), (1, 1));
+        assert!(e[0].message.contains("bytes"), "{}", e[0]);
+    }
+}
