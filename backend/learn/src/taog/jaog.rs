@@ -18,7 +18,11 @@
 //! (`id<TAB>[children ] [weights ]`, weights being counts).
 
 use crate::grammar::{GrammarError, Scfg, ScfgRule, ScfgSymbol};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
+
+/// The largest corpus or grammar text read, in bytes; a larger one is
+/// refused unread (the OpenBottle files are a few kilobytes).
+pub const MAX_JAOG_BYTES: usize = 16 << 20;
 
 fn error(line: usize, column: usize, message: impl Into<String>) -> GrammarError {
     GrammarError {
@@ -26,6 +30,18 @@ fn error(line: usize, column: usize, message: impl Into<String>) -> GrammarError
         column,
         message: message.into(),
     }
+}
+
+fn check_size(text: &str) -> Result<(), GrammarError> {
+    if text.len() > MAX_JAOG_BYTES {
+        let size = text.len();
+        return Err(error(
+            1,
+            1,
+            format!("the text is {size} bytes; at most {MAX_JAOG_BYTES} are read"),
+        ));
+    }
+    Ok(())
 }
 
 /// One sample of a corpus: terminal ids with their parameters.
@@ -50,6 +66,7 @@ fn bracket(s: &str) -> Option<(Vec<&str>, &str)> {
 
 impl JaogCorpus {
     pub fn parse(text: &str) -> Result<JaogCorpus, GrammarError> {
+        check_size(text)?;
         let lines: Vec<&str> = text.lines().collect();
         let count = |i: usize, what: &str| -> Result<usize, GrammarError> {
             let line = lines
@@ -78,6 +95,7 @@ impl JaogCorpus {
                     .unwrap_or_default()
             })
             .collect();
+        let known: HashSet<&str> = terminals.iter().map(String::as_str).collect();
         let mut at = n + 1;
         while lines.get(at).is_some_and(|l| l.trim().is_empty()) {
             at += 1;
@@ -88,15 +106,18 @@ impl JaogCorpus {
             if line.trim().is_empty() {
                 continue;
             }
-            let mut rest = line.trim();
+            // `rest` is a suffix of `body`, so their lengths give columns
+            // (the writer ends sample lines with a space).
+            let body = line.trim_end();
+            let mut rest = body.trim_start();
             let mut sample = Vec::new();
             while !rest.is_empty() {
                 let id_end = rest
                     .find(|c: char| c.is_whitespace() || c == '[')
                     .unwrap_or(rest.len());
                 let id = &rest[..id_end];
-                if !terminals.iter().any(|t| t == id) {
-                    let column = line.len() - rest.len() + 1;
+                if !known.contains(id) {
+                    let column = body.len() - rest.len() + 1;
                     return Err(error(
                         k + 1,
                         column,
@@ -106,7 +127,7 @@ impl JaogCorpus {
                 let (items, after) = bracket(&rest[id_end..]).ok_or_else(|| {
                     error(
                         k + 1,
-                        line.len() - rest.len() + id_end + 1,
+                        body.len() - rest.len() + id_end + 1,
                         "expected the terminal's [parameters]",
                     )
                 })?;
@@ -117,7 +138,7 @@ impl JaogCorpus {
                     .map_err(|_| {
                         error(
                             k + 1,
-                            line.len() - rest.len() + 1,
+                            body.len() - rest.len() + 1,
                             "parameters are integers",
                         )
                     })?;
@@ -190,6 +211,7 @@ pub struct JaogGrammar {
 
 impl JaogGrammar {
     pub fn parse(text: &str) -> Result<JaogGrammar, GrammarError> {
+        check_size(text)?;
         let lines: Vec<&str> = text.lines().collect();
         let header = |i: usize, key: &str| -> Result<usize, GrammarError> {
             let line = lines.get(i).copied().unwrap_or_default();
@@ -410,5 +432,47 @@ impl JaogGrammar {
         let start = symbol(self.start).name().to_string();
         rules.sort_by_key(|r| r.lhs != start);
         Scfg { start, rules }
+    }
+}
+
+/// The bounds of reading jAOG texts (the formats' other tests are in
+/// `openbottle_tests.rs`).
+#[cfg(test)]
+mod bound_tests {
+    use super::*;
+
+    #[test]
+    fn a_corpus_with_many_terminals_is_read_in_linear_time() {
+        // Each terminal of each sample was looked up by a scan of every
+        // pattern.
+        let n = 30_000;
+        let mut text = format!("{n}\n");
+        for i in 0..n {
+            text += &format!("p{i}\n");
+        }
+        let samples = 10_000;
+        text += &format!("\n{samples}\n");
+        let last = format!("p{} [0 1] ", n - 1);
+        for _ in 0..samples {
+            text += &last.repeat(10);
+            text.push('\n');
+        }
+        let started = std::time::Instant::now();
+        let corpus = JaogCorpus::parse(&text).unwrap();
+        assert!(started.elapsed().as_secs() < 5, "{:?}", started.elapsed());
+        assert_eq!(corpus.samples.len(), samples);
+        let stranger = text.replacen(&last, "q7 [0 1] ", 1);
+        let e = JaogCorpus::parse(&stranger).unwrap_err();
+        assert_eq!((e.line, e.column), (n + 4, 1), "{e}");
+    }
+
+    #[test]
+    fn texts_over_max_jaog_bytes_are_refused_unread() {
+        let big = format!("1\np\n\n1\np [0]\n{}", "\n".repeat(MAX_JAOG_BYTES));
+        let e = JaogCorpus::parse(&big).unwrap_err();
+        assert_eq!((e.line, e.column), (1, 1));
+        assert!(e.message.contains("bytes"), "{e}");
+        let e = JaogGrammar::parse(&big).unwrap_err();
+        assert!(e.message.contains("bytes"), "{e}");
     }
 }
