@@ -36,14 +36,14 @@ mod streams;
 mod types;
 mod undo;
 
+pub use accounts::{Member, Owned, Role, User, secret_hash};
+pub use annotations::MAX_TEXT;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use db::{Store, WriteTx};
 pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
 pub use error::{NotFoundAsNone, StorageError};
 pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, MAX_JOB_RESTARTS, NewJob, Requeued};
 pub use page::{Page, PageRequest};
-pub use accounts::{Member, Owned, Role, User, secret_hash};
-pub use annotations::MAX_TEXT;
 pub use types::*;
 pub use undo::{UndoDirection, UndoReport};
 

@@ -177,9 +177,12 @@ enum Command {
             default_value = "http://127.0.0.1:8080"
         )]
         server: String,
-        /// Who is asking (sent as X-Actor).
+        /// Who is asking (sent as X-Actor; a studio with accounts ignores it).
         #[arg(long, global = true, env = "TASKSTUDIO_ACTOR", default_value = "cli")]
         actor: String,
+        /// An API token (POST /api/v1/auth/tokens), for a studio with accounts.
+        #[arg(long, global = true, env = "TASKSTUDIO_TOKEN", hide_env_values = true)]
+        token: Option<String>,
     },
     /// Write simulated demonstrations as a bundle (for benchmarks and demos).
     Simulate {
@@ -190,6 +193,13 @@ enum Command {
     Bench {
         #[command(subcommand)]
         what: BenchCommand,
+    },
+    /// Manage the accounts of a data directory.
+    User {
+        #[command(subcommand)]
+        what: crate::user_cli::UserCommand,
+        #[command(flatten)]
+        store: StoreArgs,
     },
     /// Apply pending database migrations and list them.
     Migrate {
@@ -396,20 +406,20 @@ fn die_quietly_on_broken_pipe() {
 }
 
 /// Without accounts anyone who reaches the port can change everything, so
-/// the studio listens only on loopback addresses.
-async fn refuse_open_network(addr: &str) -> anyhow::Result<()> {
+/// with no users the studio listens only on loopback addresses.
+async fn refuse_open_network(addr: &str, has_users: bool) -> anyhow::Result<()> {
     let resolved: Vec<std::net::SocketAddr> = tokio::net::lookup_host(addr)
         .await
         .with_context(|| format!("cannot resolve the address {addr}"))?
         .collect();
     match resolved.iter().find(|a| !a.ip().is_loopback()) {
-        None => Ok(()),
-        Some(open) => anyhow::bail!(
-            "refusing to listen on {open}: the studio has no user accounts, so anyone who \
-             reaches it could change everything, and it listens only on loopback (127.0.0.1 \
-             or [::1]). To use it from another machine, forward a port to it (for example \
-             ssh -L 8080:127.0.0.1:8080 this-host)"
+        Some(open) if !has_users => anyhow::bail!(
+            "refusing to listen on {open}: this data directory has no user accounts, so anyone \
+             who reaches the studio could change everything. Create the first user with \
+             `taskstudio user add NAME --admin --password-stdin` (same --data-dir), or listen \
+             on loopback (127.0.0.1) only"
         ),
+        _ => Ok(()),
     }
 }
 
@@ -440,8 +450,8 @@ async fn run(command: Command) -> anyhow::Result<()> {
             speech_python,
             store,
         } => {
-            refuse_open_network(&addr).await?;
             let db = open(&store).await?;
+            refuse_open_network(&addr, db.has_users().await?).await?;
             let (scratch, left) = crate::housekeeping::prepare_scratch(&store.data_dir)
                 .context("preparing the scratch folder")?;
             if left > 0 {
@@ -621,7 +631,8 @@ async fn run(command: Command) -> anyhow::Result<()> {
             what,
             server,
             actor,
-        } => crate::job_cli::run(what, &server, &actor).await,
+            token,
+        } => crate::job_cli::run(what, &server, &actor, token.as_deref()).await,
         Command::Stream {
             what:
                 StreamCommand::Import {
@@ -821,6 +832,12 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 crate::bench_correct::run(&options, json.as_deref()).map(|_| ())
             })
             .await?
+        }
+        Command::User { what, store } => {
+            let db = open(&store).await?;
+            let done = crate::user_cli::run(&db, what).await;
+            db.close().await;
+            done
         }
         Command::Migrate { store } => {
             let db = open(&store).await?;

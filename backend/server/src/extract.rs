@@ -132,7 +132,8 @@ impl<S: Send + Sync> FromRequestParts<S> for OptionalIfMatch {
     }
 }
 
-/// Who is making the change: the `X-Actor` header, else "anonymous".
+/// Who is making the change: the signed-in user; in open single-user mode
+/// the `X-Actor` header, else "anonymous".
 #[derive(Debug, Clone)]
 pub struct Actor(pub String);
 
@@ -140,6 +141,13 @@ impl<S: Send + Sync> FromRequestParts<S> for Actor {
     type Rejection = ApiError;
 
     async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, ApiError> {
+        if let Some(user) = parts
+            .extensions
+            .get::<crate::auth::Principal>()
+            .and_then(|p| p.username())
+        {
+            return Ok(Actor(user.to_string()));
+        }
         let name = parts
             .headers
             .get("x-actor")

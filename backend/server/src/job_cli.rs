@@ -29,8 +29,23 @@ pub enum JobCommand {
 }
 
 /// Runs a job command against the server at `server` (e.g. `http://127.0.0.1:8080`).
-pub async fn run(what: JobCommand, server: &str, actor: &str) -> anyhow::Result<()> {
-    let client = reqwest::Client::new();
+pub async fn run(
+    what: JobCommand,
+    server: &str,
+    actor: &str,
+    token: Option<&str>,
+) -> anyhow::Result<()> {
+    let mut headers = reqwest::header::HeaderMap::new();
+    if let Some(t) = token {
+        let value = format!("Bearer {t}")
+            .parse()
+            .context("the token is not a valid header value")?;
+        headers.insert(reqwest::header::AUTHORIZATION, value);
+    }
+    let client = reqwest::Client::builder()
+        .default_headers(headers)
+        .build()
+        .context("cannot make an HTTP client")?;
     let base = server.trim_end_matches('/');
     let id = match what {
         JobCommand::Run {

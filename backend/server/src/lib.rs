@@ -3,7 +3,8 @@
 //!
 //! - [`app`]: the router (API under `/api/v1`, `/healthz`, the OpenAPI document,
 //!   the built UI) and graceful serving; [`boundary`]: the Host and Origin
-//!   checks every request passes first (DNS rebinding, other sites' pages).
+//!   checks every request passes first (DNS rebinding, other sites' pages);
+//!   [`auth`]: accounts, sessions and tokens, and each route's role.
 //! - [`routes`]: one module per resource; handlers extract, call storage, map.
 //! - [`error`]: the one error type, rendered as `application/problem+json`.
 //! - [`extract`]: JSON, query, `If-Match` and actor extractors.
@@ -27,9 +28,11 @@
 //! - [`bench_aog`], [`bench_correct`], [`bench_boxes`], [`bench_openbottle`],
 //!   [`bench_glove`]: the benchmarks behind `taskstudio bench`.
 //! - [`cli`]: `taskstudio serve | import | export | transcript | stream | learn | model | grammar | parse | job | simulate | bench | migrate`;
-//!   [`job_cli`]: `job run | watch | cancel` against a running server.
+//!   [`job_cli`]: `job run | watch | cancel` against a running server;
+//!   [`user_cli`]: `user add | list | remove | passwd`.
 
 pub mod app;
+pub mod auth;
 pub mod bench_aog;
 pub mod bench_boxes;
 pub mod bench_correct;
@@ -61,6 +64,7 @@ pub mod scfg_studio;
 pub mod state;
 pub mod taog_studio;
 pub mod transcript_import;
+pub mod user_cli;
 
 pub use state::{AppState, ServerConfig};
 

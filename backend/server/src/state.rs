@@ -54,6 +54,7 @@ pub struct AppState {
     pub store: Store,
     pub config: Arc<ServerConfig>,
     pub jobs: JobRunner,
+    pub login_throttle: Arc<crate::auth::throttle::LoginThrottle>,
 }
 
 impl AppState {
@@ -64,6 +65,7 @@ impl AppState {
             jobs: JobRunner::new(store.clone(), runner),
             store,
             config: Arc::new(config),
+            login_throttle: Arc::default(),
         }
     }
 }

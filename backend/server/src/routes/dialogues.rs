@@ -112,6 +112,7 @@ pub struct NewDialogue {
     responses((status = 201, body = DialogueView), (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn create_dialogue(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     Actor(actor): Actor,
     ApiJson(body): ApiJson<NewDialogue>,
 ) -> ApiResult<(StatusCode, Json<DialogueView>)> {
@@ -124,6 +125,23 @@ async fn create_dialogue(
             .with_field("granularity")
         })?,
     };
+    let project = app
+        .store
+        .project_of(
+            taskstudio_storage::Owned::Demonstration,
+            &body.demonstration_id,
+        )
+        .await?
+        .ok_or_else(|| {
+            ApiError::not_found(format!("demonstration {} not found", body.demonstration_id))
+        })?;
+    crate::auth::require_role(
+        &app,
+        &principal,
+        &project,
+        taskstudio_storage::Role::Reviewer,
+    )
+    .await?;
     let view = dialogue::start(
         &app.store,
         &actor,

@@ -250,6 +250,7 @@ pub struct ProjectImport {
         (status = 413, body = Problem)))]
 async fn import_project(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     Query(query): Query<ImportQuery>,
     Actor(actor): Actor,
     headers: HeaderMap,
@@ -297,6 +298,7 @@ async fn import_project(
         fps: query.fps,
     };
     let (report, notes) = import_as(&app.store, format, &path, &actor, &options).await?;
+    crate::auth::own(&app, &principal, &report.project.id).await?;
     Ok((
         StatusCode::CREATED,
         Json(ProjectImport {

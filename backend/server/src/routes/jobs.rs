@@ -67,8 +67,28 @@ struct JobQuery {
         (status = 429, body = Problem)))]
 async fn create_job(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     ApiJson(request): ApiJson<JobRequest>,
 ) -> ApiResult<(StatusCode, Json<Job>)> {
+    // The project the job works on, as the body names it.
+    let project = match (&request.project_id, &request.demonstration_id) {
+        (_, Some(d)) => app
+            .store
+            .project_of(taskstudio_storage::Owned::Demonstration, d)
+            .await?
+            .ok_or_else(|| ApiError::not_found(format!("demonstration {d} not found")))?,
+        (Some(p), None) => p.clone(),
+        (None, None) => String::new(),
+    };
+    if !project.is_empty() {
+        crate::auth::require_role(
+            &app,
+            &principal,
+            &project,
+            taskstudio_storage::Role::Teacher,
+        )
+        .await?;
+    }
     kinds::validate(
         &request.kind,
         request.project_id.as_deref(),
@@ -110,6 +130,7 @@ async fn create_job(
     responses((status = 200, body = JobList)))]
 async fn list_jobs(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     ApiQuery(q): ApiQuery<JobQuery>,
 ) -> ApiResult<Json<JobList>> {
     let filter = JobFilter {
@@ -117,7 +138,10 @@ async fn list_jobs(
         project_id: q.project_id,
         demonstration_id: q.demonstration_id,
     };
-    let items = app.store.jobs(&filter, q.limit.unwrap_or(50)).await?;
+    let mut items = app.store.jobs(&filter, q.limit.unwrap_or(50)).await?;
+    if let Some(visible) = crate::auth::visible_projects(&app, &principal).await? {
+        items.retain(|j| j.project_id.as_ref().is_some_and(|p| visible.contains(p)));
+    }
     Ok(Json(JobList { items }))
 }
 

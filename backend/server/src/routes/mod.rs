@@ -3,6 +3,7 @@
 //! Any other path under `/api/` is a JSON 404, never the UI's index page.
 
 mod annotations;
+mod auth;
 mod demonstrations;
 mod dialogues;
 mod events;
@@ -33,6 +34,7 @@ use utoipa_axum::router::OpenApiRouter;
 /// The API routes and the OpenAPI document generated from them.
 pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenApi) {
     let timed = OpenApiRouter::new()
+        .merge(auth::router())
         .merge(projects::router())
         .merge(demonstrations::router())
         .merge(streams::router())
@@ -64,7 +66,17 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .nest("/api/v1", v1)
         .split_for_parts();
     crate::boundary::document(&mut doc);
-    (router.route("/api/{*rest}", any(api_not_found)), doc)
+    let router = router
+        .route_layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            crate::auth::policy::authorize,
+        ))
+        .route("/api/{*rest}", any(api_not_found))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            crate::auth::authenticate,
+        ));
+    (router, doc)
 }
 
 async fn api_not_found() -> ApiError {

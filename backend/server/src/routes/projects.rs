@@ -1,6 +1,7 @@
 //! `/projects`: task domains.
 
 use super::versioned;
+use crate::auth::Principal;
 use crate::error::{ApiResult, Problem};
 use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::ProjectPage;
@@ -33,14 +34,19 @@ struct ProjectQuery {
     responses((status = 200, body = ProjectPage), (status = 400, body = Problem)))]
 async fn list_projects(
     State(app): State<AppState>,
+    principal: Principal,
     ApiQuery(paging): ApiQuery<Paging>,
     ApiQuery(query): ApiQuery<ProjectQuery>,
 ) -> ApiResult<Json<Page<Project>>> {
-    Ok(Json(
-        app.store
-            .projects(query.q.as_deref(), &paging.request())
-            .await?,
-    ))
+    let mut page = app
+        .store
+        .projects(query.q.as_deref(), &paging.request())
+        .await?;
+    // A user sees the projects they are a member of (a page may come out short).
+    if let Some(visible) = crate::auth::visible_projects(&app, &principal).await? {
+        page.items.retain(|p| visible.contains(&p.id));
+    }
+    Ok(Json(page))
 }
 
 /// Create a project.
@@ -48,12 +54,14 @@ async fn list_projects(
     responses((status = 201, body = Project, headers(("ETag" = String))), (status = 400, body = Problem)))]
 async fn create_project(
     State(app): State<AppState>,
+    principal: Principal,
     Actor(actor): Actor,
     ApiJson(new): ApiJson<NewProject>,
 ) -> ApiResult<Response> {
     let mut tx = app.store.write(&actor).await?;
     let project = tx.create_project(new).await?;
     tx.commit().await?;
+    crate::auth::own(&app, &principal, &project.id).await?;
     Ok(versioned(StatusCode::CREATED, project.revision, project))
 }
 
