@@ -1,6 +1,6 @@
 import { lazy, Suspense, type ReactNode } from 'react';
 import { BrowserRouter, Link, Route, Routes, useParams } from 'react-router-dom';
-import { TeacherName } from './components/TeacherName';
+import { AccountGate } from './account/AccountGate';
 import { ConfusionPage } from './pages/ConfusionPage';
 import { DemonstrationPage } from './pages/DemonstrationPage';
 import { GrammarPage } from './pages/GrammarPage';
@@ -75,13 +75,16 @@ function DemonstrationRoute() {
 export function App() {
   return (
     <BrowserRouter>
-      <header className="top">
-        <Link to="/" className="brand">
-          taskstudio
-        </Link>
-        <TeacherName />
-      </header>
-      <main>
+      <AccountGate
+        header={(account) => (
+          <header className="top">
+            <Link to="/" className="brand">
+              taskstudio
+            </Link>
+            {account}
+          </header>
+        )}
+      >
         <Routes>
           <Route path="/" element={<ProjectsPage />} />
           <Route path="/projects/:id" element={<ProjectRoute />} />
@@ -94,7 +97,7 @@ export function App() {
           <Route path="/demonstrations/:id" element={<DemonstrationRoute />} />
           <Route path="*" element={<NotFoundPage />} />
         </Routes>
-      </main>
+      </AccountGate>
     </BrowserRouter>
   );
 }

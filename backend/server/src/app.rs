@@ -26,10 +26,20 @@ pub fn router(state: AppState) -> Router {
     if let Some(dir) = &state.config.rerun_viewer_dir {
         app = app.nest_service("/rerun", ServeDir::new(dir));
     }
-    app = app.route(
-        "/rerun-embed.html",
-        get(|| async { axum::response::Html(include_str!("rerun_embed.html")) }),
-    );
+    app = app
+        .route(
+            "/rerun-embed.html",
+            get(|| async { axum::response::Html(include_str!("rerun_embed.html")) }),
+        )
+        .route(
+            "/rerun-embed.js",
+            get(|| async {
+                (
+                    [(header::CONTENT_TYPE, "text/javascript; charset=utf-8")],
+                    include_str!("rerun_embed.js"),
+                )
+            }),
+        );
     app = match state
         .config
         .web_dir
@@ -45,8 +55,39 @@ pub fn router(state: AppState) -> Router {
         crate::boundary::guard,
     ))
     .layer(axum::middleware::from_fn(server_timing))
+    .layer(axum::middleware::from_fn(security_headers))
     .layer(TraceLayer::new_for_http())
     .with_state(state)
+}
+
+/// What every page may load: its own scripts (and WebAssembly, for the Rerun
+/// viewer), styles (inline ones too: the viewers and React set them), images,
+/// media and workers from blobs it made, connections to itself; and no other
+/// site may frame it.
+pub const CONTENT_SECURITY_POLICY: &str = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; \
+    style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; media-src 'self' blob:; \
+    worker-src 'self' blob:; connect-src 'self'; object-src 'none'; base-uri 'self'; \
+    form-action 'self'; frame-ancestors 'self'";
+
+/// The security headers of every response (a handler's own win).
+async fn security_headers(
+    request: axum::extract::Request,
+    next: axum::middleware::Next,
+) -> axum::response::Response {
+    let mut response = next.run(request).await;
+    let h = response.headers_mut();
+    for (name, value) in [
+        ("content-security-policy", CONTENT_SECURITY_POLICY),
+        ("x-content-type-options", "nosniff"),
+        ("referrer-policy", "same-origin"),
+        ("x-frame-options", "SAMEORIGIN"),
+        ("cross-origin-opener-policy", "same-origin"),
+    ] {
+        if !h.contains_key(name) {
+            h.insert(name, axum::http::HeaderValue::from_static(value));
+        }
+    }
+    response
 }
 
 /// Adds `Server-Timing: app;dur=<ms>`: the time the server spent before the

@@ -278,3 +278,27 @@ async fn idle_connections_are_closed_and_capped() {
     }
     still_up(&s).await;
 }
+
+/// Every answer carries the security headers; the Rerun embed page keeps its
+/// script in a file so the policy needs no inline script.
+#[tokio::test]
+async fn answers_carry_the_security_headers() {
+    let s = TestServer::start().await;
+    for path in ["/api/v1/projects", "/healthz", "/rerun-embed.html", "/nope"] {
+        let r = s.get(path).await;
+        let csp = r.header("content-security-policy").unwrap_or_default();
+        assert!(csp.contains("frame-ancestors 'self'"), "{path}: {csp}");
+        assert!(!csp.contains("script-src 'self' 'unsafe-inline'"), "{csp}");
+        assert_eq!(
+            r.header("x-content-type-options").as_deref(),
+            Some("nosniff")
+        );
+        assert_eq!(r.header("referrer-policy").as_deref(), Some("same-origin"));
+    }
+    let page = s.get("/rerun-embed.html").await.text();
+    assert!(page.contains("<script src=\"/rerun-embed.js\"></script>"));
+    assert!(!page.contains("<script>"), "no inline script");
+    let js = s.get("/rerun-embed.js").await;
+    assert_eq!(js.status, 200);
+    assert!(js.text().contains("wasm_bindgen"));
+}

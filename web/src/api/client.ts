@@ -38,6 +38,10 @@ export type LabelPage = Schemas['LabelPage'];
 export type LabelPatch = Schemas['LabelPatch'];
 export type Peaks = Schemas['Peaks'];
 export type UndoResult = Schemas['UndoResult'];
+export type Me = Schemas['Me'];
+export type Member = Schemas['Member'];
+export type MemberList = Schemas['MemberList'];
+export type Role = Schemas['Role'];
 export type GrammarView = Schemas['GrammarView'];
 export type GrammarCheck = Schemas['GrammarCheck'];
 export type TryResult = Schemas['TryResult'];
@@ -150,6 +154,12 @@ export const routes = {
   importProject: route('post', '/api/v1/projects/import'),
   getGlove: route('get', '/api/v1/demonstrations/{id}/glove'),
   importJaog: route('post', '/api/v1/projects/{id}/taog/import'),
+  login: route('post', '/api/v1/auth/login'),
+  logout: route('post', '/api/v1/auth/logout'),
+  me: route('get', '/api/v1/auth/me'),
+  listMembers: route('get', '/api/v1/projects/{id}/members'),
+  putMember: route('put', '/api/v1/projects/{id}/members/{username}'),
+  deleteMember: route('delete', '/api/v1/projects/{id}/members/{username}'),
 } as const;
 
 
@@ -258,6 +268,8 @@ export class ApiClient {
   private readonly baseUrl: string;
   private readonly fetchFn: typeof fetch;
   actor: string | null;
+  /** Told of every 401, so the app can ask the teacher to sign in again. */
+  onUnauthorized: (() => void) | null = null;
 
   constructor(options: ClientOptions = {}) {
     this.baseUrl = options.baseUrl ?? '';
@@ -291,6 +303,7 @@ export class ApiClient {
       throw new ApiError(0, null, `network error: ${e instanceof Error ? e.message : String(e)}`);
     }
     const text = await response.text();
+    if (response.status === 401 && r !== routes.login && r !== routes.me) this.onUnauthorized?.();
     if (!response.ok) throw errorFromText(response.status, response.statusText, text);
     return text;
   }
@@ -300,6 +313,27 @@ export class ApiClient {
     // An empty body (204 No Content among them) is no value.
     if (text === '') return undefined as T;
     return JSON.parse(text) as T;
+  }
+
+  // Accounts
+  /** Who is signed in: `{accounts: false}` in open single-user mode; 401 when accounts are on and nobody is. */
+  me(): Promise<Me> {
+    return this.request(routes.me);
+  }
+  login(username: string, password: string): Promise<Me> {
+    return this.request(routes.login, { json: { username, password } });
+  }
+  logout(): Promise<void> {
+    return this.request(routes.logout);
+  }
+  listMembers(projectId: string): Promise<MemberList> {
+    return this.request(routes.listMembers, { params: { id: projectId } });
+  }
+  putMember(projectId: string, username: string, role: Role): Promise<MemberList> {
+    return this.request(routes.putMember, { params: { id: projectId, username }, json: { role } });
+  }
+  deleteMember(projectId: string, username: string): Promise<MemberList> {
+    return this.request(routes.deleteMember, { params: { id: projectId, username } });
   }
 
   // Projects

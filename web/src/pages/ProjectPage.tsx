@@ -1,5 +1,6 @@
 import { useCallback, useEffect, useState } from 'react';
 import { Link } from 'react-router-dom';
+import { MembersPanel } from '../account/MembersPanel';
 import { api, type Project } from '../api/client';
 import { DemonstrationList } from '../components/DemonstrationList';
 import { ErrorMessage } from '../components/ErrorMessage';
@@ -62,6 +63,7 @@ export function ProjectPage({ projectId }: { projectId: string }) {
       <UploadForm projectId={projectId} onUploaded={prepend} />
       <ExportMenu scope="project" id={projectId} />
       <FrameGrammarEditor projectId={projectId} />
+      <MembersPanel projectId={projectId} />
     </div>
   );
 }
