@@ -115,8 +115,9 @@ fn same_origin(
     }
 }
 
-/// Adds the boundary's answers to every operation of the API document:
-/// 421 everywhere, 403 on the operations that change state.
+/// Adds the answers given before any handler runs to every operation of the
+/// API document: 421 everywhere, 401 everywhere but the sign-in (with
+/// accounts on), 403 on the operations that change state.
 pub fn document(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::{ContentBuilder, Ref, ResponseBuilder};
     let problem = |description: &str| {
@@ -130,7 +131,8 @@ pub fn document(doc: &mut utoipa::openapi::OpenApi) {
             )
             .build()
     };
-    for item in doc.paths.paths.values_mut() {
+    for (path, item) in doc.paths.paths.iter_mut() {
+        let public = path == "/api/v1/auth/login";
         let operations = [
             (&mut item.get, false),
             (&mut item.head, false),
@@ -147,6 +149,12 @@ pub fn document(doc: &mut utoipa::openapi::OpenApi) {
             responses.entry("421".into()).or_insert_with(|| {
                 problem("The Host header names a host this studio does not answer to").into()
             });
+            if !public {
+                responses.entry("401".into()).or_insert_with(|| {
+                    problem("The studio has accounts and the request has no valid session or token")
+                        .into()
+                });
+            }
             if changes {
                 responses.entry("403".into()).or_insert_with(|| {
                     problem("A browser request from another origin, refused").into()

@@ -35,8 +35,12 @@ async fn lerobot_tar_with(s: &TestServer, pid: &str, edit: impl Fn(&mut Value)) 
     out.into_inner().unwrap()
 }
 
+/// The server still answers, and the process (server and test together)
+/// stays under 1 GiB through the corpus.
 async fn still_up(s: &TestServer) {
     assert_eq!(s.get("/healthz").await.status, 200);
+    let rss = taskstudio::jobs::resident_bytes().unwrap_or(0);
+    assert!(rss < 1 << 30, "resident memory {} MiB", rss >> 20);
 }
 
 /// A LeRobot header whose path templates name a file outside the upload
