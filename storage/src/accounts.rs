@@ -147,13 +147,15 @@ impl Store {
         if done.rows_affected() == 0 {
             return Err(StorageError::not_found("user", username));
         }
-        // A new password ends every session of the old one.
-        sqlx::query(
-            "DELETE FROM session WHERE user_id = (SELECT id FROM user_account WHERE username = ?)",
-        )
-        .bind(username)
-        .execute(&self.write)
-        .await?;
+        // A new password ends every session and token made under the old one.
+        for table in ["session", "api_token"] {
+            sqlx::query(&format!(
+                "DELETE FROM {table} WHERE user_id = (SELECT id FROM user_account WHERE username = ?)"
+            ))
+            .bind(username)
+            .execute(&self.write)
+            .await?;
+        }
         Ok(())
     }
 

@@ -37,6 +37,12 @@ async fn users_sessions_tokens_and_roles() {
     store.set_password_hash("ben", "hash-b2").await.unwrap();
     assert!(store.session_user("again").await.unwrap().is_none());
 
+    store.create_token(&ben.id, "old", "tok-0").await.unwrap();
+    store.set_password_hash("ben", "hash-b3").await.unwrap();
+    assert!(
+        store.token_user("tok-0").await.unwrap().is_none(),
+        "tokens end with the password"
+    );
     store.create_token(&ben.id, "ci", "tok-1").await.unwrap();
     assert_eq!(
         store.token_user("tok-1").await.unwrap().unwrap().username,

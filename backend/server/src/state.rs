@@ -55,6 +55,9 @@ pub struct AppState {
     pub config: Arc<ServerConfig>,
     pub jobs: JobRunner,
     pub login_throttle: Arc<crate::auth::throttle::LoginThrottle>,
+    /// Set once the studio has seen a user, and never cleared while it runs:
+    /// removing the last user must not turn a networked studio open.
+    pub accounts_seen: Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl AppState {
@@ -66,6 +69,7 @@ impl AppState {
             store,
             config: Arc::new(config),
             login_throttle: Arc::default(),
+            accounts_seen: Arc::default(),
         }
     }
 }

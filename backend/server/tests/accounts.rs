@@ -343,3 +343,89 @@ async fn an_admin_sees_everything_and_adds_users() {
         404
     );
 }
+
+/// Settings and bodies that name other rows (a job's model, a dialogue's
+/// model, a similarity project) are checked too: a teacher of one project
+/// cannot use a model of a project they cannot see.
+#[tokio::test]
+async fn rows_named_in_bodies_must_be_readable() {
+    use reqwest::Method;
+    let s = TestServer::start().await;
+    let theirs = s.import_sample().await;
+    let learned = s
+        .finish_job(
+            s.post(
+                "/api/v1/jobs",
+                json!({"kind": "learn-aog", "project_id": theirs}),
+            )
+            .await
+            .json(),
+        )
+        .await;
+    let model = learned["model_id"].as_str().unwrap().to_string();
+    add_user(&s, "tess", false).await;
+    let tess = login(&s, "tess").await;
+    let mine = as_user(
+        &s,
+        &tess,
+        Method::POST,
+        "/api/v1/projects",
+        Some(json!({"name": "Mine"})),
+    )
+    .await
+    .json();
+    let pid = mine["id"].as_str().unwrap();
+    let demo = as_user(
+        &s,
+        &tess,
+        Method::POST,
+        &format!("/api/v1/projects/{pid}/demonstrations"),
+        Some(json!({"name": "d"})),
+    )
+    .await
+    .json();
+    let did = demo["id"].as_str().unwrap();
+    for config in [
+        json!({"kind": "parse", "demonstration_id": did, "config": {"model_id": model}}),
+        json!({"kind": "learn-aog", "project_id": pid, "config": {"parent_model_id": model}}),
+        json!({"kind": "learn-aog", "project_id": pid, "config": {"similarity_project_id": theirs}}),
+    ] {
+        let r = as_user(
+            &s,
+            &tess,
+            Method::POST,
+            "/api/v1/jobs",
+            Some(config.clone()),
+        )
+        .await;
+        assert_eq!(r.status, 404, "{config}: {}", r.text());
+    }
+    // An encoded query key names the same parameter to the policy as to the handler.
+    for path in [
+        format!("/api/v1/models?project%5Fid={theirs}"),
+        format!("/api/v1/models/{model}/diff?against={model}"),
+    ] {
+        let r = as_user(&s, &tess, Method::GET, &path, None).await;
+        assert_eq!(r.status, 404, "{path}: {}", r.text());
+    }
+    let missing = as_user(&s, &tess, Method::GET, "/api/v1/models", None).await;
+    assert_eq!(missing.status, 400);
+    let estimate = as_user(
+        &s,
+        &tess,
+        Method::POST,
+        "/api/v1/jobs",
+        Some(json!({"kind": "estimate-scfg", "project_id": pid, "config": {"model_id": model}})),
+    )
+    .await;
+    assert_eq!(estimate.status, 404, "{}", estimate.text());
+    let dialogue = as_user(
+        &s,
+        &tess,
+        Method::POST,
+        "/api/v1/dialogues",
+        Some(json!({"demonstration_id": did, "model_id": model})),
+    )
+    .await;
+    assert_eq!(dialogue.status, 404, "{}", dialogue.text());
+}

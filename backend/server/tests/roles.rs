@@ -156,7 +156,13 @@ async fn every_route_answers_each_role_as_its_rule_says() {
                 .replace("{username}", "nobody-here");
             match rule.scope {
                 Scope::Query(name, k) => url = format!("{url}?{name}={}", f.id(k)),
-                Scope::PathAndOther(k) => url = format!("{url}?other={}", f.id(k)),
+                Scope::PathAndOther(k) => {
+                    url = format!(
+                        "{url}?{}={}",
+                        taskstudio::auth::policy::OTHER_PARAM,
+                        f.id(k)
+                    )
+                }
                 _ => {}
             }
             for (name, role, secret) in &tokens {

@@ -122,8 +122,12 @@ pub async fn authenticate(
 
 /// `Some(Open)` without accounts; with them the signed-in user, or `None`.
 async fn principal_of(app: &AppState, headers: &HeaderMap) -> Result<Option<Principal>, ApiError> {
-    if !app.store.has_users().await? {
-        return Ok(Some(Principal::Open));
+    use std::sync::atomic::Ordering;
+    if !app.accounts_seen.load(Ordering::Relaxed) {
+        if !app.store.has_users().await? {
+            return Ok(Some(Principal::Open));
+        }
+        app.accounts_seen.store(true, Ordering::Relaxed);
     }
     let Some((secret, bearer)) = credentials(headers) else {
         return Ok(None);
@@ -207,6 +211,26 @@ pub async fn own(app: &AppState, principal: &Principal, project_id: &str) -> Res
         app.store
             .set_member(project_id, &u.username, Role::Owner)
             .await?;
+    }
+    Ok(())
+}
+
+/// A row another one refers to (a job's model, a dialogue's model, a
+/// similarity project) must be one `principal` may read: 404 otherwise, as
+/// for a row that does not exist. A missing row is the handler's to report.
+pub async fn require_readable(
+    app: &AppState,
+    principal: &Principal,
+    kind: taskstudio_storage::Owned,
+    id: &str,
+) -> Result<(), ApiError> {
+    if principal.is_unrestricted() {
+        return Ok(());
+    }
+    if let Some(project) = app.store.project_of(kind, id).await? {
+        require_role(app, principal, &project, Role::Viewer)
+            .await
+            .map_err(|_| ApiError::not_found(format!("{id} not found")))?;
     }
     Ok(())
 }

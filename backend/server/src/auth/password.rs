@@ -8,6 +8,9 @@ use rand::RngCore;
 /// The shortest password accepted.
 pub const MIN_LENGTH: usize = 8;
 
+/// Hashes and checks running at once (each takes 19 MiB); the rest wait.
+pub static SLOTS: tokio::sync::Semaphore = tokio::sync::Semaphore::const_new(4);
+
 /// The PHC string of `password` under a fresh salt.
 pub fn hash(password: &str) -> Result<String, String> {
     if password.chars().count() < MIN_LENGTH {

@@ -22,7 +22,7 @@ use taskstudio_storage::{Owned, Role};
 pub enum Scope {
     /// The path's `{id}` names a row of this kind.
     Path(Owned),
-    /// The path's `{id}`, and also the query's `other` (both must be visible).
+    /// The path's `{id}`, and also the query's `against` (both must be visible).
     PathAndOther(Owned),
     /// A required query parameter names a row of this kind.
     Query(&'static str, Owned),
@@ -295,23 +295,32 @@ pub const RULES: &[Rule] = &[
     rule("POST", "/scfg/check", Viewer, SignedIn),
 ];
 
-/// The rule of `method path` (a path as the router matched it, with `/api/v1`).
+/// The rule of `method path` (a path as the router matched it, with `/api/v1`);
+/// HEAD follows GET's rule.
 pub fn rule_for(method: &Method, matched: &str) -> Option<&'static Rule> {
     let path = matched.strip_prefix("/api/v1")?;
-    RULES
-        .iter()
-        .find(|r| r.method == method.as_str() && r.path == path)
+    let method = if method == Method::HEAD {
+        "GET"
+    } else {
+        method.as_str()
+    };
+    RULES.iter().find(|r| r.method == method && r.path == path)
 }
+
+/// The query parameter that [`Scope::PathAndOther`] also checks.
+pub const OTHER_PARAM: &str = "against";
 
 fn forbidden(message: impl Into<String>) -> ApiError {
     ApiError::new(StatusCode::FORBIDDEN, "forbidden", message)
 }
 
+/// The value of query parameter `name`, keys and values decoded as the
+/// handlers' `Query` decodes them (so `project%5Fid` is `project_id`).
 fn query_param(query: Option<&str>, name: &str) -> Option<String> {
     query.and_then(|q| {
         q.split('&')
-            .filter_map(|kv| kv.split_once('='))
-            .find(|(k, _)| *k == name)
+            .map(|kv| kv.split_once('=').unwrap_or((kv, "")))
+            .find(|(k, _)| percent_decode(k) == name)
             .map(|(_, v)| percent_decode(v))
     })
 }
@@ -397,12 +406,14 @@ async fn check(
         Scope::Path(kind) => targets.extend(id.map(|i| (kind, i))),
         Scope::PathAndOther(kind) => {
             targets.extend(id.map(|i| (kind, i)));
-            targets.extend(query_param(query, "other").map(|o| (kind, o)));
+            targets.extend(query_param(query, OTHER_PARAM).map(|o| (kind, o)));
         }
+        // Fail closed: without the parameter there is nothing to check against.
         Scope::Query(name, kind) => match query_param(query, name) {
             Some(v) => targets.push((kind, v)),
-            // The handler answers 400 for the missing parameter.
-            None => return Ok(()),
+            None => {
+                return Err(ApiError::bad_request(format!("this needs ?{name}=…")).with_field(name));
+            }
         },
     }
     for (kind, id) in targets {
@@ -426,6 +437,16 @@ mod tests {
 
     #[test]
     fn query_values_decode() {
+        assert_eq!(
+            query_param(Some("project%5Fid=P%31"), "project_id").as_deref(),
+            Some("P1")
+        );
+        assert_eq!(
+            query_param(Some("x=1&against=m"), OTHER_PARAM).as_deref(),
+            Some("m")
+        );
+        assert_eq!(query_param(Some("project_idx=1"), "project_id"), None);
+        assert!(rule_for(&Method::HEAD, "/api/v1/projects/{id}").is_some());
         assert_eq!(percent_decode("a%20b+c"), "a b c");
         assert_eq!(percent_decode("100%"), "100%");
         assert_eq!(percent_decode("%zz"), "%zz");

@@ -86,6 +86,14 @@ async fn login(
             "this studio has no accounts; create the first with `taskstudio user add NAME --admin --password-stdin`",
         ));
     }
+    // Checked before anything is kept or hashed for the attempt.
+    if body.username.chars().count() > 64 || body.password.len() > 1024 {
+        return Err(ApiError::new(
+            StatusCode::UNAUTHORIZED,
+            "unauthorized",
+            "wrong user name or password",
+        ));
+    }
     let from = connected.map(|c| c.0.0.ip());
     if let Err(wait) = app.login_throttle.attempt(&body.username, from) {
         let mut e = ApiError::new(
@@ -103,6 +111,11 @@ async fn login(
     }
     let found = app.store.user_with_hash(&body.username).await.ok();
     let (password_given, store) = (body.password.clone(), found.clone());
+    // Each check holds 19 MiB for a while: a few at once, the rest wait.
+    let _slot = password::SLOTS
+        .acquire()
+        .await
+        .map_err(ApiError::internal)?;
     let user = tokio::task::spawn_blocking(move || match store {
         Some((user, hash)) => password::verify(&password_given, &hash).then_some(user),
         None => {

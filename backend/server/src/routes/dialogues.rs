@@ -142,6 +142,13 @@ async fn create_dialogue(
         taskstudio_storage::Role::Reviewer,
     )
     .await?;
+    crate::auth::require_readable(
+        &app,
+        &principal,
+        taskstudio_storage::Owned::Model,
+        &body.model_id,
+    )
+    .await?;
     let view = dialogue::start(
         &app.store,
         &actor,

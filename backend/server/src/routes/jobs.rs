@@ -89,6 +89,33 @@ async fn create_job(
         )
         .await?;
     }
+    // Settings that name other rows: the caller must be able to read them.
+    use taskstudio_storage::Owned;
+    for (key, kind) in [
+        ("model_id", Owned::Model),
+        ("parent_model_id", Owned::Model),
+        ("similarity_project_id", Owned::Project),
+    ] {
+        if let Some(id) = request.config.get(key).and_then(|v| v.as_str()) {
+            crate::auth::require_readable(&app, &principal, kind, id)
+                .await
+                .map_err(|e| e.with_field(format!("config.{key}")))?;
+        }
+    }
+    // EM stores its estimate as the grammar's next version, in the grammar's
+    // own project: the caller must be a teacher there too.
+    if request.kind == "estimate-scfg"
+        && let Some(id) = request.config.get("model_id").and_then(|v| v.as_str())
+        && let Some(model_project) = app.store.project_of(Owned::Model, id).await?
+    {
+        crate::auth::require_role(
+            &app,
+            &principal,
+            &model_project,
+            taskstudio_storage::Role::Teacher,
+        )
+        .await?;
+    }
     kinds::validate(
         &request.kind,
         request.project_id.as_deref(),

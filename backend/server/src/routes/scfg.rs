@@ -16,6 +16,7 @@ use axum::http::StatusCode;
 use serde::{Deserialize, Serialize};
 use taskstudio_learn::grammar::{Diagnostic, ScfgOptions, ScfgReport, check_scfg};
 use taskstudio_storage::ModelSummary;
+use taskstudio_storage::Owned;
 use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -100,10 +101,14 @@ pub struct NewGrammar {
     responses((status = 201, body = ModelSummary), (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn create_grammar(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     Path(id): Path<String>,
     Actor(actor): Actor,
     ApiJson(body): ApiJson<NewGrammar>,
 ) -> ApiResult<(StatusCode, Json<ModelSummary>)> {
+    if let Some(parent) = &body.parent_id {
+        crate::auth::require_readable(&app, &principal, Owned::Model, parent).await?;
+    }
     let model = save_grammar(
         &app.store,
         &actor,
@@ -172,9 +177,11 @@ struct ConfusionQuery {
     responses((status = 200, body = Confusion), (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn get_confusion(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     Path(id): Path<String>,
     ApiQuery(q): ApiQuery<ConfusionQuery>,
 ) -> ApiResult<Json<Confusion>> {
+    crate::auth::require_readable(&app, &principal, Owned::Model, &q.model_id).await?;
     let tier = q.tier.as_deref().unwrap_or(ACTION_TIER);
     Ok(Json(confusion(&app.store, &id, &q.model_id, tier).await?))
 }
@@ -197,9 +204,11 @@ pub struct AssociationList {
     responses((status = 200, body = AssociationList), (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn get_associations(
     State(app): State<AppState>,
+    principal: crate::auth::Principal,
     Path(id): Path<String>,
     ApiQuery(q): ApiQuery<AssociationQuery>,
 ) -> ApiResult<Json<AssociationList>> {
+    crate::auth::require_readable(&app, &principal, Owned::Model, &q.model_id).await?;
     Ok(Json(AssociationList {
         items: associations(&app.store, &id, &q.model_id).await?,
     }))
