@@ -297,8 +297,14 @@ impl JaogGrammar {
                         let weights = weights
                             .iter()
                             .map(|w| {
+                                // Weights are counts: NaN, infinities and negatives
+                                // would make NaN probabilities downstream.
                                 w.parse::<f64>()
-                                    .map_err(|_| error(n, 1, format!("{w:?} is not a weight")))
+                                    .ok()
+                                    .filter(|v| v.is_finite() && *v >= 0.0)
+                                    .ok_or_else(|| {
+                                        error(n, 1, format!("{w:?} is not a weight (a count ≥ 0)"))
+                                    })
                             })
                             .collect::<Result<Vec<_>, _>>()?;
                         let children = ids(children)?;
@@ -440,6 +446,20 @@ impl JaogGrammar {
 #[cfg(test)]
 mod bound_tests {
     use super::*;
+
+    #[test]
+    fn weights_are_finite_counts() {
+        let grammar = |w: &str| {
+            format!(
+                "Terminal# 2\nAndNode# 0\nOrNode# 1\nStartSymbol 2\nR\nC\nTerminals\n0\ta\n1\tb\nAndNodes\nOrNodes\n2\t[0 1 ] [1 {w} ]\n"
+            )
+        };
+        assert!(JaogGrammar::parse(&grammar("3.5")).is_ok());
+        for bad in ["NaN", "inf", "-1"] {
+            let e = JaogGrammar::parse(&grammar(bad)).unwrap_err();
+            assert!(e.to_string().contains("is not a weight"), "{bad}: {e}");
+        }
+    }
 
     #[test]
     fn a_corpus_with_many_terminals_is_read_in_linear_time() {
