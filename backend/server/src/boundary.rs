@@ -38,8 +38,9 @@ pub async fn guard(State(app): State<AppState>, request: Request, next: Next) ->
         )
         .into_response();
     }
+    let public_origin = app.config.public_url.as_deref().map(origin_of);
     if !request.method().is_safe()
-        && let Err(why) = same_origin(request.headers(), host.as_deref(), public.as_deref())
+        && let Err(why) = same_origin(request.headers(), host.as_deref(), public_origin.as_deref())
     {
         return ApiError::new(StatusCode::FORBIDDEN, "forbidden", why).into_response();
     }
@@ -61,6 +62,16 @@ fn authority_of(url: &str) -> Option<String> {
     let rest = url.split_once("://").map_or(url, |(_, r)| r);
     let authority = rest.split(['/', '?', '#']).next()?;
     (!authority.is_empty()).then(|| authority.to_ascii_lowercase())
+}
+
+/// `scheme://authority` of a URL, lower case: what a browser sends as its `Origin`.
+fn origin_of(url: &str) -> String {
+    let (scheme, _) = url.split_once("://").unwrap_or(("http", url));
+    format!(
+        "{}://{}",
+        scheme.to_ascii_lowercase(),
+        authority_of(url).unwrap_or_default()
+    )
 }
 
 /// The name part of `host[:port]` (IPv6 literals keep no brackets).
@@ -88,6 +99,8 @@ fn host_allowed(host: &str, bound: Option<SocketAddr>, public: Option<&str>) -> 
     }
 }
 
+/// `public` is the public URL's whole origin (`https://studio.example`), so
+/// its scheme counts too.
 fn same_origin(
     headers: &HeaderMap,
     host: Option<&str>,
@@ -105,8 +118,14 @@ fn same_origin(
         return Ok(());
     };
     let from = authority_of(origin);
-    let ours =
-        |a: &str| host.is_some_and(|h| h.eq_ignore_ascii_case(a)) || public.is_some_and(|p| p == a);
+    let public_authority = public.and_then(authority_of);
+    let ours = |a: &str| {
+        // Behind the public URL, the scheme must be the public one too.
+        match &public_authority {
+            Some(p) if p == a => public == Some(origin_of(origin).as_str()),
+            _ => host.is_some_and(|h| h.eq_ignore_ascii_case(a)),
+        }
+    };
     match from {
         Some(a) if ours(&a) => Ok(()),
         _ => Err(format!(
@@ -214,6 +233,15 @@ mod tests {
         assert!(
             same_origin(&headers(&[]), host, None).is_ok(),
             "not a browser"
+        );
+        let public = Some("https://studio.lab.example");
+        let behind = Some("studio.lab.example");
+        let from = |o: &'static str| headers(&[("origin", o)]);
+        assert!(same_origin(&from("https://studio.lab.example"), behind, public).is_ok());
+        assert!(same_origin(&from("http://studio.lab.example"), behind, public).is_err());
+        assert_eq!(
+            origin_of("HTTPS://Studio.Lab.example/x"),
+            "https://studio.lab.example"
         );
         assert!(same_origin(&headers(&[("origin", "http://127.0.0.1:8080")]), host, None).is_ok());
         assert!(same_origin(&headers(&[("sec-fetch-site", "same-origin")]), host, None).is_ok());

@@ -59,6 +59,15 @@ pub async fn run(store: &Store, command: UserCommand) -> anyhow::Result<()> {
             }
         }
         UserCommand::Remove { name } => {
+            let users = store.users().await?;
+            let admins = users.iter().filter(|u| u.is_admin).count();
+            let removing = users
+                .iter()
+                .find(|u| u.username.eq_ignore_ascii_case(&name));
+            anyhow::ensure!(
+                !(removing.is_some_and(|u| u.is_admin) && admins == 1),
+                "{name} is the last administrator; add another (user add NAME --admin) first"
+            );
             store.delete_user(&name).await?;
             println!("removed {name}");
         }

@@ -93,6 +93,13 @@ fn users_are_managed_from_the_command_line() {
         "bo-secret-34\n",
     );
     assert!(passwd.status.success(), "{}", text(&passwd));
+    let last = run(dir.path(), &["user", "remove", "ada"], "");
+    assert!(!last.status.success());
+    assert!(
+        text(&last).contains("last administrator"),
+        "{}",
+        text(&last)
+    );
     let removed = run(dir.path(), &["user", "remove", "bo"], "");
     assert!(removed.status.success());
     let gone = run(dir.path(), &["user", "remove", "bo"], "");
