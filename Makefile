@@ -1,6 +1,6 @@
 # taskstudio: the two commands of the README, and the ones they are made of.
 #   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
-#   make test   install what is missing, run every test (cargo, web unit, browser end-to-end)
+#   make test   install what is missing, run every test (cargo, fuzzing, web unit, browser end-to-end)
 #   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
@@ -26,7 +26,7 @@ RERUN_VIEWER_SHA256 := 82d1d7ba0b0f236a054ec1e2bf044fbf03f23f2ba408ebaff00b2d1bd
 RERUN_VIEWER_DIR := build/rerun-viewer
 export TASKSTUDIO_RERUN_VIEWER_DIR := $(CURDIR)/$(RERUN_VIEWER_DIR)
 
-.PHONY: help run test bench lint web web-deps e2e-deps speech-venv rerun-viewer openapi run-deps test-deps clean
+.PHONY: help run test bench lint web web-deps e2e-deps speech-venv rerun-viewer openapi run-deps test-deps clean fuzz fuzz-deps
 
 help:
 	@sed -n 's/^#   //p' Makefile
@@ -98,11 +98,32 @@ lint: web-deps
 
 test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow rerun-viewer web-deps e2e-deps lint
 	cargo test --workspace
+	$(MAKE) fuzz
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/test_check_lerobot.py
 	cd web && npm test
 	$(MAKE) web
 	cargo build -p taskstudio
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist npm test
+
+# Fuzzing: every parser of uploaded text, FUZZ_SECONDS each, with cargo-fuzz
+# on stable Rust (`-s none`: libFuzzer's coverage guidance, no sanitizer).
+# New inputs go to a scratch folder; the committed seeds stay as they are.
+FUZZ_TARGETS := transcripts streams imports frame_grammar scfg jaog grammars
+FUZZ_SECONDS ?= 10
+
+fuzz-deps:
+	@command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --version 0.13.2 --locked
+
+fuzz: fuzz-deps
+	@for t in $(FUZZ_TARGETS); do \
+	  scratch=$$(mktemp -d); \
+	  echo "fuzzing $$t for $(FUZZ_SECONDS) s"; \
+	  cargo fuzz run $$t -s none --fuzz-dir fuzz $$scratch fuzz/corpus/$$t -- \
+	    -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=1024 -timeout=10 -max_len=65536 2>$$scratch.log \
+	    || { tail -50 $$scratch.log; exit 1; }; \
+	  grep -E '^Done [0-9]+ runs' $$scratch.log || tail -3 $$scratch.log; \
+	  rm -rf $$scratch $$scratch.log; \
+	done
 
 BENCH_VENV := $(CARGO_TARGET_DIR)/bench-venv
 

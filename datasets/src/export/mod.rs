@@ -8,6 +8,7 @@
 pub mod documents;
 pub mod lerobot;
 mod lerobot_episodes;
+#[cfg(feature = "rrd")]
 pub mod rrd;
 pub mod tables;
 

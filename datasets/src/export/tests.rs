@@ -276,6 +276,7 @@ fn overlapping_labels_become_extra_textgrid_tiers() {
     );
 }
 
+#[cfg(feature = "rrd")]
 #[test]
 fn tree_layout_centres_parents_over_their_children() {
     // 0 → (1, 2), 2 → (3, 4)
@@ -287,6 +288,7 @@ fn tree_layout_centres_parents_over_their_children() {
     assert_eq!(pos[0], [7.5, 0.0]);
 }
 
+#[cfg(feature = "rrd")]
 #[test]
 fn a_recording_is_written() {
     let dir = tempfile::tempdir().unwrap();

@@ -374,10 +374,9 @@ impl Reader {
                     }
                     more => {
                         self.current = None;
-                        return self.error(
-                            more[1].1,
-                            "a rule has one nonterminal on its left-hand side",
-                        );
+                        // `|->` puts one non-name before the arrow: point at it.
+                        let at = more.get(1).map_or(more[0].1, |t| t.1);
+                        return self.error(at, "a rule has one nonterminal on its left-hand side");
                     }
                 };
                 match symbol(&lhs) {
@@ -864,6 +863,24 @@ mod tests;
 #[cfg(test)]
 mod bound_tests {
     use super::*;
+
+    /// Found by the `scfg` fuzz target: a bar and an arrow with nothing
+    /// before them indexed past the left-hand side.
+    #[test]
+    fn a_bar_before_an_arrow_is_an_error_not_a_panic() {
+        for text in ["|-> A a [1]\n", "S -> a [1]\n  |-> b [1]\n", "| -> a\n"] {
+            let report = check_scfg(text, ScfgOptions::default());
+            assert!(report.grammar.is_none(), "{text:?}");
+            assert!(
+                report
+                    .diagnostics
+                    .iter()
+                    .any(|d| d.severity == Severity::Error),
+                "{text:?}: {:?}",
+                report.diagnostics
+            );
+        }
+    }
     use std::time::Instant;
 
     /// A grammar of `n` alternatives of one left-hand side.
