@@ -108,8 +108,10 @@ test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow rerun-viewer web-deps e2e-de
 # Fuzzing: every parser of uploaded text, FUZZ_SECONDS each, with cargo-fuzz
 # on stable Rust (`-s none`: libFuzzer's coverage guidance, no sanitizer).
 # New inputs go to a scratch folder; the committed seeds stay as they are.
+# A fixed seed makes the mutations the same on every run (FUZZ_SEED=0: random).
 FUZZ_TARGETS := transcripts streams imports frame_grammar scfg jaog grammars
 FUZZ_SECONDS ?= 10
+FUZZ_SEED ?= 1
 
 fuzz-deps:
 	@command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --version 0.13.2 --locked
@@ -119,7 +121,7 @@ fuzz: fuzz-deps
 	  scratch=$$(mktemp -d); \
 	  echo "fuzzing $$t for $(FUZZ_SECONDS) s"; \
 	  cargo fuzz run $$t -s none --fuzz-dir fuzz $$scratch fuzz/corpus/$$t -- \
-	    -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=1024 -timeout=10 -max_len=65536 2>$$scratch.log \
+	    -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -rss_limit_mb=1024 -timeout=10 -max_len=65536 2>$$scratch.log \
 	    || { tail -50 $$scratch.log; exit 1; }; \
 	  grep -E '^Done [0-9]+ runs' $$scratch.log || tail -3 $$scratch.log; \
 	  rm -rf $$scratch $$scratch.log; \
