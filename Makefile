@@ -80,6 +80,15 @@ $(SPEECH_VENV)/.pyarrow: $(SPEECH_VENV)/.installed
 	$(SPEECH_VENV)/bin/pip install --quiet --disable-pip-version-check pyarrow==26.0.1
 	@touch $@
 
+# schemathesis 4.32.5 for the API contract run of `make test` (scripts/schemathesis.sh).
+API_VENV := $(CARGO_TARGET_DIR)/api-venv
+$(API_VENV)/.installed:
+	python3 -m venv $(API_VENV) 2>/dev/null || { rm -rf $(API_VENV); \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-venv && \
+	  python3 -m venv $(API_VENV); }
+	$(API_VENV)/bin/pip install --quiet --disable-pip-version-check schemathesis==4.32.5
+	@touch $@
+
 speech-venv: $(SPEECH_VENV)/.installed
 web-deps: web/node_modules/.installed
 e2e-deps: e2e/node_modules/.installed
@@ -96,13 +105,14 @@ lint: web-deps
 	cargo clippy --workspace --all-targets -- -D warnings
 	cd web && npm run lint && npm run typecheck
 
-test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow rerun-viewer web-deps e2e-deps lint
+test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow $(API_VENV)/.installed rerun-viewer web-deps e2e-deps lint
 	cargo test --workspace
 	$(MAKE) fuzz
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/test_check_lerobot.py
 	cd web && npm test
 	$(MAKE) web
 	cargo build -p taskstudio
+	scripts/schemathesis.sh $(API_VENV)/bin/schemathesis $(CARGO_TARGET_DIR)/debug/taskstudio
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist npm test
 
 # Fuzzing: every parser of uploaded text, FUZZ_SECONDS each, with cargo-fuzz

@@ -61,6 +61,41 @@ page_schema!(
     ModelPage of ModelSummary,
 );
 
+/// Errors are served as `application/problem+json` (RFC 9457): say so for
+/// every response whose body is a [`crate::error::Problem`].
+pub fn problems_as_problem_json(doc: &mut utoipa::openapi::OpenApi) {
+    use utoipa::openapi::RefOr;
+    for item in doc.paths.paths.values_mut() {
+        let operations = [
+            &mut item.get,
+            &mut item.put,
+            &mut item.post,
+            &mut item.patch,
+            &mut item.delete,
+            &mut item.head,
+            &mut item.options,
+            &mut item.trace,
+        ];
+        for operation in operations.into_iter().flatten() {
+            for response in operation.responses.responses.values_mut() {
+                let RefOr::T(response) = response else {
+                    continue;
+                };
+                let is_problem = response.content.get("application/json").is_some_and(|c| {
+                    matches!(&c.schema, Some(RefOr::Ref(r)) if r.ref_location.ends_with("/Problem"))
+                });
+                if is_problem
+                    && let Some(content) = response.content.shift_remove("application/json")
+                {
+                    response
+                        .content
+                        .insert("application/problem+json".to_string(), content);
+                }
+            }
+        }
+    }
+}
+
 /// The document as pretty JSON, the form the snapshot is kept in.
 pub fn document_json(doc: &utoipa::openapi::OpenApi) -> String {
     let mut s = doc.to_pretty_json().unwrap_or_default();
