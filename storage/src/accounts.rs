@@ -52,6 +52,14 @@ pub struct User {
     pub created_at: chrono::DateTime<chrono::Utc>,
 }
 
+/// An API token as its owner sees it: never the secret.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema, sqlx::FromRow)]
+pub struct TokenInfo {
+    pub id: String,
+    pub name: String,
+    pub created_at: chrono::DateTime<chrono::Utc>,
+}
+
 /// A project member.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct Member {
@@ -225,6 +233,29 @@ impl Store {
         .execute(&self.write)
         .await?;
         Ok(id)
+    }
+
+    /// A user's API tokens (never their secrets), oldest first.
+    pub async fn tokens(&self, user_id: &str) -> Result<Vec<TokenInfo>> {
+        Ok(sqlx::query_as(
+            "SELECT id, name, created_at FROM api_token WHERE user_id = ? ORDER BY created_at, id",
+        )
+        .bind(user_id)
+        .fetch_all(&self.read)
+        .await?)
+    }
+
+    /// Revokes one of a user's tokens; NotFound when it is not theirs.
+    pub async fn delete_token(&self, user_id: &str, id: &str) -> Result<()> {
+        let done = sqlx::query("DELETE FROM api_token WHERE id = ? AND user_id = ?")
+            .bind(id)
+            .bind(user_id)
+            .execute(&self.write)
+            .await?;
+        if done.rows_affected() == 0 {
+            return Err(StorageError::not_found("token", id));
+        }
+        Ok(())
     }
 
     /// The user an API token belongs to, if `secret` is one.

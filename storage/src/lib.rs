@@ -36,7 +36,7 @@ mod streams;
 mod types;
 mod undo;
 
-pub use accounts::{Member, Owned, Role, User, secret_hash};
+pub use accounts::{Member, Owned, Role, TokenInfo, User, secret_hash};
 pub use annotations::MAX_TEXT;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use db::{Store, WriteTx};

@@ -271,6 +271,30 @@ async fn sign_in_roles_tokens_and_limits() {
         )
         .await;
     assert_eq!(bad_token.status, 401);
+    // Listed without its secret, revoked by its owner only.
+    let listed = as_user(&s, &rita, Method::GET, "/api/v1/auth/tokens", None)
+        .await
+        .json();
+    let token_id = issued.json()["id"].as_str().unwrap().to_string();
+    assert_eq!(listed["items"][0]["id"], token_id.as_str());
+    assert!(listed["items"][0].get("token").is_none(), "{listed}");
+    let path = format!("/api/v1/auth/tokens/{token_id}");
+    assert_eq!(
+        as_user(&s, &vic, Method::DELETE, &path, None).await.status,
+        404
+    );
+    assert_eq!(
+        as_user(&s, &rita, Method::DELETE, &path, None).await.status,
+        204
+    );
+    let revoked = s
+        .send(
+            s.client()
+                .get(s.url(&project))
+                .header("authorization", format!("Bearer {token}")),
+        )
+        .await;
+    assert_eq!(revoked.status, 401, "a revoked token no longer works");
 
     // Signing out ends the session.
     let out = as_user(&s, &vic, Method::POST, "/api/v1/auth/logout", None).await;

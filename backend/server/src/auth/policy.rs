@@ -62,7 +62,9 @@ pub const RULES: &[Rule] = &[
     // Accounts.
     rule("GET", "/auth/me", Viewer, SignedIn),
     rule("POST", "/auth/logout", Viewer, SignedIn),
+    rule("GET", "/auth/tokens", Viewer, SignedIn),
     rule("POST", "/auth/tokens", Viewer, SignedIn),
+    rule("DELETE", "/auth/tokens/{id}", Viewer, SignedIn),
     rule("GET", "/users", Viewer, Admin),
     rule("POST", "/users", Viewer, Admin),
     rule("GET", "/projects/{id}/members", Viewer, Path(Project)),

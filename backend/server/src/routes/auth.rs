@@ -11,7 +11,7 @@ use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
-use taskstudio_storage::{Member, Role, User};
+use taskstudio_storage::{Member, Role, TokenInfo, User};
 use utoipa::ToSchema;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -21,7 +21,8 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(login))
         .routes(routes!(logout))
         .routes(routes!(me))
-        .routes(routes!(create_token))
+        .routes(routes!(list_tokens, create_token))
+        .routes(routes!(delete_token))
         .routes(routes!(list_users, create_user))
         .routes(routes!(list_members))
         .routes(routes!(put_member, delete_member))
@@ -205,6 +206,40 @@ async fn create_token(
             token: secret,
         }),
     ))
+}
+
+#[derive(Debug, Serialize, ToSchema)]
+pub struct TokenList {
+    pub items: Vec<TokenInfo>,
+}
+
+/// The signed-in user's API tokens (names and dates; the secrets were shown once).
+#[utoipa::path(get, path = "/auth/tokens", tag = "accounts",
+    responses((status = 200, body = TokenList), (status = 401, body = Problem)))]
+async fn list_tokens(
+    State(app): State<AppState>,
+    principal: Option<axum::Extension<Principal>>,
+) -> ApiResult<Json<TokenList>> {
+    let items = match signed_in(&principal) {
+        Some(Principal::User(user)) => app.store.tokens(&user.id).await?,
+        _ => Vec::new(),
+    };
+    Ok(Json(TokenList { items }))
+}
+
+/// Revoke one of the signed-in user's API tokens.
+#[utoipa::path(delete, path = "/auth/tokens/{id}", tag = "accounts", params(("id" = String, Path)),
+    responses((status = 204), (status = 401, body = Problem), (status = 404, body = Problem)))]
+async fn delete_token(
+    State(app): State<AppState>,
+    principal: Option<axum::Extension<Principal>>,
+    Path(id): Path<String>,
+) -> ApiResult<StatusCode> {
+    let Some(Principal::User(user)) = signed_in(&principal) else {
+        return Err(ApiError::not_found(format!("token {id} not found")));
+    };
+    app.store.delete_token(&user.id, &id).await?;
+    Ok(StatusCode::NO_CONTENT)
 }
 
 #[derive(Debug, Serialize, ToSchema)]
