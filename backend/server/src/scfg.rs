@@ -104,7 +104,7 @@ pub fn prefix_by_action(g: &EarleyGrammar, parse: &EarleyParse) -> Value {
 /// `taskstudio parse scfg`.
 #[derive(Debug, clap::Args)]
 pub struct ParseScfg {
-    /// The grammar file (taskstudio's SCFG text form; see the README).
+    /// The grammar file (taskstudio's SCFG text form; see docs/features.md).
     #[arg(long)]
     pub grammar: std::path::PathBuf,
     /// Detector probabilities as a stream CSV: `t_ms` then one column per
