@@ -152,18 +152,7 @@ pub fn document(doc: &mut utoipa::openapi::OpenApi) {
     };
     for (path, item) in doc.paths.paths.iter_mut() {
         let public = path == "/api/v1/auth/login";
-        let operations = [
-            (&mut item.get, false),
-            (&mut item.head, false),
-            (&mut item.options, false),
-            (&mut item.trace, false),
-            (&mut item.put, true),
-            (&mut item.post, true),
-            (&mut item.patch, true),
-            (&mut item.delete, true),
-        ];
-        for (operation, changes) in operations {
-            let Some(operation) = operation else { continue };
+        for (operation, changes) in crate::openapi::operations_mut(item) {
             let responses = &mut operation.responses.responses;
             responses.entry("421".into()).or_insert_with(|| {
                 problem("The Host header names a host this studio does not answer to").into()

@@ -61,22 +61,30 @@ page_schema!(
     ModelPage of ModelSummary,
 );
 
+/// A path's operations, each with whether its method changes state.
+pub fn operations_mut(
+    item: &mut utoipa::openapi::PathItem,
+) -> impl Iterator<Item = (&mut utoipa::openapi::path::Operation, bool)> {
+    [
+        (&mut item.get, false),
+        (&mut item.head, false),
+        (&mut item.options, false),
+        (&mut item.trace, false),
+        (&mut item.put, true),
+        (&mut item.post, true),
+        (&mut item.patch, true),
+        (&mut item.delete, true),
+    ]
+    .into_iter()
+    .filter_map(|(operation, changes)| operation.as_mut().map(|o| (o, changes)))
+}
+
 /// Errors are served as `application/problem+json` (RFC 9457): say so for
 /// every response whose body is a [`crate::error::Problem`].
 pub fn problems_as_problem_json(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::RefOr;
     for item in doc.paths.paths.values_mut() {
-        let operations = [
-            &mut item.get,
-            &mut item.put,
-            &mut item.post,
-            &mut item.patch,
-            &mut item.delete,
-            &mut item.head,
-            &mut item.options,
-            &mut item.trace,
-        ];
-        for operation in operations.into_iter().flatten() {
+        for (operation, _) in operations_mut(item) {
             for response in operation.responses.responses.values_mut() {
                 let RefOr::T(response) = response else {
                     continue;
