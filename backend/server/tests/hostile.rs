@@ -205,8 +205,11 @@ async fn deeply_nested_input_is_refused_and_the_server_stays_up() {
     }
 }
 
-/// Text too long to be an utterance is refused before the frame grammar
-/// reads it (a 6 MB text cost 18 s of matching before the length check).
+/// Text too long to be an utterance is refused, quickly, with the length
+/// error (the probe saw 18 s of matching on 6 MB). A regression guard over
+/// HTTP: here it passed both with and without the server-side guard once the
+/// matcher's own bounds (`frames::MAX_UTTERANCE_WORDS`, `MAX_MATCH_WORK`,
+/// with the unit tests that failed before them) were in.
 #[tokio::test]
 async fn an_oversized_utterance_is_refused_before_it_is_parsed() {
     let s = TestServer::start().await;
