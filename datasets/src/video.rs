@@ -36,7 +36,10 @@ pub fn input(file: &Path) -> Vec<std::ffi::OsString> {
 /// A tool's error output with `file`'s path replaced, for messages a client sees.
 pub fn scrub(stderr: &[u8], file: &Path) -> String {
     let text = String::from_utf8_lossy(stderr);
-    text.replace(&file.display().to_string(), "the file")
+    let path = file.display().to_string();
+    // ffmpeg starts its messages with "PATH: "; the message says "the file" already.
+    text.replace(&format!("{path}: "), "")
+        .replace(&path, "the file")
         .trim()
         .to_string()
 }
@@ -364,6 +367,13 @@ mod tests {
         assert_eq!(rate("25/1"), Some(25.0));
         assert!((rate("30000/1001").unwrap() - 29.97).abs() < 0.01);
         assert_eq!(rate("0/0"), None);
+    }
+
+    #[test]
+    fn error_texts_never_name_the_file() {
+        let file = Path::new("/srv/data/blobs/tmp/1234.part");
+        let stderr = b"/srv/data/blobs/tmp/1234.part: Invalid data found\nsee /srv/data/blobs/tmp/1234.part\n";
+        assert_eq!(scrub(stderr, file), "Invalid data found\nsee the file");
     }
 
     #[test]

@@ -94,6 +94,13 @@ impl BlobStore {
 
     /// Copies a file into the store.
     pub async fn put_file(&self, source: &Path) -> Result<BlobRef> {
+        self.stage_file(source).await?.finish().await
+    }
+
+    /// Copies a file into a writer and leaves it unfinished, so the copy can
+    /// be checked (its hash, its content) before [`BlobWriter::finish`]
+    /// stores it; dropping the writer discards the copy.
+    pub async fn stage_file(&self, source: &Path) -> Result<BlobWriter> {
         use tokio::io::AsyncReadExt;
         let mut input = tokio::fs::File::open(source).await?;
         let mut w = self.begin().await?;
@@ -105,7 +112,7 @@ impl BlobStore {
             }
             w.write(&buf[..n]).await?;
         }
-        w.finish().await
+        Ok(w)
     }
 
     /// Removes `.part` files whose writer is gone, and blob files that no row
@@ -175,6 +182,23 @@ impl BlobWriter {
         self.size
     }
 
+    /// The SHA-256 of what was written so far, as lowercase hex.
+    pub fn sha256(&self) -> String {
+        hex::encode(self.hasher.clone().finalize())
+    }
+
+    /// Flushes what was written and returns the partial file's path, so a
+    /// caller can read the content (probe it) before it is stored under its
+    /// hash. The file stays the writer's: it is gone if the writer is dropped.
+    pub async fn staged(&mut self) -> Result<&Path> {
+        let file = self
+            .file
+            .as_mut()
+            .ok_or_else(|| StorageError::invalid("blob", "writer already finished"))?;
+        file.flush().await?;
+        Ok(&self.tmp_path)
+    }
+
     /// Flushes, hashes and moves the file into place (dropping it if the same
     /// content is already stored).
     pub async fn finish(mut self) -> Result<BlobRef> {
@@ -237,6 +261,24 @@ mod tests {
             std::fs::read(store.path(&a.sha256).unwrap()).unwrap(),
             b"hello world"
         );
+        assert!(store.partial_files().unwrap().is_empty());
+    }
+
+    #[tokio::test]
+    async fn a_staged_copy_can_be_read_and_is_gone_when_dropped() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = BlobStore::open(dir.path()).unwrap();
+        let source = dir.path().join("source.bin");
+        std::fs::write(&source, b"hello world").unwrap();
+        let mut w = store.stage_file(&source).await.unwrap();
+        assert_eq!(
+            w.sha256(),
+            "b94d27b9934d3e08a52e52d7da7dabfac484efe37a5380ee9088f7ace2efcde9"
+        );
+        let staged = w.staged().await.unwrap().to_path_buf();
+        assert_eq!(std::fs::read(&staged).unwrap(), b"hello world");
+        drop(w);
+        assert!(!staged.exists());
         assert!(store.partial_files().unwrap().is_empty());
     }
 

@@ -66,27 +66,48 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
     let b = tokio::task::spawn_blocking(move || bundle::read(&owned))
         .await
         .context("bundle reader")??;
-    // Media first, outside the transaction: copying gigabytes must not hold the write lock.
+    // Media first, outside the transaction: copying gigabytes must not hold
+    // the write lock. Each file is checked (its hash, that it is media of its
+    // slot's kind) before it is stored.
     let mut blobs: HashMap<String, BlobRef> = HashMap::new();
     for (d, demo) in b.manifest.demonstrations.iter().enumerate() {
-        for (slot, media) in [("video", &demo.video), ("audio", &demo.audio)] {
+        for (kind, media) in [
+            (MediaKind::Video, &demo.video),
+            (MediaKind::Audio, &demo.audio),
+        ] {
             let Some(media) = media else { continue };
-            let blob = store.blobs().put_file(&b.file(&media.path)).await?;
+            let at = format!("demonstrations[{d}].{}", kind.as_str());
+            let mut staged = store.blobs().stage_file(&b.file(&media.path)).await?;
+            let sha256 = staged.sha256();
             if let Some(expected) = &media.sha256
-                && *expected != blob.sha256
+                && *expected != sha256
             {
                 return Err(ImportError::Rejected {
-                    location: format!("demonstrations[{d}].{slot}.sha256"),
+                    location: format!("{at}.sha256"),
                     problem: StorageError::Invalid {
                         field: "sha256".into(),
                         message: format!(
-                            "the file hashes to {}, the manifest says {expected}",
-                            blob.sha256
+                            "the file hashes to {sha256}, the manifest says {expected}"
                         ),
                     },
                 });
             }
-            blobs.insert(media.path.clone(), blob);
+            match crate::media_probe::check_staged(&mut staged, kind).await {
+                Ok(_) => {}
+                Err(crate::media_probe::MediaCheck::NotMedia(why)) => {
+                    return Err(ImportError::Rejected {
+                        location: format!("{at}.path"),
+                        problem: StorageError::Invalid {
+                            field: "path".into(),
+                            message: why,
+                        },
+                    });
+                }
+                Err(crate::media_probe::MediaCheck::Failed(e)) => {
+                    return Err(ImportError::Other(anyhow::anyhow!(e)));
+                }
+            }
+            blobs.insert(media.path.clone(), staged.finish().await?);
         }
     }
     let m = &b.manifest;

@@ -10,7 +10,7 @@ use crate::error::ApiError;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use taskstudio_datasets::video;
-use taskstudio_storage::{MediaProbe, Store};
+use taskstudio_storage::{BlobWriter, MediaKind, MediaProbe, Store};
 use tokio::sync::Semaphore;
 
 /// Probes blob `sha256` with ffprobe and stores the result. Without ffprobe
@@ -26,21 +26,84 @@ pub async fn probe_blob(store: &Store, sha256: &str) {
     };
     let probed = tokio::task::spawn_blocking(move || video::probe(&ffprobe, &path)).await;
     match probed {
-        Ok(Ok(p)) => {
-            let probe = MediaProbe {
-                duration_ms: p.duration_ms,
-                fps: p.fps,
-                width: p.width,
-                height: p.height,
-                has_video: p.has_video,
-                has_audio: p.has_audio,
-            };
-            if let Err(e) = store.set_blob_probe(sha256, &probe).await {
-                tracing::warn!("cannot store the probe of {sha256}: {e}");
-            }
-        }
+        Ok(Ok(p)) => store_probe(store, sha256, &stored_probe(p)).await,
         Ok(Err(e)) => tracing::warn!("cannot probe media {sha256}: {e}"),
         Err(e) => tracing::warn!("probing media {sha256} crashed: {e}"),
+    }
+}
+
+/// Stores a probe with its blob; a failure is logged (the media still plays).
+pub async fn store_probe(store: &Store, sha256: &str, probe: &MediaProbe) {
+    if let Err(e) = store.set_blob_probe(sha256, probe).await {
+        tracing::warn!("cannot store the probe of {sha256}: {e}");
+    }
+}
+
+fn stored_probe(p: video::Probe) -> MediaProbe {
+    MediaProbe {
+        duration_ms: p.duration_ms,
+        fps: p.fps,
+        width: p.width,
+        height: p.height,
+        has_video: p.has_video,
+        has_audio: p.has_audio,
+    }
+}
+
+/// Checks an upload before it is stored: ffprobe must read the staged file
+/// (through [`video::input`]'s allow-lists) and find a stream of `kind`'s
+/// sort in it. `Err` says why not, in words a client may see (no paths).
+/// Without ffprobe nothing can be checked: the file is taken unprobed
+/// (`Ok(None)`), and that is logged.
+pub async fn check_staged(
+    writer: &mut BlobWriter,
+    kind: MediaKind,
+) -> Result<Option<MediaProbe>, MediaCheck> {
+    let path = writer
+        .staged()
+        .await
+        .map_err(|e| MediaCheck::Failed(format!("cannot stage the upload: {e}")))?
+        .to_path_buf();
+    let Some(ffprobe) = video::find_ffprobe() else {
+        tracing::warn!("no ffprobe: an upload is stored unchecked (make run installs ffmpeg)");
+        return Ok(None);
+    };
+    let p = tokio::task::spawn_blocking(move || video::probe(&ffprobe, &path))
+        .await
+        .map_err(|e| MediaCheck::Failed(format!("probing crashed: {e}")))?
+        .map_err(|e| MediaCheck::NotMedia(e.to_string()))?;
+    let has = match kind {
+        MediaKind::Video => p.has_video,
+        MediaKind::Audio => p.has_audio,
+    };
+    if !has {
+        return Err(MediaCheck::NotMedia(format!(
+            "the file has no {} stream",
+            kind.as_str()
+        )));
+    }
+    Ok(Some(stored_probe(p)))
+}
+
+/// Why [`check_staged`] refused a file.
+#[derive(Debug)]
+pub enum MediaCheck {
+    /// The content is not media of the slot's kind (the client's doing).
+    NotMedia(String),
+    /// The check itself failed (the server's doing).
+    Failed(String),
+}
+
+impl From<MediaCheck> for ApiError {
+    fn from(c: MediaCheck) -> Self {
+        match c {
+            MediaCheck::NotMedia(why) => ApiError::new(
+                axum::http::StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                "not-media",
+                why,
+            ),
+            MediaCheck::Failed(e) => ApiError::internal(e),
+        }
     }
 }
 

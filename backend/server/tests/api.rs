@@ -414,23 +414,25 @@ async fn streams_reject_bad_rows_and_store_nothing() {
 
 #[tokio::test]
 async fn media_uploads_stream_with_a_limit_and_seek_with_ranges() {
+    let video = common::media::webm_with_audio();
+    let size = video.len();
+    let limit = size + 5000;
     let s = TestServer::start_with(ServerConfig {
-        max_upload_bytes: 10_000,
+        max_upload_bytes: limit as u64,
         ..ServerConfig::default()
     })
     .await;
     let (_, did) = s.project_with_demonstration().await;
     let path = format!("/api/v1/demonstrations/{did}/media/video");
-    let video: Vec<u8> = (0..5000u32).map(|i| (i % 251) as u8).collect();
     let up = s.put(&path, "video/webm", video.clone()).await;
     assert_eq!(up.status, 200, "{}", up.text());
     let d = up.json();
-    assert_eq!(d["video"]["size_bytes"], 5000);
+    assert_eq!(d["video"]["size_bytes"], size);
     assert_eq!(d["video"]["media_type"], "video/webm");
     assert_eq!(up.etag(), "\"2\"");
 
     let whole = s.get(&path).await;
-    assert_eq!((whole.status, whole.body.len()), (200, 5000));
+    assert_eq!((whole.status, whole.body.len()), (200, size));
     assert_eq!(whole.header("accept-ranges").as_deref(), Some("bytes"));
     assert_eq!(whole.header("content-type").as_deref(), Some("video/webm"));
     let part = s
@@ -443,15 +445,16 @@ async fn media_uploads_stream_with_a_limit_and_seek_with_ranges() {
     assert_eq!(part.status, 206);
     assert_eq!(
         part.header("content-range").as_deref(),
-        Some("bytes 1000-1099/5000")
+        Some(format!("bytes 1000-1099/{size}").as_str())
     );
     assert_eq!(part.body, video[1000..1100]);
 
     // Over the limit, declared or not: 413, and no blob is left behind.
-    let declared = s.put(&path, "video/webm", vec![7u8; 20_000]).await;
+    let declared = s.put(&path, "video/webm", vec![7u8; 2 * limit]).await;
     assert_eq!(declared.status, 413);
-    let chunks =
-        futures_util::stream::iter((0..30).map(|_| Ok::<_, std::io::Error>(vec![9u8; 1000])));
+    let chunks = futures_util::stream::iter(
+        (0..limit / 1000 + 2).map(|_| Ok::<_, std::io::Error>(vec![9u8; 1000])),
+    );
     let streamed = s
         .send(
             s.client()
@@ -491,7 +494,8 @@ async fn media_uploads_stream_with_a_limit_and_seek_with_ranges() {
         )
         .await;
     assert_eq!(stale.status, 412);
-    // Audio goes in its own slot; the same bytes are stored once.
+    // Audio goes in its own slot; the same bytes (the clip has an audio
+    // track too) are stored once.
     let audio = s
         .put(
             &format!("/api/v1/demonstrations/{did}/media/audio"),
@@ -502,6 +506,54 @@ async fn media_uploads_stream_with_a_limit_and_seek_with_ranges() {
     assert_eq!(audio.status, 200);
     assert_eq!(audio.json()["audio"]["sha256"], d["video"]["sha256"]);
     assert_eq!(s.state.store.referenced_blobs().await.unwrap().len(), 1);
+}
+
+/// Media is probed before it is stored: bytes that are not audio or video,
+/// or a file without a stream of the slot's kind, answer 415 and leave no
+/// blob (before, any bytes were stored and served back as "video").
+#[tokio::test]
+async fn uploads_that_are_not_media_of_their_slot_are_refused_before_they_are_stored() {
+    if taskstudio_datasets::video::find_ffprobe().is_none() {
+        eprintln!("no ffprobe: the server cannot check media here; skipped");
+        return;
+    }
+    let s = TestServer::start().await;
+    let (_, did) = s.project_with_demonstration().await;
+    let video = format!("/api/v1/demonstrations/{did}/media/video");
+    let not_media = s
+        .put(&video, "video/webm", b"#!/bin/sh\necho hi\n".repeat(100))
+        .await;
+    assert_eq!(not_media.status, 415, "{}", not_media.text());
+    assert_eq!(not_media.json()["type"], "/problems/not-media");
+    let sound_only = s
+        .put(&video, "video/webm", common::media::wav(16_000, 1))
+        .await;
+    assert_eq!(sound_only.status, 415, "{}", sound_only.text());
+    assert!(sound_only.text().contains("no video stream"));
+    // An HLS playlist naming a local file is not followed: ffprobe may not open it.
+    let playlist = s
+        .put(
+            &video,
+            "video/webm",
+            b"#EXTM3U\n#EXTINF:1,\nfile:///etc/passwd\n".to_vec(),
+        )
+        .await;
+    assert_eq!(playlist.status, 415, "{}", playlist.text());
+    assert!(!playlist.text().contains("/etc/passwd"));
+    assert!(s.state.store.referenced_blobs().await.unwrap().is_empty());
+    assert!(s.state.store.blobs().partial_files().unwrap().is_empty());
+    let demo = s.get(&format!("/api/v1/demonstrations/{did}")).await.json();
+    assert!(demo["video"].is_null(), "{demo}");
+    // The same sound is fine as audio.
+    let audio = s
+        .put(
+            &format!("/api/v1/demonstrations/{did}/media/audio"),
+            "audio/wav",
+            common::media::wav(16_000, 1),
+        )
+        .await;
+    assert_eq!(audio.status, 200, "{}", audio.text());
+    assert_eq!(audio.json()["audio"]["probe"]["has_audio"], true);
 }
 
 #[tokio::test]

@@ -49,7 +49,8 @@ async fn export_then_import_reproduces_the_data() {
     let mut m: Manifest =
         serde_json::from_slice(&std::fs::read(sample.join(MANIFEST)).unwrap()).unwrap();
     std::fs::create_dir_all(sample.join("media")).unwrap();
-    std::fs::write(sample.join("media/clip.webm"), b"not really a video").unwrap();
+    let clip = common::media::webm_with_audio();
+    std::fs::write(sample.join("media/clip.webm"), &clip).unwrap();
     m.demonstrations[0].video = Some(taskstudio_datasets::bundle::MediaEntry {
         path: "media/clip.webm".into(),
         media_type: "video/webm".into(),
@@ -114,7 +115,7 @@ async fn export_then_import_reproduces_the_data() {
         .clone()
         .unwrap();
     let bytes = std::fs::read(work.path().join("two").join(format!("media/{sha}.webm"))).unwrap();
-    assert_eq!(bytes, b"not really a video");
+    assert_eq!(bytes, clip);
     let (_, states_a) = a
         .stream(
             &a.demonstrations(&first.project.id, &Default::default(), &Default::default())
@@ -165,7 +166,7 @@ async fn bad_bundles_import_nothing() {
     };
     // (name, manifest, files, what the error must say)
     type Case<'a> = (&'a str, Value, Vec<(&'a str, &'a [u8])>, &'a str);
-    let cases: Vec<Case> = vec![
+    let mut cases: Vec<Case> = vec![
         (
             "escape",
             demo("../secret.webm"),
@@ -209,6 +210,15 @@ async fn bad_bundles_import_nothing() {
             "hashes to",
         ),
     ];
+    // Media is probed before it is stored (where ffprobe is there to do it).
+    if taskstudio_datasets::video::find_ffprobe().is_some() {
+        cases.push((
+            "not media",
+            demo("media/v.webm"),
+            vec![("media/v.webm", b"not really a video")],
+            "demonstrations[0].video.path: path: ffprobe cannot read the file",
+        ));
+    }
     for (name, manifest, files, needle) in cases {
         let dir = work.path().join(name);
         write_bundle(&dir, manifest, &files);
@@ -240,4 +250,11 @@ async fn bad_bundles_import_nothing() {
     );
     assert_eq!(s.event_count().await.unwrap(), 0, "nothing was written");
     assert!(s.referenced_blobs().await.unwrap().is_empty());
+    // Checked before stored: a refused file never got a hash name.
+    let hash_dirs = std::fs::read_dir(work.path().join("db/blobs"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().len() == 2)
+        .count();
+    assert_eq!(hash_dirs, 0, "a refused file was stored");
 }

@@ -3,6 +3,9 @@
 //! integrity_check`, nothing of the interrupted work is visible, earlier data
 //! is intact, and the interrupted job runs again to its end.
 
+#[path = "common/media.rs"]
+mod media;
+
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -119,13 +122,13 @@ async fn kill_9_during_an_upload_loses_only_the_upload() {
             .unwrap();
         demos.push(json(d).await["id"].as_str().unwrap().to_string());
     }
-    let earlier_video = vec![42u8; 100_000];
+    let earlier_video = media::webm_with_audio();
     let r = http
         .put(format!(
             "{}/api/v1/demonstrations/{}/media/video",
             server.base, demos[0]
         ))
-        .header("content-type", "video/mp4")
+        .header("content-type", "video/webm")
         .body(earlier_video.clone())
         .send()
         .await
@@ -310,28 +313,15 @@ async fn kill_9_while_a_job_runs_loses_no_job() {
     )
     .await;
     let did = demo["id"].as_str().unwrap().to_string();
-    let mut wav = std::io::Cursor::new(Vec::new());
-    {
-        let spec = hound::WavSpec {
-            channels: 1,
-            sample_rate: 16_000,
-            bits_per_sample: 16,
-            sample_format: hound::SampleFormat::Int,
-        };
-        let mut w = hound::WavWriter::new(&mut wav, spec).unwrap();
-        for i in 0..32_000 {
-            w.write_sample(((i as f64 * 0.05).sin() * 3000.0) as i16)
-                .unwrap();
-        }
-        w.finalize().unwrap();
-    }
+    // Two seconds of a tone (seed 40: 0.05 rad a sample).
+    let wav = media::wav(32_000, 40);
     let put = client
         .put(format!(
             "{}/api/v1/demonstrations/{did}/media/audio",
             server.base
         ))
         .header("content-type", "audio/wav")
-        .body(wav.into_inner())
+        .body(wav)
         .send()
         .await
         .unwrap();

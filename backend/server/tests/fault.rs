@@ -6,6 +6,9 @@
 //! integrity_check` and every edit that was answered before the kill is still
 //! there. The trial order and the moments come from a fixed seed.
 
+#[path = "common/media.rs"]
+mod media;
+
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -125,7 +128,7 @@ async fn a_hundred_kills_lose_no_answered_edit() {
                     0 => http
                         .put(format!("{base}/api/v1/demonstrations/{demo}/media/audio"))
                         .header("content-type", "audio/wav")
-                        .body(vec![(trial % 251) as u8; 3 << 20]),
+                        .body(media::wav(3 << 19, trial as u32)),
                     1 => http
                         .post(format!("{base}/api/v1/projects/import?format=bundle"))
                         .header("content-type", "application/x-tar")

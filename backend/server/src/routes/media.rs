@@ -63,7 +63,9 @@ pub(super) fn too_large(limit: u64) -> ApiError {
     )
 }
 
-/// Upload a demonstration's video or audio as the raw request body.
+/// Upload a demonstration's video or audio as the raw request body. The
+/// file is probed before it is stored: one ffprobe cannot read, or with no
+/// stream of the slot's kind, answers 415 and leaves nothing behind.
 #[utoipa::path(put, path = "/demonstrations/{id}/media/{kind}", tag = "media",
     params(("id" = String, Path), ("kind" = String, Path, description = "video or audio"),
         ("If-Match" = Option<String>, Header, description = "the demonstration's ETag, to refuse a stale replace")),
@@ -102,7 +104,19 @@ async fn put_media(
             ),
         ));
     }
-    app.store.demonstration(&id).await?;
+    let current = app.store.demonstration(&id).await?.revision;
+    // A stale replace is refused before the upload is read (and again, atomically, when it is attached).
+    if let Some(expected) = revision
+        && expected != current
+    {
+        return Err(taskstudio_storage::StorageError::StaleRevision {
+            entity: "demonstration",
+            id,
+            expected,
+            current,
+        }
+        .into());
+    }
     let limit = app.config.max_upload_bytes;
     let declared = headers
         .get(header::CONTENT_LENGTH)
@@ -120,15 +134,20 @@ async fn put_media(
         }
         writer.write(&chunk).await?;
     }
+    // Checked before it is stored: a file ffprobe cannot read as this slot's
+    // kind never gets a hash name (the probe also gives the editor the frame
+    // rate and duration at once).
+    let probe = crate::media_probe::check_staged(&mut writer, kind).await?;
     let blob = writer.finish().await?;
     let mut tx = app.store.write(&actor).await?;
     let d = tx
         .attach_media(&id, kind, &blob, &media_type, revision)
         .await?;
     tx.commit().await?;
-    // Read the frame rate and duration now, so the editor has them at once;
-    // decode the waveform in the background.
-    crate::media_probe::probe_blob(&app.store, &blob.sha256).await;
+    if let Some(probe) = &probe {
+        crate::media_probe::store_probe(&app.store, &blob.sha256, probe).await;
+    }
+    // The waveform is decoded in the background.
     let d = app.store.demonstration(&d.id).await?;
     // With the queue full the editor still gets peaks, decoded on request.
     if app.store.queued_job_count().await? < crate::jobs::settings::MAX_QUEUED {

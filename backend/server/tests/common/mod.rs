@@ -2,6 +2,8 @@
 //! directory, and a small HTTP client for the tests.
 #![allow(dead_code)] // each test binary uses a different part
 
+pub mod media;
+
 use std::time::Duration;
 use taskstudio::{AppState, ServerConfig};
 use taskstudio_storage::Store;
