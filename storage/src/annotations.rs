@@ -2,7 +2,7 @@
 //! verb frames), alignments of utterances to state spans, and label tiers.
 
 use crate::db::{WriteTx, limit_len, new_id, now, require_name};
-use crate::demonstrations::fetch_demonstration;
+use crate::demonstrations::live_demonstration;
 use crate::error::check_revision;
 use crate::page::{Page, PageRequest, split_cursor};
 use crate::types::*;
@@ -14,7 +14,7 @@ use taskstudio_learn::VerbFrame;
 pub const MAX_TEXT: usize = 10_000;
 
 #[derive(sqlx::FromRow)]
-struct UtteranceRow {
+pub(crate) struct UtteranceRow {
     id: String,
     demonstration_id: String,
     start_ms: i64,
@@ -49,11 +49,11 @@ impl From<UtteranceRow> for Utterance {
 }
 
 // Children of a deleted demonstration (or project) are not found either.
-const LIVE_DEMONSTRATION: &str =
+pub(crate) const LIVE_DEMONSTRATION: &str =
     "JOIN demonstration d ON d.id = x.demonstration_id AND d.deleted_at IS NULL
      JOIN project p ON p.id = d.project_id AND p.deleted_at IS NULL";
 
-fn check_span(start_field: &str, start: i64, end_field: &str, end: i64) -> Result<()> {
+pub(crate) fn check_span(start_field: &str, start: i64, end_field: &str, end: i64) -> Result<()> {
     if start < 0 {
         return Err(StorageError::invalid(start_field, "must not be negative"));
     }
@@ -103,7 +103,7 @@ async fn fetch_label(conn: &mut SqliteConnection, id: &str) -> Result<Label> {
     .ok_or_else(|| StorageError::not_found("label", id))
 }
 
-fn frame_json(frame: &Option<VerbFrame>) -> Option<String> {
+pub(crate) fn frame_json(frame: &Option<VerbFrame>) -> Option<String> {
     frame.as_ref().and_then(|f| serde_json::to_string(f).ok())
 }
 
@@ -120,7 +120,7 @@ impl Store {
         page: &PageRequest,
     ) -> Result<Page<Utterance>> {
         let mut conn = self.read.acquire().await?;
-        fetch_demonstration(&mut conn, demonstration_id).await?;
+        live_demonstration(&mut conn, demonstration_id).await?;
         let size = page.size();
         let (after_ms, after_id) = match &page.cursor {
             Some(c) => {
@@ -167,7 +167,7 @@ impl Store {
         page: &PageRequest,
     ) -> Result<Page<Alignment>> {
         let mut conn = self.read.acquire().await?;
-        fetch_demonstration(&mut conn, demonstration_id).await?;
+        live_demonstration(&mut conn, demonstration_id).await?;
         let size = page.size();
         let (after, after_id) = match &page.cursor {
             Some(c) => {
@@ -207,7 +207,7 @@ impl Store {
         page: &PageRequest,
     ) -> Result<Page<Label>> {
         let mut conn = self.read.acquire().await?;
-        fetch_demonstration(&mut conn, demonstration_id).await?;
+        live_demonstration(&mut conn, demonstration_id).await?;
         let size = page.size();
         // The cursor is "<start>:<id>" within one tier, prefixed by the tier.
         let (after_tier, after_start, after_id) = match &page.cursor {
@@ -274,9 +274,7 @@ impl WriteTx {
         demonstration_id: &str,
         new: NewUtterance,
     ) -> Result<Utterance> {
-        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id)
-            .await?
-            .id;
+        let demonstration_id = live_demonstration(&mut self.tx, demonstration_id).await?;
         check_span("start_ms", new.start_ms, "end_ms", new.end_ms)?;
         limit_len("text", &new.text, MAX_TEXT)?;
         limit_len("speaker", &new.speaker, 500)?;
@@ -403,9 +401,7 @@ impl WriteTx {
         demonstration_id: &str,
         new: NewAlignment,
     ) -> Result<Alignment> {
-        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id)
-            .await?
-            .id;
+        let demonstration_id = live_demonstration(&mut self.tx, demonstration_id).await?;
         let u = fetch_utterance(&mut self.tx, &new.utterance_id)
             .await
             .map_err(|e| match e {
@@ -495,9 +491,7 @@ impl WriteTx {
     }
 
     pub async fn create_label(&mut self, demonstration_id: &str, new: NewLabel) -> Result<Label> {
-        let demonstration_id = fetch_demonstration(&mut self.tx, demonstration_id)
-            .await?
-            .id;
+        let demonstration_id = live_demonstration(&mut self.tx, demonstration_id).await?;
         let tier = require_name("tier", &new.tier)?;
         check_span("start", new.start, "end", new.end)?;
         limit_len("value", &new.value, MAX_TEXT)?;

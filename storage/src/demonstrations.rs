@@ -108,6 +108,23 @@ pub(crate) async fn fetch_demonstration(
     Ok(row.into_demonstration(streams.remove(id).unwrap_or_default()))
 }
 
+/// The id of a live demonstration (not deleted, in a live project), or
+/// NotFound: the check before a child row is read or written. Unlike
+/// [`fetch_demonstration`] it counts nothing, so writing n utterances costs
+/// O(n), not O(n²) (a 40k-row import took 83 s in a debug build before).
+pub(crate) async fn live_demonstration(conn: &mut SqliteConnection, id: &str) -> Result<String> {
+    let row: Option<(String,)> = sqlx::query_as(
+        "SELECT d.id FROM demonstration d
+         JOIN project p ON p.id = d.project_id AND p.deleted_at IS NULL
+         WHERE d.deleted_at IS NULL AND d.id = ?",
+    )
+    .bind(id)
+    .fetch_optional(&mut *conn)
+    .await?;
+    row.map(|(id,)| id)
+        .ok_or_else(|| StorageError::not_found("demonstration", id))
+}
+
 fn scope(d: &Demonstration) -> Scope<'_> {
     Scope {
         project_id: Some(&d.project_id),

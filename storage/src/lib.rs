@@ -23,6 +23,7 @@
 mod accounts;
 mod annotations;
 mod blobs;
+mod bulk;
 mod db;
 mod demonstrations;
 mod dialogues;
@@ -39,6 +40,7 @@ mod undo;
 pub use accounts::{Member, Owned, Role, TokenInfo, User, secret_hash};
 pub use annotations::MAX_TEXT;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
+pub use bulk::{BulkError, ROWS_PER_STATEMENT};
 pub use db::{Store, WriteTx};
 pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
 pub use error::{NotFoundAsNone, StorageError};

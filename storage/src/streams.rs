@@ -3,7 +3,7 @@
 //! per number.
 
 use crate::db::{WriteTx, now};
-use crate::demonstrations::fetch_demonstration;
+use crate::demonstrations::live_demonstration;
 use crate::events::Scope;
 use crate::types::{EventAction, StreamSummary};
 use crate::{Result, StorageError, Store};
@@ -156,7 +156,7 @@ impl Store {
         name: &str,
     ) -> Result<(StreamSummary, Samples)> {
         let mut conn = self.read.acquire().await?;
-        fetch_demonstration(&mut conn, demonstration_id).await?;
+        live_demonstration(&mut conn, demonstration_id).await?;
         let row: Option<StreamRow> = sqlx::query_as(
             "SELECT demonstration_id, name, kind, dim, n_samples, schema, start_ms, end_ms, t_ms, samples
              FROM stream WHERE demonstration_id = ? AND name = ?",

@@ -156,25 +156,29 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
             .await
             .map_err(|e| rejected(&format!("{at}.streams[{s}]"), e))?;
         }
-        let mut utterance_ids = HashMap::new();
-        for (u, entry) in demo.utterances.iter().enumerate() {
-            let made = tx
-                .create_utterance(
-                    &created.id,
-                    NewUtterance {
-                        start_ms: entry.start_ms,
-                        end_ms: entry.end_ms,
-                        text: entry.text.clone(),
-                        speaker: entry.speaker.clone(),
-                        source: parse_enum(&entry.source).unwrap_or_default(),
-                        verb_frame: entry.verb_frame.clone(),
-                        proposed: false,
-                    },
-                )
-                .await
-                .map_err(|e| rejected(&format!("{at}.utterances[{u}]"), e))?;
-            utterance_ids.insert(entry.id.as_str(), made.id);
-        }
+        let new_utterances = demo
+            .utterances
+            .iter()
+            .map(|entry| NewUtterance {
+                start_ms: entry.start_ms,
+                end_ms: entry.end_ms,
+                text: entry.text.clone(),
+                speaker: entry.speaker.clone(),
+                source: parse_enum(&entry.source).unwrap_or_default(),
+                verb_frame: entry.verb_frame.clone(),
+                proposed: false,
+            })
+            .collect();
+        let made = tx
+            .create_utterances(&created.id, new_utterances)
+            .await
+            .map_err(|e| bulk_rejected(&at, "utterances", e))?;
+        let utterance_ids: HashMap<&str, String> = demo
+            .utterances
+            .iter()
+            .zip(made)
+            .map(|(entry, u)| (entry.id.as_str(), u.id))
+            .collect();
         utterance_count += demo.utterances.len();
         for (a, entry) in demo.alignments.iter().enumerate() {
             tx.create_alignment(
@@ -190,21 +194,21 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
             .await
             .map_err(|e| rejected(&format!("{at}.alignments[{a}]"), e))?;
         }
-        for (l, entry) in demo.labels.iter().enumerate() {
-            tx.create_label(
-                &created.id,
-                NewLabel {
-                    tier: entry.tier.clone(),
-                    unit: parse_enum(&entry.unit).unwrap_or_default(),
-                    start: entry.start,
-                    end: entry.end,
-                    value: entry.value.clone(),
-                    source: entry.source.clone(),
-                },
-            )
+        let new_labels = demo
+            .labels
+            .iter()
+            .map(|entry| NewLabel {
+                tier: entry.tier.clone(),
+                unit: parse_enum(&entry.unit).unwrap_or_default(),
+                start: entry.start,
+                end: entry.end,
+                value: entry.value.clone(),
+                source: entry.source.clone(),
+            })
+            .collect();
+        tx.create_labels(&created.id, new_labels)
             .await
-            .map_err(|e| rejected(&format!("{at}.labels[{l}]"), e))?;
-        }
+            .map_err(|e| bulk_rejected(&at, "labels", e))?;
     }
     failpoint::hit("import.before_commit").await;
     tx.commit().await?;
@@ -215,6 +219,15 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
         utterances: utterance_count,
         media_files: blobs.len(),
     })
+}
+
+/// A bulk write's error, located at the item it names (or the whole list).
+fn bulk_rejected(at: &str, list: &str, e: taskstudio_storage::BulkError) -> ImportError {
+    let location = match e.index {
+        Some(i) => format!("{at}.{list}[{i}]"),
+        None => format!("{at}.{list}"),
+    };
+    rejected(&location, e.error)
 }
 
 fn rejected(location: &str, problem: StorageError) -> ImportError {

@@ -64,13 +64,14 @@ pub async fn import(
     let grammar = crate::frame_grammar::demonstration_grammar(store, demonstration_id).await?;
     let (bytes, options) = (bytes.to_vec(), options.clone());
     let plan = crate::blocking::off_runtime(move || plan(&bytes, &options, &grammar)).await?;
+    // A few statements for the whole file: the write connection is held for moments.
     let mut tx = store.write(actor).await?;
-    for u in plan.utterances {
-        tx.create_utterance(demonstration_id, u).await?;
-    }
-    for l in plan.labels {
-        tx.create_label(demonstration_id, l).await?;
-    }
+    tx.create_utterances(demonstration_id, plan.utterances)
+        .await
+        .map_err(|e| ApiError::from(e.error))?;
+    tx.create_labels(demonstration_id, plan.labels)
+        .await
+        .map_err(|e| ApiError::from(e.error))?;
     tx.commit().await?;
     Ok(plan.summary)
 }
