@@ -154,7 +154,9 @@ pub(crate) fn require_name(field: &str, value: &str) -> Result<String> {
     if v.is_empty() {
         return Err(StorageError::invalid(field, "must not be empty"));
     }
-    if let Some(c) = v.chars().find(|c| c.is_control()) {
+    // Checked before trimming, so a name is refused or taken exactly as the
+    // API document's `NAME_PATTERN` says.
+    if let Some(c) = value.chars().find(|c| c.is_control()) {
         return Err(StorageError::invalid(
             field,
             format!("must not contain the control character U+{:04X}", c as u32),

@@ -23,6 +23,10 @@ pub struct Project {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewProject {
+    #[schema(
+        pattern = "^[^\\u0000-\\u001F\\u007F-\\u009F]*\\S[^\\u0000-\\u001F\\u007F-\\u009F]*$",
+        max_length = 500
+    )]
     pub name: String,
     #[serde(default)]
     pub description: String,
@@ -31,6 +35,10 @@ pub struct NewProject {
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProjectPatch {
+    #[schema(
+        pattern = "^[^\\u0000-\\u001F\\u007F-\\u009F]*\\S[^\\u0000-\\u001F\\u007F-\\u009F]*$",
+        max_length = 500
+    )]
     pub name: Option<String>,
     pub description: Option<String>,
 }
@@ -109,6 +117,10 @@ pub struct Demonstration {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewDemonstration {
+    #[schema(
+        pattern = "^[^\\u0000-\\u001F\\u007F-\\u009F]*\\S[^\\u0000-\\u001F\\u007F-\\u009F]*$",
+        max_length = 500
+    )]
     pub name: String,
     #[serde(default)]
     pub teacher: String,
@@ -119,6 +131,10 @@ pub struct NewDemonstration {
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DemonstrationPatch {
+    #[schema(
+        pattern = "^[^\\u0000-\\u001F\\u007F-\\u009F]*\\S[^\\u0000-\\u001F\\u007F-\\u009F]*$",
+        max_length = 500
+    )]
     pub name: Option<String>,
     pub teacher: Option<String>,
     pub notes: Option<String>,
@@ -160,7 +176,9 @@ pub struct Utterance {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewUtterance {
+    #[schema(minimum = 0)]
     pub start_ms: i64,
+    #[schema(minimum = 0)]
     pub end_ms: i64,
     pub text: String,
     #[serde(default)]
@@ -177,7 +195,9 @@ pub struct NewUtterance {
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UtterancePatch {
+    #[schema(minimum = 0)]
     pub start_ms: Option<i64>,
+    #[schema(minimum = 0)]
     pub end_ms: Option<i64>,
     pub text: Option<String>,
     pub speaker: Option<String>,
@@ -260,10 +280,16 @@ pub struct Label {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewLabel {
+    #[schema(
+        pattern = "^[^\\u0000-\\u001F\\u007F-\\u009F]*\\S[^\\u0000-\\u001F\\u007F-\\u009F]*$",
+        max_length = 500
+    )]
     pub tier: String,
     #[serde(default)]
     pub unit: LabelUnit,
+    #[schema(minimum = 0)]
     pub start: i64,
+    #[schema(minimum = 0)]
     pub end: i64,
     pub value: String,
     #[serde(default = "default_source")]
@@ -273,8 +299,14 @@ pub struct NewLabel {
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LabelPatch {
+    #[schema(
+        pattern = "^[^\\u0000-\\u001F\\u007F-\\u009F]*\\S[^\\u0000-\\u001F\\u007F-\\u009F]*$",
+        max_length = 500
+    )]
     pub tier: Option<String>,
+    #[schema(minimum = 0)]
     pub start: Option<i64>,
+    #[schema(minimum = 0)]
     pub end: Option<i64>,
     pub value: Option<String>,
 }

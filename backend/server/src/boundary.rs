@@ -138,18 +138,7 @@ fn same_origin(
 /// API document: 421 everywhere, 401 everywhere but the sign-in (with
 /// accounts on), 403 on the operations that change state.
 pub fn document(doc: &mut utoipa::openapi::OpenApi) {
-    use utoipa::openapi::{ContentBuilder, Ref, ResponseBuilder};
-    let problem = |description: &str| {
-        ResponseBuilder::new()
-            .description(description)
-            .content(
-                "application/problem+json",
-                ContentBuilder::new()
-                    .schema(Some(Ref::from_schema_name("Problem")))
-                    .build(),
-            )
-            .build()
-    };
+    let problem = crate::openapi::problem_response;
     for (path, item) in doc.paths.paths.iter_mut() {
         let public = path == "/api/v1/auth/login";
         for (operation, changes) in crate::openapi::operations_mut(item) {

@@ -60,6 +60,21 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for ApiQuery<T> {
     }
 }
 
+/// Reads an optional count and refuses one outside `MIN..=MAX`, so an
+/// out-of-range `limit` is the 400 the API document promises, not clamped.
+pub fn count_in<'de, D, const MIN: u32, const MAX: u32>(d: D) -> Result<Option<u32>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    use serde::de::Error;
+    match Option::<u32>::deserialize(d)? {
+        Some(n) if !(MIN..=MAX).contains(&n) => Err(D::Error::custom(format!(
+            "must be from {MIN} to {MAX}, not {n}"
+        ))),
+        v => Ok(v),
+    }
+}
+
 /// The cursor and page size every list takes.
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
@@ -67,6 +82,8 @@ pub struct Paging {
     /// The `next_cursor` of the previous page.
     pub cursor: Option<String>,
     /// Items per page, 1-500 (default 50).
+    #[serde(default, deserialize_with = "count_in::<_, 1, 500>")]
+    #[param(minimum = 1, maximum = 500)]
     pub limit: Option<u32>,
 }
 

@@ -79,6 +79,80 @@ pub fn operations_mut(
     .filter_map(|(operation, changes)| operation.as_mut().map(|o| (o, changes)))
 }
 
+/// A response whose body is a [`crate::error::Problem`], as served.
+pub fn problem_response(description: &str) -> utoipa::openapi::Response {
+    use utoipa::openapi::{ContentBuilder, Ref, ResponseBuilder};
+    ResponseBuilder::new()
+        .description(description)
+        .content(
+            "application/problem+json",
+            ContentBuilder::new()
+                .schema(Some(Ref::from_schema_name("Problem")))
+                .build(),
+        )
+        .build()
+}
+
+/// A string schema taking one of `names`: for a parameter's `schema_with`,
+/// where the handler reads a plain string but takes only these.
+pub fn one_of(names: &[&str]) -> utoipa::openapi::schema::Object {
+    use utoipa::openapi::schema::{ObjectBuilder, Type};
+    ObjectBuilder::new()
+        .schema_type(Type::String)
+        .enum_values(Some(names.iter().copied()))
+        .build()
+}
+
+/// An ETag as the API hands it out (`"3"`, or weak `W/"3"`): the form
+/// `If-Match` must take; anything else is 400.
+pub const ETAG_PATTERN: &str = r#"^(W/)?"[0-9]{1,18}"$"#;
+
+/// Adds the answers every operation can give before its own logic runs:
+/// 400 for a parameter, header or body it cannot read; 404 where the path
+/// names a resource; 413 and 415 where it takes a body (over the size
+/// limit, or of a type it does not take). `If-Match` headers are given the
+/// form of an ETag.
+pub fn document_request_errors(doc: &mut utoipa::openapi::OpenApi) {
+    use utoipa::openapi::path::ParameterIn;
+    use utoipa::openapi::schema::{ObjectBuilder, Type};
+    for (path, item) in doc.paths.paths.iter_mut() {
+        let names_a_resource = path.contains('{');
+        for (operation, _) in operations_mut(item) {
+            let takes_body = operation.request_body.is_some();
+            let responses = &mut operation.responses.responses;
+            responses.entry("400".into()).or_insert_with(|| {
+                problem_response("A parameter, header or body the operation cannot read").into()
+            });
+            if names_a_resource {
+                responses
+                    .entry("404".into())
+                    .or_insert_with(|| problem_response("No such resource").into());
+            }
+            if takes_body {
+                responses.entry("413".into()).or_insert_with(|| {
+                    problem_response("The body is larger than the server takes").into()
+                });
+                responses.entry("415".into()).or_insert_with(|| {
+                    problem_response("The body's Content-Type is not one the operation takes")
+                        .into()
+                });
+            }
+            for parameter in operation.parameters.iter_mut().flatten() {
+                if parameter.parameter_in == ParameterIn::Header
+                    && parameter.name.eq_ignore_ascii_case("If-Match")
+                {
+                    parameter.schema = Some(
+                        ObjectBuilder::new()
+                            .schema_type(Type::String)
+                            .pattern(Some(ETAG_PATTERN))
+                            .into(),
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// Errors are served as `application/problem+json` (RFC 9457): say so for
 /// every response whose body is a [`crate::error::Problem`].
 pub fn problems_as_problem_json(doc: &mut utoipa::openapi::OpenApi) {

@@ -2,7 +2,7 @@
 // the words (PocketSphinx), each proposing utterances for the teacher to
 // accept, edit or reject. Shows the running job's progress and how it ended.
 import { useState } from 'react';
-import { api, type Job } from '../api/client';
+import { api, type Job, type JobRequest } from '../api/client';
 import { isFinished, useJob } from '../hooks/useJob';
 import { ErrorMessage } from './ErrorMessage';
 import { JobProgress } from './JobProgress';
@@ -24,7 +24,7 @@ export function SpeechJobs({ demonstrationId, onFinished }: Props) {
   const job = useJob(jobId, onFinished);
   const running = jobId !== null && !isFinished(job);
 
-  const start = async (kind: string) => {
+  const start = async (kind: JobRequest['kind']) => {
     setError(null);
     try {
       const j = await api.createJob({ kind, demonstration_id: demonstrationId, config: {} });

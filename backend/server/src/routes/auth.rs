@@ -259,8 +259,11 @@ async fn list_users(State(app): State<AppState>) -> ApiResult<Json<UserList>> {
 #[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewUser {
+    /// 1-64 characters, no spaces or control characters.
+    #[schema(pattern = "^[^\\s\\u0000-\\u001F\\u007F-\\u009F]{1,64}$")]
     pub username: String,
     /// At least 8 characters.
+    #[schema(min_length = 8)]
     pub password: String,
     #[serde(default)]
     pub is_admin: bool,

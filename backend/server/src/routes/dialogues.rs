@@ -29,7 +29,9 @@ pub fn router() -> OpenApiRouter<AppState> {
 #[into_params(parameter_in = Query)]
 struct ByDemonstration {
     demonstration_id: String,
-    /// At most this many, newest first (default 20).
+    /// At most this many, newest first (1-200, default 20).
+    #[serde(default, deserialize_with = "crate::extract::count_in::<_, 1, 200>")]
+    #[param(minimum = 1, maximum = 200)]
     limit: Option<u32>,
     /// Parses by models of this kind: `aog` (default) or `scfg`.
     kind: Option<String>,
@@ -103,7 +105,12 @@ pub struct NewDialogue {
     pub demonstration_id: String,
     pub model_id: String,
     /// `primitive`, `intermediate` (default) or `task`: how the studio narrates and counts steps.
+    #[schema(schema_with = granularities)]
     pub granularity: Option<String>,
+}
+
+fn granularities() -> utoipa::openapi::schema::Object {
+    crate::openapi::one_of(&["primitive", "intermediate", "task"])
 }
 
 /// Starts a dialogue: the studio parses the demonstration with the model

@@ -7,11 +7,11 @@
 use crate::bundle_io::{ImportFormat, ImportOptions, import_as};
 use crate::error::{ApiError, ApiResult, Problem};
 use crate::export::{self, Format, Options, Refused};
-use crate::extract::Actor;
+use crate::extract::{Actor, ApiQuery};
 use crate::state::AppState;
 use axum::Json;
 use axum::body::Body;
-use axum::extract::{Path, Query, State};
+use axum::extract::{Path, State};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use futures_util::StreamExt;
@@ -34,17 +34,33 @@ pub fn router() -> OpenApiRouter<AppState> {
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 struct ExportQuery {
-    /// bundle, lerobot, eaf, textgrid, vtt, srt, rrd, csv or jsonl (a
-    /// demonstration: eaf, textgrid, vtt, srt or rrd).
+    /// bundle, lerobot, eaf, textgrid, vtt, srt, rrd, csv or jsonl (elan,
+    /// praat, webvtt and rerun name the same formats).
+    #[param(
+        pattern = "^(bundle|lerobot|eaf|elan|textgrid|praat|vtt|webvtt|srt|rrd|rerun|csv|jsonl)$"
+    )]
     format: String,
     /// vtt/srt: this label tier instead of the utterances.
     tier: Option<String>,
-    /// lerobot: frames per second (default: the videos', else 30).
+    /// lerobot: frames per second, above 0 and at most 1000 (default: the videos', else 30).
+    #[param(exclusive_minimum = 0, maximum = 1000)]
     fps: Option<f64>,
     /// lerobot: the label tier whose labels are the subtasks.
     subtask_tier: Option<String>,
     /// A project export of these demonstrations only (ids, comma-separated).
     demonstrations: Option<String>,
+}
+
+/// A demonstration's export: a file of one of the per-demonstration formats.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+struct DemonstrationExportQuery {
+    /// eaf, textgrid, vtt, srt or rrd (elan, praat, webvtt and rerun name
+    /// the same formats).
+    #[param(pattern = "^(eaf|elan|textgrid|praat|vtt|webvtt|srt|rrd|rerun)$")]
+    format: String,
+    /// vtt/srt: this label tier instead of the utterances.
+    tier: Option<String>,
 }
 
 impl ExportQuery {
@@ -134,7 +150,7 @@ async fn attachment(
 async fn export_project(
     State(app): State<AppState>,
     Path(id): Path<String>,
-    Query(query): Query<ExportQuery>,
+    ApiQuery(query): ApiQuery<ExportQuery>,
 ) -> ApiResult<Response> {
     let (format, options) = query.parse()?;
     let project = app.store.project(&id).await?;
@@ -173,15 +189,24 @@ async fn export_project(
 /// Download one demonstration as an EAF, TextGrid, WebVTT, SRT or Rerun
 /// (`.rrd`, rerun 0.36.3) file.
 #[utoipa::path(get, path = "/demonstrations/{id}/export", tag = "export",
-    params(("id" = String, Path), ExportQuery),
-    responses((status = 200, description = "the file", content_type = "application/octet-stream"),
+    params(("id" = String, Path), DemonstrationExportQuery),
+    responses((status = 200, description = "the file: EAF as XML, TextGrid as text, WebVTT, SRT, or a Rerun recording",
+            content((Vec<u8> = "application/xml"), (Vec<u8> = "text/plain"), (Vec<u8> = "text/vtt"),
+                (Vec<u8> = "application/x-subrip"), (Vec<u8> = "application/octet-stream"))),
         (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn export_demonstration(
     State(app): State<AppState>,
     Path(id): Path<String>,
-    Query(query): Query<ExportQuery>,
+    ApiQuery(query): ApiQuery<DemonstrationExportQuery>,
 ) -> ApiResult<Response> {
-    let (format, options) = query.parse()?;
+    let (format, options) = ExportQuery {
+        format: query.format,
+        tier: query.tier,
+        fps: None,
+        subtask_tier: None,
+        demonstrations: None,
+    }
+    .parse()?;
     demonstration_file(&app, &id, format, &options).await
 }
 
@@ -223,10 +248,13 @@ async fn demonstration_file(
 struct ImportQuery {
     /// `bundle` (a `.tar` of our bundle), `lerobot` (a `.tar` of a LeRobot
     /// v3.0 dataset) or `labelstudio` (a Label Studio JSON export).
+    #[param(pattern = "^(bundle|lerobot|labelstudio|label-studio)$")]
     format: String,
     /// The new project's name (default: the dataset's or export's own).
     name: Option<String>,
-    /// labelstudio: the frame rate of its video frame ranges (default 24).
+    /// labelstudio: the frame rate of its video frame ranges, above 0 and
+    /// at most 1000 (default 24).
+    #[param(exclusive_minimum = 0, maximum = 1000)]
     fps: Option<f64>,
 }
 
@@ -251,7 +279,7 @@ pub struct ProjectImport {
 async fn import_project(
     State(app): State<AppState>,
     principal: crate::auth::Principal,
-    Query(query): Query<ImportQuery>,
+    ApiQuery(query): ApiQuery<ImportQuery>,
     Actor(actor): Actor,
     headers: HeaderMap,
     body: Body,

@@ -37,13 +37,20 @@ pub fn streaming_router() -> OpenApiRouter<AppState> {
 pub struct JobRequest {
     /// `learn-aog` (needs `project_id`), or `detect-speech`, `recognise-speech`,
     /// `compute-peaks` (need `demonstration_id`).
+    #[schema(schema_with = job_kinds)]
     pub kind: String,
     pub project_id: Option<String>,
     pub demonstration_id: Option<String>,
-    /// Kind-specific settings (e.g. `{"margin_db": 12}` for detect-speech).
+    /// Kind-specific settings (e.g. `{"margin_db": 12}` for detect-speech);
+    /// absent or null is `{}`.
     #[serde(default)]
-    #[schema(value_type = Object)]
-    pub config: serde_json::Value,
+    #[schema(value_type = Option<Object>)]
+    pub config: Option<serde_json::Map<String, serde_json::Value>>,
+}
+
+fn job_kinds() -> utoipa::openapi::schema::Object {
+    let kinds: Vec<&str> = crate::jobs::kinds::KINDS.iter().map(|(k, _)| *k).collect();
+    crate::openapi::one_of(&kinds)
 }
 
 #[derive(Debug, Serialize, ToSchema)]
@@ -57,7 +64,9 @@ struct JobQuery {
     status: Option<JobStatus>,
     project_id: Option<String>,
     demonstration_id: Option<String>,
-    /// At most this many, newest first (default 50, at most 500).
+    /// At most this many, newest first (1-500, default 50).
+    #[serde(default, deserialize_with = "crate::extract::count_in::<_, 1, 500>")]
+    #[param(minimum = 1, maximum = 500)]
     limit: Option<u32>,
 }
 
@@ -70,6 +79,8 @@ async fn create_job(
     principal: crate::auth::Principal,
     ApiJson(request): ApiJson<JobRequest>,
 ) -> ApiResult<(StatusCode, Json<Job>)> {
+    // A job's stored settings are always an object (the document says so).
+    let config = serde_json::Value::Object(request.config.unwrap_or_default());
     // The project the job works on, as the body names it.
     let project = match (&request.project_id, &request.demonstration_id) {
         (_, Some(d)) => app
@@ -96,7 +107,7 @@ async fn create_job(
         ("parent_model_id", Owned::Model),
         ("similarity_project_id", Owned::Project),
     ] {
-        if let Some(id) = request.config.get(key).and_then(|v| v.as_str()) {
+        if let Some(id) = config.get(key).and_then(|v| v.as_str()) {
             crate::auth::require_readable(&app, &principal, kind, id)
                 .await
                 .map_err(|e| e.with_field(format!("config.{key}")))?;
@@ -105,7 +116,7 @@ async fn create_job(
     // EM stores its estimate as the grammar's next version, in the grammar's
     // own project: the caller must be a teacher there too.
     if request.kind == "estimate-scfg"
-        && let Some(id) = request.config.get("model_id").and_then(|v| v.as_str())
+        && let Some(id) = config.get("model_id").and_then(|v| v.as_str())
         && let Some(model_project) = app.store.project_of(Owned::Model, id).await?
     {
         crate::auth::require_role(
@@ -120,7 +131,7 @@ async fn create_job(
         &request.kind,
         request.project_id.as_deref(),
         request.demonstration_id.as_deref(),
-        &request.config,
+        &config,
     )
     .map_err(|e| {
         let field = if e.starts_with("config") || e.starts_with("bad job config") {
@@ -144,7 +155,7 @@ async fn create_job(
             kind: request.kind,
             project_id: request.project_id,
             demonstration_id: request.demonstration_id,
-            config: request.config,
+            config,
         })
         .await?;
     app.jobs.announce(&job);
@@ -193,10 +204,20 @@ async fn cancel_job(State(app): State<AppState>, Path(id): Path<String>) -> ApiR
     Ok(Json(job))
 }
 
+/// One server-sent event of `GET /jobs/{id}/events`, as the stream's
+/// fields: `event: job`, and `data:` the job as JSON.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct JobEvent {
+    /// Always `job`.
+    pub event: String,
+    /// The job, as `GET /jobs/{id}` returns it, serialised as JSON.
+    pub data: String,
+}
+
 /// Server-sent events: `job` events carrying the job (as `GET /jobs/{id}`
 /// returns it), first its state now, then every change, ending after it finishes.
 #[utoipa::path(get, path = "/jobs/{id}/events", tag = "jobs", params(("id" = String, Path)),
-    responses((status = 200, content_type = "text/event-stream", body = String), (status = 404, body = Problem)))]
+    responses((status = 200, content_type = "text/event-stream", body = JobEvent), (status = 404, body = Problem)))]
 async fn job_events(
     State(app): State<AppState>,
     Path(id): Path<String>,

@@ -66,6 +66,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .nest("/api/v1", v1)
         .split_for_parts();
     crate::boundary::document(&mut doc);
+    crate::openapi::document_request_errors(&mut doc);
     crate::openapi::problems_as_problem_json(&mut doc);
     let router = router
         .route_layer(axum::middleware::from_fn_with_state(

@@ -194,6 +194,7 @@ async fn delete_model(
 struct ExportQuery {
     /// `json` (the model's body), `pcfg` (NLTK's text format) or `dot`
     /// (Graphviz); for a T-AOG `json`, `pcfg` or `scfg`.
+    #[param(pattern = "^(json|pcfg|dot|scfg)$")]
     format: String,
 }
 

@@ -74,6 +74,7 @@ async fn put_stream(
 #[into_params(parameter_in = Query)]
 struct GetStreamQuery {
     /// `json` (default) or `csv`.
+    #[param(pattern = "^(json|csv)$")]
     format: Option<String>,
 }
 
