@@ -556,6 +556,58 @@ async fn uploads_that_are_not_media_of_their_slot_are_refused_before_they_are_st
     assert_eq!(audio.json()["audio"]["probe"]["has_audio"], true);
 }
 
+/// What the API document promises at the door: a list's `limit` outside
+/// 1-500 is refused (it was clamped, so `limit=0` and `limit=2147483648`
+/// answered 200), a job's absent or null settings are stored as `{}` (null
+/// was stored and served, where the document says an object), and a name
+/// with a control character is refused even at its end (it was trimmed away).
+#[tokio::test]
+async fn requests_are_held_to_the_api_document() {
+    let s = TestServer::start().await;
+    let (pid, did) = s.project_with_demonstration().await;
+    let list = format!("/api/v1/projects/{pid}/demonstrations");
+    for bad in ["0", "501", "2147483648", "-1"] {
+        let r = s.get(&format!("{list}?limit={bad}")).await;
+        assert_eq!(r.status, 400, "limit={bad}: {}", r.text());
+        assert_eq!(
+            r.header("content-type").as_deref(),
+            Some("application/problem+json")
+        );
+    }
+    assert_eq!(s.get(&format!("{list}?limit=500")).await.status, 200);
+    assert_eq!(s.get("/api/v1/jobs?limit=501").await.status, 400);
+
+    let job = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "compute-peaks", "demonstration_id": did, "config": null}),
+        )
+        .await;
+    assert_eq!(job.status, 202, "{}", job.text());
+    assert_eq!(job.json()["config"], json!({}));
+    let not_object = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "compute-peaks", "demonstration_id": did, "config": [1]}),
+        )
+        .await;
+    assert_eq!(not_object.status, 400, "{}", not_object.text());
+
+    let trailing = s.post(&list, json!({"name": "take one\u{b}"})).await;
+    assert_eq!(trailing.status, 400, "{}", trailing.text());
+    let bad_query = s
+        .get(&format!(
+            "/api/v1/projects/{pid}/export?format=bundle&fps=fast"
+        ))
+        .await;
+    assert_eq!(bad_query.status, 400);
+    assert_eq!(
+        bad_query.header("content-type").as_deref(),
+        Some("application/problem+json"),
+        "query errors are problems, not plain text"
+    );
+}
+
 #[tokio::test]
 async fn health_and_ui_fallback() {
     let s = TestServer::start().await;
