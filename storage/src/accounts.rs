@@ -53,12 +53,40 @@ pub struct User {
 }
 
 /// An API token as its owner sees it: never the secret.
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct TokenInfo {
     pub id: String,
     pub name: String,
     pub created_at: chrono::DateTime<chrono::Utc>,
+    /// After this the token is refused (401); none for tokens made before
+    /// tokens expired.
+    pub expires_at: Option<chrono::DateTime<chrono::Utc>>,
 }
+
+#[derive(sqlx::FromRow)]
+struct TokenRow {
+    id: String,
+    name: String,
+    created_at: chrono::DateTime<chrono::Utc>,
+    expires_at: Option<i64>,
+}
+
+impl From<TokenRow> for TokenInfo {
+    fn from(r: TokenRow) -> Self {
+        TokenInfo {
+            id: r.id,
+            name: r.name,
+            created_at: r.created_at,
+            expires_at: r
+                .expires_at
+                .and_then(|s| chrono::DateTime::from_timestamp(s, 0)),
+        }
+    }
+}
+
+/// The longest a token may live, and how long it lives unless told.
+pub const MAX_TOKEN_DAYS: u32 = 365;
+pub const DEFAULT_TOKEN_DAYS: u32 = 90;
 
 /// A project member.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
@@ -218,31 +246,53 @@ impl Store {
         Ok(())
     }
 
-    /// Stores an API token for `secret`, named `name`; its id.
-    pub async fn create_token(&self, user_id: &str, name: &str, secret: &str) -> Result<String> {
+    /// Stores an API token for `secret`, named `name`, living `days` days
+    /// (1 to [`MAX_TOKEN_DAYS`]); the token as its owner sees it.
+    pub async fn create_token(
+        &self,
+        user_id: &str,
+        name: &str,
+        secret: &str,
+        days: u32,
+    ) -> Result<TokenInfo> {
         let name = require_name("name", name)?;
+        if !(1..=MAX_TOKEN_DAYS).contains(&days) {
+            return Err(StorageError::invalid(
+                "expires_in_days",
+                format!("must be from 1 to {MAX_TOKEN_DAYS}"),
+            ));
+        }
         let id = new_id();
+        let created = now();
+        let expires = created.timestamp() + i64::from(days) * 86_400;
         sqlx::query(
-            "INSERT INTO api_token (id, user_id, name, token_hash, created_at) VALUES (?, ?, ?, ?, ?)",
+            "INSERT INTO api_token (id, user_id, name, token_hash, created_at, expires_at) VALUES (?, ?, ?, ?, ?, ?)",
         )
         .bind(&id)
         .bind(user_id)
         .bind(&name)
         .bind(secret_hash(secret))
-        .bind(now())
+        .bind(created)
+        .bind(expires)
         .execute(&self.write)
         .await?;
-        Ok(id)
+        Ok(TokenInfo {
+            id,
+            name,
+            created_at: created,
+            expires_at: chrono::DateTime::from_timestamp(expires, 0),
+        })
     }
 
     /// A user's API tokens (never their secrets), oldest first.
     pub async fn tokens(&self, user_id: &str) -> Result<Vec<TokenInfo>> {
-        Ok(sqlx::query_as(
-            "SELECT id, name, created_at FROM api_token WHERE user_id = ? ORDER BY created_at, id",
+        let rows: Vec<TokenRow> = sqlx::query_as(
+            "SELECT id, name, created_at, expires_at FROM api_token WHERE user_id = ? ORDER BY created_at, id",
         )
         .bind(user_id)
         .fetch_all(&self.read)
-        .await?)
+        .await?;
+        Ok(rows.into_iter().map(TokenInfo::from).collect())
     }
 
     /// Revokes one of a user's tokens; NotFound when it is not theirs.
@@ -258,13 +308,15 @@ impl Store {
         Ok(())
     }
 
-    /// The user an API token belongs to, if `secret` is one.
+    /// The user an API token belongs to, if `secret` is one that has not expired.
     pub async fn token_user(&self, secret: &str) -> Result<Option<User>> {
         Ok(sqlx::query_as(&format!(
-            "SELECT {} FROM api_token t JOIN user_account u ON u.id = t.user_id WHERE t.token_hash = ?",
+            "SELECT {} FROM api_token t JOIN user_account u ON u.id = t.user_id
+             WHERE t.token_hash = ? AND (t.expires_at IS NULL OR t.expires_at > ?)",
             qualified("u")
         ))
         .bind(secret_hash(secret))
+        .bind(now().timestamp())
         .fetch_optional(&self.read)
         .await?)
     }

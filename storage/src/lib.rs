@@ -37,7 +37,9 @@ mod streams;
 mod types;
 mod undo;
 
-pub use accounts::{Member, Owned, Role, TokenInfo, User, secret_hash};
+pub use accounts::{
+    DEFAULT_TOKEN_DAYS, MAX_TOKEN_DAYS, Member, Owned, Role, TokenInfo, User, secret_hash,
+};
 pub use annotations::MAX_TEXT;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use bulk::{BulkError, ROWS_PER_STATEMENT};

@@ -7,7 +7,7 @@ use taskstudio_storage::*;
 
 #[tokio::test]
 async fn users_sessions_tokens_and_roles() {
-    let (_dir, store, p, d) = common::store_with_demonstration("ana").await;
+    let (dir, store, p, d) = common::store_with_demonstration("ana").await;
     assert!(!store.has_users().await.unwrap());
     let ana = store.create_user("ana", "hash-a", true).await.unwrap();
     let ben = store.create_user("ben", "hash-b", false).await.unwrap();
@@ -37,13 +37,57 @@ async fn users_sessions_tokens_and_roles() {
     store.set_password_hash("ben", "hash-b2").await.unwrap();
     assert!(store.session_user("again").await.unwrap().is_none());
 
-    store.create_token(&ben.id, "old", "tok-0").await.unwrap();
+    store
+        .create_token(&ben.id, "old", "tok-0", 30)
+        .await
+        .unwrap();
     store.set_password_hash("ben", "hash-b3").await.unwrap();
     assert!(
         store.token_user("tok-0").await.unwrap().is_none(),
         "tokens end with the password"
     );
-    store.create_token(&ben.id, "ci", "tok-1").await.unwrap();
+    let ci = store
+        .create_token(&ben.id, "ci", "tok-1", 30)
+        .await
+        .unwrap();
+    let lifetime = ci.expires_at.unwrap() - ci.created_at;
+    assert!(
+        (lifetime.num_seconds() - 30 * 86_400).abs() <= 1,
+        "{lifetime}"
+    );
+    assert!(
+        store
+            .create_token(&ben.id, "never", "tok-x", 0)
+            .await
+            .is_err()
+    );
+    assert!(
+        store
+            .create_token(&ben.id, "forever", "tok-x", MAX_TOKEN_DAYS + 1)
+            .await
+            .is_err()
+    );
+    // A token past its expiry is refused (its expiry moved back by hand).
+    store
+        .create_token(&ben.id, "short", "tok-2", 1)
+        .await
+        .unwrap();
+    assert!(store.token_user("tok-2").await.unwrap().is_some());
+    let db = sqlx::SqlitePool::connect(&format!(
+        "sqlite://{}",
+        dir.path().join("taskstudio.db").display()
+    ))
+    .await
+    .unwrap();
+    sqlx::query("UPDATE api_token SET expires_at = expires_at - 2 * 86400 WHERE name = 'short'")
+        .execute(&db)
+        .await
+        .unwrap();
+    db.close().await;
+    assert!(
+        store.token_user("tok-2").await.unwrap().is_none(),
+        "an expired token is refused"
+    );
     assert_eq!(
         store.token_user("tok-1").await.unwrap().unwrap().username,
         "ben"

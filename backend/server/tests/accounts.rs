@@ -453,3 +453,185 @@ async fn rows_named_in_bodies_must_be_readable() {
     .await;
     assert_eq!(dialogue.status, 404, "{}", dialogue.text());
 }
+
+/// Undo needs the role the change needs: a teacher demoted to reviewer may
+/// still undo their own labels but not their earlier utterances (before,
+/// undo was a reviewer's route whatever it reversed, so the demoted user
+/// could delete an utterance by undoing its creation).
+#[tokio::test]
+async fn undo_needs_the_role_of_the_change_it_reverses() {
+    use reqwest::Method;
+    let s = TestServer::start().await;
+    add_user(&s, "olga", false).await;
+    add_user(&s, "tess", false).await;
+    let olga = login(&s, "olga").await;
+    let tess = login(&s, "tess").await;
+    let pid = as_user(
+        &s,
+        &olga,
+        Method::POST,
+        "/api/v1/projects",
+        Some(json!({"name": "P"})),
+    )
+    .await
+    .json()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let did = as_user(
+        &s,
+        &olga,
+        Method::POST,
+        &format!("/api/v1/projects/{pid}/demonstrations"),
+        Some(json!({"name": "d"})),
+    )
+    .await
+    .json()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let members = format!("/api/v1/projects/{pid}/members/tess");
+    let set_role = |role: &'static str| {
+        as_user(
+            &s,
+            &olga,
+            Method::PUT,
+            &members,
+            Some(json!({"role": role})),
+        )
+    };
+    assert_eq!(set_role("teacher").await.status, 200);
+    let said = as_user(
+        &s,
+        &tess,
+        Method::POST,
+        &format!("/api/v1/demonstrations/{did}/utterances"),
+        Some(json!({"start_ms": 0, "end_ms": 500, "text": "fold the sleeve"})),
+    )
+    .await;
+    assert_eq!(said.status, 201, "{}", said.text());
+    let uid = said.json()["id"].as_str().unwrap().to_string();
+    assert_eq!(set_role("reviewer").await.status, 200);
+
+    let undo = format!("/api/v1/demonstrations/{did}/undo");
+    let refused = as_user(&s, &tess, Method::POST, &undo, None).await;
+    assert_eq!(refused.status, 403, "{}", refused.text());
+    let still = as_user(
+        &s,
+        &tess,
+        Method::GET,
+        &format!("/api/v1/demonstrations/{did}/utterances"),
+        None,
+    )
+    .await;
+    assert_eq!(
+        still.json()["items"][0]["id"],
+        json!(uid),
+        "the refused undo changed nothing"
+    );
+
+    // A label is a reviewer's to make, and to undo.
+    let label = as_user(
+        &s,
+        &tess,
+        Method::POST,
+        &format!("/api/v1/demonstrations/{did}/labels"),
+        Some(json!({"tier": "action", "start": 0, "end": 10, "value": "grasp"})),
+    )
+    .await;
+    assert_eq!(label.status, 201, "{}", label.text());
+    let undone = as_user(&s, &tess, Method::POST, &undo, None).await;
+    assert_eq!(undone.status, 200, "{}", undone.text());
+    assert_eq!(undone.json()["report"]["entity"], "label");
+}
+
+/// Behind HTTPS the session cookie is Secure and `__Host-` prefixed, and
+/// only that name is read: a cookie of the plain name (as a sibling
+/// subdomain could plant) signs nobody in.
+#[tokio::test]
+async fn behind_https_the_session_cookie_is_host_prefixed() {
+    use reqwest::Method;
+    let s = TestServer::start_with(taskstudio::ServerConfig {
+        public_url: Some("https://studio.lab.example".into()),
+        ..Default::default()
+    })
+    .await;
+    add_user(&s, "olga", false).await;
+    let r = s
+        .post(
+            "/api/v1/auth/login",
+            json!({"username": "olga", "password": "olga-password"}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text());
+    let set = r.header("set-cookie").unwrap();
+    assert!(set.starts_with("__Host-taskstudio_session="), "{set}");
+    assert!(set.contains("; Secure") && set.contains("Path=/"), "{set}");
+    assert!(!set.contains("Domain"), "{set}");
+    let cookie = set.split(';').next().unwrap().to_string();
+    let me = as_user(&s, &cookie, Method::GET, "/api/v1/projects", None).await;
+    assert_eq!(me.status, 200);
+    let secret = cookie.split_once('=').unwrap().1;
+    let planted = format!("taskstudio_session={secret}");
+    let refused = as_user(&s, &planted, Method::GET, "/api/v1/projects", None).await;
+    assert_eq!(refused.status, 401);
+}
+
+/// Tokens expire: `expires_in_days` (1-365, default 90) is stated when the
+/// token is made and listed with it; out of range is 400.
+#[tokio::test]
+async fn tokens_say_when_they_expire() {
+    use reqwest::Method;
+    let s = TestServer::start().await;
+    add_user(&s, "olga", false).await;
+    let olga = login(&s, "olga").await;
+    let made = as_user(
+        &s,
+        &olga,
+        Method::POST,
+        "/api/v1/auth/tokens",
+        Some(json!({"name": "ci"})),
+    )
+    .await;
+    assert_eq!(made.status, 201, "{}", made.text());
+    let made = made.json();
+    let created = chrono::Utc::now();
+    let expires: chrono::DateTime<chrono::Utc> =
+        made["expires_at"].as_str().unwrap().parse().unwrap();
+    assert_eq!((expires - created).num_days(), 89, "about 90 days from now");
+    for bad in [0, 366] {
+        let r = as_user(
+            &s,
+            &olga,
+            Method::POST,
+            "/api/v1/auth/tokens",
+            Some(json!({"name": "x", "expires_in_days": bad})),
+        )
+        .await;
+        assert_eq!(r.status, 400, "{bad}: {}", r.text());
+    }
+    let week = as_user(
+        &s,
+        &olga,
+        Method::POST,
+        "/api/v1/auth/tokens",
+        Some(json!({"name": "week", "expires_in_days": 7})),
+    )
+    .await
+    .json();
+    let listed = as_user(&s, &olga, Method::GET, "/api/v1/auth/tokens", None)
+        .await
+        .json();
+    let items = listed["items"].as_array().unwrap();
+    assert_eq!(items.len(), 2);
+    assert_eq!(items[1]["expires_at"], week["expires_at"]);
+    let token = week["token"].as_str().unwrap();
+    let used = s
+        .send(
+            s.client()
+                .get(s.url("/api/v1/projects"))
+                .header("authorization", format!("Bearer {token}")),
+        )
+        .await;
+    assert_eq!(used.status, 200);
+}

@@ -110,7 +110,7 @@ async fn every_route_answers_each_role_as_its_rule_says() {
         let secret = format!("token-of-{name}");
         s.state
             .store
-            .create_token(&user.id, "walk", &secret)
+            .create_token(&user.id, "walk", &secret, 1)
             .await
             .unwrap();
         tokens.push((name, role, secret));

@@ -25,8 +25,31 @@ use axum::response::{IntoResponse, Response};
 use rand::RngCore;
 use taskstudio_storage::{Role, User};
 
-/// The session cookie's name.
+/// The session cookie's name over plain HTTP (loopback, or a proxy that
+/// does not say it is HTTPS).
 pub const SESSION_COOKIE: &str = "taskstudio_session";
+/// Its name behind HTTPS (`--public-url https://…`): the `__Host-` prefix
+/// makes browsers refuse it unless it is Secure, for this host only and for
+/// every path, so a sibling subdomain cannot plant a session of its own.
+pub const SECURE_SESSION_COOKIE: &str = "__Host-taskstudio_session";
+
+/// Whether the studio is served over HTTPS (its public URL says so): then
+/// the session cookie is Secure and `__Host-` prefixed.
+pub fn behind_https(app: &AppState) -> bool {
+    app.config
+        .public_url
+        .as_deref()
+        .is_some_and(|u| u.starts_with("https://"))
+}
+
+/// The session cookie's name for this studio.
+pub fn session_cookie_name(app: &AppState) -> &'static str {
+    if behind_https(app) {
+        SECURE_SESSION_COOKIE
+    } else {
+        SESSION_COOKIE
+    }
+}
 /// How long a session lasts, in seconds (14 days).
 pub const SESSION_SECONDS: i64 = 14 * 24 * 3600;
 
@@ -64,7 +87,7 @@ pub fn new_secret() -> String {
 }
 
 /// The session cookie's or bearer token's secret in `headers`, and which it was.
-fn credentials(headers: &HeaderMap) -> Option<(String, bool)> {
+fn credentials(headers: &HeaderMap, cookie_name: &str) -> Option<(String, bool)> {
     if let Some(bearer) = headers
         .get(header::AUTHORIZATION)
         .and_then(|v| v.to_str().ok())
@@ -72,18 +95,18 @@ fn credentials(headers: &HeaderMap) -> Option<(String, bool)> {
     {
         return Some((bearer.trim().to_string(), true));
     }
-    session_secret(headers).map(|s| (s, false))
+    session_secret(headers, cookie_name).map(|s| (s, false))
 }
 
 /// The session cookie's value, if the request carries one.
-pub fn session_secret(headers: &HeaderMap) -> Option<String> {
+pub fn session_secret(headers: &HeaderMap, cookie_name: &str) -> Option<String> {
     headers
         .get_all(header::COOKIE)
         .iter()
         .filter_map(|v| v.to_str().ok())
         .flat_map(|v| v.split(';'))
         .filter_map(|pair| pair.trim().split_once('='))
-        .find(|(name, _)| *name == SESSION_COOKIE)
+        .find(|(name, _)| *name == cookie_name)
         .map(|(_, value)| value.to_string())
 }
 
@@ -129,7 +152,7 @@ async fn principal_of(app: &AppState, headers: &HeaderMap) -> Result<Option<Prin
         }
         app.accounts_seen.store(true, Ordering::Relaxed);
     }
-    let Some((secret, bearer)) = credentials(headers) else {
+    let Some((secret, bearer)) = credentials(headers, session_cookie_name(app)) else {
         return Ok(None);
     };
     let user = match bearer {

@@ -1,7 +1,7 @@
 //! Accounts over HTTP: signing in and out (a session cookie), who am I, API
 //! tokens, users (admins), and a project's members (owners change them).
 
-use crate::auth::{self, Principal, SESSION_COOKIE, SESSION_SECONDS, password};
+use crate::auth::{self, Principal, SESSION_SECONDS, password};
 use crate::error::{ApiError, ApiResult, Problem};
 use crate::extract::ApiJson;
 use crate::state::AppState;
@@ -60,14 +60,14 @@ fn signed_in(principal: &Option<axum::Extension<Principal>>) -> Option<&Principa
 }
 
 fn cookie(app: &AppState, value: &str, max_age: i64) -> HeaderValue {
-    let secure = app
-        .config
-        .public_url
-        .as_deref()
-        .is_some_and(|u| u.starts_with("https://"));
     let text = format!(
-        "{SESSION_COOKIE}={value}; HttpOnly; SameSite=Strict; Path=/; Max-Age={max_age}{}",
-        if secure { "; Secure" } else { "" }
+        "{}={value}; HttpOnly; SameSite=Strict; Path=/; Max-Age={max_age}{}",
+        auth::session_cookie_name(app),
+        if auth::behind_https(app) {
+            "; Secure"
+        } else {
+            ""
+        }
     );
     HeaderValue::from_str(&text).expect("a cookie of hex and ASCII")
 }
@@ -149,7 +149,7 @@ async fn login(
 #[utoipa::path(post, path = "/auth/logout", tag = "accounts",
     responses((status = 204, headers(("Set-Cookie" = String))), (status = 401, body = Problem)))]
 async fn logout(State(app): State<AppState>, headers: HeaderMap) -> ApiResult<Response> {
-    if let Some(secret) = auth::session_secret(&headers) {
+    if let Some(secret) = auth::session_secret(&headers, auth::session_cookie_name(&app)) {
         app.store.delete_session(&secret).await?;
     }
     let mut response = StatusCode::NO_CONTENT.into_response();
@@ -170,6 +170,10 @@ async fn me(principal: Option<axum::Extension<Principal>>) -> Json<Me> {
 #[serde(deny_unknown_fields)]
 pub struct NewToken {
     pub name: String,
+    /// Days until the token is refused: 1-365, default 90.
+    #[serde(default, deserialize_with = "crate::extract::count_in::<_, 1, 365>")]
+    #[schema(minimum = 1, maximum = 365)]
+    pub expires_in_days: Option<u32>,
 }
 
 /// The token, shown this once (the studio keeps only its hash).
@@ -178,6 +182,8 @@ pub struct IssuedToken {
     pub id: String,
     pub name: String,
     pub token: String,
+    /// After this the token answers 401; make a new one before.
+    pub expires_at: Option<chrono::DateTime<chrono::Utc>>,
 }
 
 /// Make an API token for the signed-in user, sent as `Authorization: Bearer`.
@@ -194,16 +200,20 @@ async fn create_token(
         ));
     };
     let secret = auth::new_secret();
-    let id = app
+    let days = body
+        .expires_in_days
+        .unwrap_or(taskstudio_storage::DEFAULT_TOKEN_DAYS);
+    let made = app
         .store
-        .create_token(&user.id, &body.name, &secret)
+        .create_token(&user.id, &body.name, &secret, days)
         .await?;
     Ok((
         StatusCode::CREATED,
         Json(IssuedToken {
-            id,
-            name: body.name.trim().to_string(),
+            id: made.id,
+            name: made.name,
             token: secret,
+            expires_at: made.expires_at,
         }),
     ))
 }
