@@ -530,6 +530,17 @@ async fn undo_needs_the_role_of_the_change_it_reverses() {
         "the refused undo changed nothing"
     );
 
+    // A method the path does not have is 405, as without accounts (it was 403).
+    let no_get = as_user(
+        &s,
+        &tess,
+        Method::GET,
+        &format!("/api/v1/utterances/{uid}"),
+        None,
+    )
+    .await;
+    assert_eq!(no_get.status, 405, "{}", no_get.text());
+
     // A label is a reviewer's to make, and to undo.
     let label = as_user(
         &s,

@@ -394,6 +394,29 @@ async fn check(
     (method, query): (&Method, Option<&str>),
 ) -> Result<(), ApiError> {
     let Some(rule) = matched.and_then(|m| rule_for(method, m.as_str())) else {
+        // Every handler has a rule (tests/roles.rs checks it), so a path
+        // with rules for other methods only is a method the path lacks: 405,
+        // as without accounts. Anything else is closed.
+        let allowed: Vec<&str> = matched
+            .and_then(|m| m.as_str().strip_prefix("/api/v1"))
+            .map(|path| {
+                RULES
+                    .iter()
+                    .filter(|r| r.path == path)
+                    .map(|r| r.method)
+                    .collect()
+            })
+            .unwrap_or_default();
+        if !allowed.is_empty() {
+            return Err(ApiError::new(
+                StatusCode::METHOD_NOT_ALLOWED,
+                "method-not-allowed",
+                format!(
+                    "{method} is not one of this path's methods: {}",
+                    allowed.join(", ")
+                ),
+            ));
+        }
         return Err(forbidden("this route declares no role, so it is closed"));
     };
     let id = params.and_then(|p| {
