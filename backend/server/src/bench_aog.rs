@@ -10,7 +10,6 @@
 //! memory-based ones of §6.1–6.2 over nearest-cluster states. Figure 5 repeats
 //! the primitive evaluation with the first 5, 10, 20 and 36 training demos.
 
-use crate::commands::describe;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::time::Instant;
@@ -174,7 +173,7 @@ pub fn run(options: &BenchOptions, json_out: Option<&Path>) -> anyhow::Result<Va
                 learn_secs.push(t.elapsed().as_secs_f64());
                 clusters.push(g.states.len());
                 frac_tight.push(labelled_fraction(&g));
-                summaries.push(describe(&g));
+                summaries.push(g.describe());
             }
             let baseline = MemoryBaseline::fit(&seqs);
             let loose = (*size >= train.len())

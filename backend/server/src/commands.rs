@@ -154,7 +154,7 @@ pub async fn learn(cmd: LearnCommand, store: Option<&Store>) -> anyhow::Result<(
         },
     };
     let g = learn_aog(&training, similarity_set.as_ref(), &similarity, &config)?;
-    let summary = describe(&g);
+    let summary = g.describe();
     println!(
         "learned an AoG from {} demonstrations: {summary}",
         training.demonstrations.len()
@@ -175,22 +175,6 @@ pub async fn learn(cmd: LearnCommand, store: Option<&Store>) -> anyhow::Result<(
         bail!("nothing kept the model: give --out (or learn from --project)");
     }
     Ok(())
-}
-
-/// One line about a graph: its states and nodes, and how many non-terminals have a label.
-pub fn describe(g: &AndOrGraph) -> String {
-    use taskstudio_learn::aog::NodeKind;
-    let count = |f: fn(&NodeKind) -> bool| g.nodes.iter().filter(|n| f(&n.kind)).count();
-    let terminals = count(|k| matches!(k, NodeKind::Terminal));
-    let ands = count(|k| matches!(k, NodeKind::And { .. }));
-    let ors = count(|k| matches!(k, NodeKind::Or { .. }));
-    let non_terminals: Vec<_> = g.non_terminals().collect();
-    let labelled = non_terminals.iter().filter(|n| n.name().is_some()).count();
-    format!(
-        "{} states, {terminals} terminals, {ands} And-nodes, {ors} Or-nodes; {labelled} of {} non-terminals labelled",
-        g.states.len(),
-        non_terminals.len()
-    )
 }
 
 /// Runs `model export`.

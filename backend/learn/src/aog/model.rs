@@ -98,6 +98,23 @@ impl AndOrGraph {
         self.nodes.iter().filter(|n| !n.is_terminal())
     }
 
+    /// One line about the graph: its states and nodes, and how many
+    /// non-terminals have a label (what the CLI, the learning job and the
+    /// AoG bench print).
+    pub fn describe(&self) -> String {
+        let count = |f: fn(&NodeKind) -> bool| self.nodes.iter().filter(|n| f(&n.kind)).count();
+        let terminals = count(|k| matches!(k, NodeKind::Terminal));
+        let ands = count(|k| matches!(k, NodeKind::And { .. }));
+        let ors = count(|k| matches!(k, NodeKind::Or { .. }));
+        let non_terminals: Vec<_> = self.non_terminals().collect();
+        let labelled = non_terminals.iter().filter(|n| n.name().is_some()).count();
+        format!(
+            "{} states, {terminals} terminals, {ands} And-nodes, {ors} Or-nodes; {labelled} of {} non-terminals labelled",
+            self.states.len(),
+            non_terminals.len()
+        )
+    }
+
     /// Exports the graph as a PCFG in NLTK's text format (`A -> B C [1.0]`).
     /// Terminal nodes rewrite to their change written as a quoted token
     /// `'a>b'`, so a sequence of observed changes is a sentence of the grammar.

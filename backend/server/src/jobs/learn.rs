@@ -138,7 +138,7 @@ pub async fn learn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let (g, similarity, config) = g?;
     ctx.check()?;
     ctx.progress(0.9, "storing the model").await;
-    let summary = crate::commands::describe(&g);
+    let summary = g.describe();
     let stored = store_aog_model(
         &ctx.store,
         &format!("job:{}", ctx.job.id),
