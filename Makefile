@@ -144,7 +144,7 @@ $(BENCH_VENV)/.installed:
 	$(BENCH_VENV)/bin/pip install --quiet nltk==3.10.4
 	@touch $@
 
-# NumPy in the same virtualenv, for the ACA/DTAK peer (benches/aca_numpy.py);
+# NumPy in the same virtualenv, for the ACA/DTAK peer (backend/bench/benches/aca_numpy.py);
 # 2.4.6 is the last NumPy for Python 3.11 (2.5 needs 3.12).
 $(BENCH_VENV)/.numpy: $(BENCH_VENV)/.installed
 	$(BENCH_VENV)/bin/pip install --quiet --disable-pip-version-check numpy==2.4.6
@@ -152,9 +152,9 @@ $(BENCH_VENV)/.numpy: $(BENCH_VENV)/.installed
 
 bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
 	cargo bench -p taskstudio --bench api_load
-	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench parse_speed
-	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench scfg_speed
-	NUMPY_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio --bench taog_speed
+	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench parse_speed
+	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench scfg_speed
+	NUMPY_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench taog_speed
 	cargo build --release -p taskstudio
 	mkdir -p $(CARGO_TARGET_DIR)/bench
 	$(CARGO_TARGET_DIR)/release/taskstudio bench aog --json $(CARGO_TARGET_DIR)/bench/aog.json

@@ -775,9 +775,9 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 },
         } => {
             let mut options = if quick {
-                crate::bench_aog::BenchOptions::quick()
+                taskstudio_bench::aog::BenchOptions::quick()
             } else {
-                crate::bench_aog::BenchOptions::full()
+                taskstudio_bench::aog::BenchOptions::full()
             };
             options.seed = seed;
             options.noise_scale = noise_scale;
@@ -786,7 +786,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 options.parse.temperature = t;
             }
             tokio::task::spawn_blocking(move || {
-                crate::bench_aog::run(&options, json.as_deref()).map(|_| ())
+                taskstudio_bench::aog::run(&options, json.as_deref()).map(|_| ())
             })
             .await?
         }
@@ -799,7 +799,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
                 },
         } => {
             tokio::task::spawn_blocking(move || {
-                crate::bench_glove::run(seed, studies, json.as_deref()).map(|_| ())
+                taskstudio_bench::glove::run(seed, studies, json.as_deref()).map(|_| ())
             })
             .await?
         }
@@ -807,7 +807,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             what: BenchCommand::Openbottle { json, seed },
         } => {
             tokio::task::spawn_blocking(move || {
-                crate::bench_openbottle::run(seed, json.as_deref()).map(|_| ())
+                taskstudio_bench::openbottle::run(seed, json.as_deref()).map(|_| ())
             })
             .await?
         }
@@ -815,7 +815,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             what: BenchCommand::Boxes { json, seed },
         } => {
             tokio::task::spawn_blocking(move || {
-                crate::bench_boxes::run(seed, json.as_deref()).map(|_| ())
+                taskstudio_bench::boxes::run(seed, json.as_deref()).map(|_| ())
             })
             .await?
         }
@@ -823,13 +823,13 @@ async fn run(command: Command) -> anyhow::Result<()> {
             what: BenchCommand::Correct { quick, json, seed },
         } => {
             let mut options = if quick {
-                crate::bench_correct::CorrectOptions::quick()
+                taskstudio_bench::correct::CorrectOptions::quick()
             } else {
-                crate::bench_correct::CorrectOptions::full()
+                taskstudio_bench::correct::CorrectOptions::full()
             };
             options.seed = seed;
             tokio::task::spawn_blocking(move || {
-                crate::bench_correct::run(&options, json.as_deref()).map(|_| ())
+                taskstudio_bench::correct::run(&options, json.as_deref()).map(|_| ())
             })
             .await?
         }

@@ -25,19 +25,14 @@
 //! - [`learning`]: demonstrations → the learners' inputs; [`commands`]: the
 //!   learning commands; [`dialogue`]: correction dialogues (parse under the
 //!   teacher's corrections, read an answer, store its labels, reply).
-//! - [`bench_aog`], [`bench_correct`], [`bench_boxes`], [`bench_openbottle`],
-//!   [`bench_glove`]: the benchmarks behind `taskstudio bench`.
+//! - `taskstudio bench` runs the paper benchmarks of the `taskstudio-bench`
+//!   crate (`backend/bench`).
 //! - [`cli`]: `taskstudio serve | import | export | transcript | stream | learn | model | grammar | parse | job | simulate | bench | migrate`;
 //!   [`job_cli`]: `job run | watch | cancel` against a running server;
 //!   [`user_cli`]: `user add | list | remove | passwd`.
 
 pub mod app;
 pub mod auth;
-pub mod bench_aog;
-pub mod bench_boxes;
-pub mod bench_correct;
-pub mod bench_glove;
-pub mod bench_openbottle;
 pub mod blocking;
 pub mod boundary;
 pub mod bundle_io;

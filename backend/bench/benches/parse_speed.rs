@@ -14,7 +14,7 @@ mod common;
 
 use common::{Rng, nltk, same_logprob};
 use std::time::Instant;
-use taskstudio::bench_aog::{cloth_similarity, demo_input};
+use taskstudio_bench::aog::{cloth_similarity, demo_input};
 use taskstudio_datasets::cloth::{ClothConfig, simulate};
 use taskstudio_learn::aog::{self, AndOrGraph, AogConfig, NodeKind};
 use taskstudio_learn::grammar::Pcfg;

@@ -17,7 +17,7 @@
 //! The teacher's answers are text, read by the same act grammar as a real
 //! teacher's (actions written as frames).
 
-use crate::bench_aog::{cloth_similarity, demo_input, truth_complex, truth_primitive};
+use crate::aog::{cloth_similarity, demo_input, truth_complex, truth_primitive};
 use serde_json::{Value, json};
 use std::path::Path;
 use taskstudio_datasets::cloth::{ClothConfig, ClothDemonstration, simulate};
