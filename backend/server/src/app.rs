@@ -52,7 +52,7 @@ pub fn router(state: AppState) -> Router {
     };
     app.layer(axum::middleware::from_fn_with_state(
         state.clone(),
-        crate::boundary::guard,
+        crate::http::boundary::guard,
     ))
     .layer(axum::middleware::from_fn(server_timing))
     .layer(axum::middleware::from_fn(security_headers))

@@ -5,9 +5,9 @@
 //! way, leaves nothing behind (media copied before a failed commit are
 //! unreferenced and swept later). Export writes what the studio holds now.
 
-use crate::error::ApiError;
 use crate::failpoint;
-use crate::listing::all;
+use crate::http::error::ApiError;
+use crate::http::listing::all;
 use anyhow::Context;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

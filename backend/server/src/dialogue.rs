@@ -9,7 +9,7 @@
 //! the dialogue) is seen by the next turn. The pure logic is
 //! `taskstudio_learn::dialogue`.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use crate::learning::{ParseInput as Context, describe_parse, parse_input as load};
 use serde::{Deserialize, Serialize};
 use taskstudio_learn::dialogue::{

@@ -6,7 +6,7 @@
 //! the CLI (`taskstudio export`, no server needed) and by the API.
 
 use crate::enum_text;
-use crate::listing::all;
+use crate::http::listing::all;
 use anyhow::Context;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -3,7 +3,7 @@
 //! from it when they are created or their text changes, unless a frame is
 //! given with them (imported, or corrected by hand).
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use axum::http::StatusCode;
 use taskstudio_learn::VerbFrame;
 use taskstudio_learn::frames::{FrameGrammar, GrammarError, default_cloth_grammar};
@@ -19,7 +19,8 @@ impl From<GrammarError> for ApiError {
 /// A grammar's text parsed off the async workers (a long or deeply nested
 /// text must not stall other requests).
 pub async fn parse_grammar(text: String) -> Result<FrameGrammar, ApiError> {
-    crate::blocking::off_runtime(move || FrameGrammar::parse(&text).map_err(ApiError::from)).await
+    crate::http::blocking::off_runtime(move || FrameGrammar::parse(&text).map_err(ApiError::from))
+        .await
 }
 
 /// The grammar a project parses with.

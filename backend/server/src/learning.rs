@@ -8,7 +8,7 @@
 //! and is skipped); a label tier named `status` (unit `state`) gives the true
 //! status of states, which the learned state similarity trains on.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use anyhow::{Context, bail};
 use std::collections::HashMap;
 use taskstudio_datasets::bundle::Bundle;

@@ -33,23 +33,19 @@
 
 pub mod app;
 pub mod auth;
-pub mod blocking;
-pub mod boundary;
 pub mod bundle_io;
 pub mod cli;
 pub mod commands;
 pub mod dialogue;
-pub mod error;
 pub mod export;
-pub mod extract;
 pub mod failpoint;
 pub mod frame_grammar;
 pub mod grammar_cli;
 pub mod housekeeping;
+pub mod http;
 pub mod job_cli;
 pub mod jobs;
 pub mod learning;
-pub mod listing;
 pub mod media_probe;
 pub mod openapi;
 pub mod routes;

@@ -6,7 +6,7 @@
 //! go first), so a flood of distinct frame requests costs neither every core
 //! nor the disk.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use taskstudio_datasets::video;

@@ -19,7 +19,7 @@ use utoipa::{OpenApi, ToSchema};
             send back as If-Match; errors are application/problem+json.",
         license(name = "MIT")
     ),
-    components(schemas(crate::error::Problem, StreamData)),
+    components(schemas(crate::http::error::Problem, StreamData)),
     tags(
         (name = "projects"), (name = "demonstrations"), (name = "media"), (name = "streams"),
         (name = "utterances"), (name = "alignments"), (name = "labels"), (name = "history"),
@@ -79,7 +79,7 @@ pub fn operations_mut(
     .filter_map(|(operation, changes)| operation.as_mut().map(|o| (o, changes)))
 }
 
-/// A response whose body is a [`crate::error::Problem`], as served.
+/// A response whose body is a [`crate::http::error::Problem`], as served.
 pub fn problem_response(description: &str) -> utoipa::openapi::Response {
     use utoipa::openapi::{ContentBuilder, Ref, ResponseBuilder};
     ResponseBuilder::new()
@@ -154,7 +154,7 @@ pub fn document_request_errors(doc: &mut utoipa::openapi::OpenApi) {
 }
 
 /// Errors are served as `application/problem+json` (RFC 9457): say so for
-/// every response whose body is a [`crate::error::Problem`].
+/// every response whose body is a [`crate::http::error::Problem`].
 pub fn problems_as_problem_json(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::RefOr;
     for item in doc.paths.paths.values_mut() {

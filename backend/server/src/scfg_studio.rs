@@ -5,7 +5,7 @@
 //! III and IV), and the association of each recognised action with the
 //! object's colour ("the blue object goes into the box gently — PLACE").
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use crate::scfg::{DETECTORS_STREAM, describe, prefix_by_action, weights};
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -60,9 +60,10 @@ pub async fn save_grammar(
     parent_id: Option<&str>,
 ) -> Result<ModelSummary, ApiError> {
     let owned = text.to_string();
-    let report =
-        crate::blocking::off_runtime(move || Ok(check_scfg(&owned, ScfgOptions { normalise })))
-            .await?;
+    let report = crate::http::blocking::off_runtime(move || {
+        Ok(check_scfg(&owned, ScfgOptions { normalise }))
+    })
+    .await?;
     let Some(grammar) = report.grammar.clone() else {
         let errors: Vec<&Diagnostic> = report
             .diagnostics

@@ -4,8 +4,8 @@
 //! write, T-AOG models (kind `taog`) as And-Or graphs for the inspector,
 //! and importing jAOG corpora and grammars as models.
 
-use crate::error::ApiError;
-use crate::listing::all;
+use crate::http::error::ApiError;
+use crate::http::listing::all;
 use crate::routes::models::{GraphEdge, GraphNode, GraphView};
 use serde::Serialize;
 use serde_json::{Value, json};

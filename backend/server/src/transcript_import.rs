@@ -3,7 +3,7 @@
 //! from a frame tier, where the file has one), every other tier becomes a
 //! label tier. One transaction: a file is imported whole or not at all.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use axum::http::StatusCode;
 use serde::Serialize;
 use taskstudio_datasets::transcripts::{self, Format, TranscriptError};
@@ -63,7 +63,7 @@ pub async fn import(
 ) -> Result<TranscriptImport, ApiError> {
     let grammar = crate::frame_grammar::demonstration_grammar(store, demonstration_id).await?;
     let (bytes, options) = (bytes.to_vec(), options.clone());
-    let plan = crate::blocking::off_runtime(move || plan(&bytes, &options, &grammar)).await?;
+    let plan = crate::http::blocking::off_runtime(move || plan(&bytes, &options, &grammar)).await?;
     // A few statements for the whole file: the write connection is held for moments.
     let mut tx = store.write(actor).await?;
     tx.create_utterances(demonstration_id, plan.utterances)

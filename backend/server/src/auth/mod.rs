@@ -16,7 +16,7 @@ pub mod password;
 pub mod policy;
 pub mod throttle;
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use crate::state::AppState;
 use axum::extract::{Request, State};
 use axum::http::{HeaderMap, StatusCode, header};

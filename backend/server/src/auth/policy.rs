@@ -9,7 +9,7 @@
 //! mode pass every rule.
 
 use super::{Principal, require_role};
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use crate::state::AppState;
 use axum::extract::{FromRequestParts, MatchedPath, RawPathParams, Request, State};
 use axum::http::{Method, StatusCode};

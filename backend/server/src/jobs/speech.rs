@@ -133,7 +133,7 @@ async fn propose(
     proposals: Vec<(i64, i64, String)>,
 ) -> Result<Vec<String>, JobError> {
     let id = ctx.job.demonstration_id.as_deref().unwrap_or_default();
-    let stale: Vec<_> = crate::listing::demonstration_utterances(&ctx.store, id)
+    let stale: Vec<_> = crate::http::listing::demonstration_utterances(&ctx.store, id)
         .await?
         .into_iter()
         .filter(|u| u.proposed && u.source == source)
@@ -197,7 +197,7 @@ async fn vocabulary(ctx: &JobContext, extra: &[String]) -> Result<Vec<String>, J
     let mut words: std::collections::BTreeSet<String> =
         extra.iter().map(|w| w.to_lowercase()).collect();
     if let Some(project) = &ctx.job.project_id {
-        for u in crate::listing::project_utterances(&ctx.store, project).await? {
+        for u in crate::http::listing::project_utterances(&ctx.store, project).await? {
             words.extend(
                 u.text
                     .split(|c: char| !c.is_alphabetic() && c != '\'')

@@ -2,8 +2,8 @@
 //! under `/demonstrations/{id}/…`, changed and deleted by their own id.
 
 use super::versioned;
-use crate::error::{ApiResult, Problem};
-use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
+use crate::http::error::{ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::{AlignmentPage, LabelPage, UtterancePage};
 use crate::state::AppState;
 use axum::Json;

@@ -2,8 +2,8 @@
 //! tokens, users (admins), and a project's members (owners change them).
 
 use crate::auth::{self, Principal, SESSION_SECONDS, password};
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::ApiJson;
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::ApiJson;
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{ConnectInfo, Path, State};
@@ -171,7 +171,10 @@ async fn me(principal: Option<axum::Extension<Principal>>) -> Json<Me> {
 pub struct NewToken {
     pub name: String,
     /// Days until the token is refused: 1-365, default 90.
-    #[serde(default, deserialize_with = "crate::extract::count_in::<_, 1, 365>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::http::extract::count_in::<_, 1, 365>"
+    )]
     #[schema(minimum = 1, maximum = 365)]
     pub expires_in_days: Option<u32>,
 }

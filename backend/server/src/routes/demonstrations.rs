@@ -1,8 +1,8 @@
 //! `/projects/{id}/demonstrations` and `/demonstrations/{id}`.
 
 use super::versioned;
-use crate::error::{ApiResult, Problem};
-use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
+use crate::http::error::{ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::DemonstrationPage;
 use crate::state::AppState;
 use axum::Json;

@@ -3,8 +3,8 @@
 //! it back, and answer it turn by turn (the logic is in `crate::dialogue`).
 
 use crate::dialogue::{self, DialogueView, TurnResult};
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{Actor, ApiJson, ApiQuery};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson, ApiQuery};
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
@@ -30,7 +30,10 @@ pub fn router() -> OpenApiRouter<AppState> {
 struct ByDemonstration {
     demonstration_id: String,
     /// At most this many, newest first (1-200, default 20).
-    #[serde(default, deserialize_with = "crate::extract::count_in::<_, 1, 200>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::http::extract::count_in::<_, 1, 200>"
+    )]
     #[param(minimum = 1, maximum = 200)]
     limit: Option<u32>,
     /// Parses by models of this kind: `aog` (default) or `scfg`.

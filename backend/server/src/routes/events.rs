@@ -1,7 +1,7 @@
 //! `/demonstrations/{id}/events`: the history of a demonstration.
 
-use crate::error::{ApiResult, Problem};
-use crate::extract::{ApiQuery, Paging};
+use crate::http::error::{ApiResult, Problem};
+use crate::http::extract::{ApiQuery, Paging};
 use crate::openapi::EventPage;
 use crate::state::AppState;
 use axum::Json;

@@ -5,9 +5,9 @@
 //! from disk: a project comes as one `.tar`, a demonstration as its file.
 
 use crate::bundle_io::{ImportFormat, ImportOptions, import_as};
-use crate::error::{ApiError, ApiResult, Problem};
 use crate::export::{self, Format, Options, Refused};
-use crate::extract::{Actor, ApiQuery};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, ApiQuery};
 use crate::state::AppState;
 use axum::Json;
 use axum::body::Body;

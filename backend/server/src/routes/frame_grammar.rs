@@ -1,9 +1,9 @@
 //! A project's frame grammar: read it, check a draft (for live errors in the
 //! editor), try a sentence, save it, and parse every utterance again with it.
 
-use crate::error::{ApiResult, Problem};
-use crate::extract::{Actor, ApiJson};
 use crate::frame_grammar::{frame_of, parse_grammar, project_grammar};
+use crate::http::error::{ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson};
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
@@ -137,7 +137,7 @@ async fn put_grammar(
     responses((status = 200, body = GrammarCheck)))]
 async fn check_grammar(ApiJson(body): ApiJson<GrammarText>) -> ApiResult<Json<GrammarCheck>> {
     let text = body.text.unwrap_or_default();
-    let parsed = crate::blocking::off_runtime(move || Ok(FrameGrammar::parse(&text))).await?;
+    let parsed = crate::http::blocking::off_runtime(move || Ok(FrameGrammar::parse(&text))).await?;
     Ok(Json(match parsed {
         Ok(g) => GrammarCheck {
             ok: true,
@@ -191,7 +191,7 @@ async fn apply_grammar(
     Actor(actor): Actor,
 ) -> ApiResult<Json<ApplyResult>> {
     let grammar = project_grammar(&app.store, &id).await?;
-    let all = crate::listing::project_utterances(&app.store, &id).await?;
+    let all = crate::http::listing::project_utterances(&app.store, &id).await?;
     let mut result = ApplyResult {
         utterances: all.len(),
         parsed: 0,

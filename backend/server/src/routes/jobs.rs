@@ -1,8 +1,8 @@
 //! Jobs: queue one (`POST /jobs` → 202), list, read, cancel, and watch one's
 //! progress as server-sent events (`GET /jobs/{id}/events`).
 
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{ApiJson, ApiQuery};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{ApiJson, ApiQuery};
 use crate::jobs::kinds;
 use crate::state::AppState;
 use axum::Json;
@@ -65,7 +65,10 @@ struct JobQuery {
     project_id: Option<String>,
     demonstration_id: Option<String>,
     /// At most this many, newest first (1-500, default 50).
-    #[serde(default, deserialize_with = "crate::extract::count_in::<_, 1, 500>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::http::extract::count_in::<_, 1, 500>"
+    )]
     #[param(minimum = 1, maximum = 500)]
     limit: Option<u32>,
 }

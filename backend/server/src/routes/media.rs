@@ -3,8 +3,8 @@
 //! browser's video element can seek.
 
 use super::versioned;
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{Actor, OptionalIfMatch};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, OptionalIfMatch};
 use crate::state::AppState;
 use axum::body::Body;
 use axum::extract::{Path, Request, State};
@@ -224,7 +224,7 @@ pub struct Peaks {
 async fn get_peaks(
     State(app): State<AppState>,
     Path((id, kind)): Path<(String, String)>,
-    crate::extract::ApiQuery(q): crate::extract::ApiQuery<PeaksQuery>,
+    crate::http::extract::ApiQuery(q): crate::http::extract::ApiQuery<PeaksQuery>,
 ) -> ApiResult<axum::Json<Peaks>> {
     let per_second = q
         .per_second
@@ -260,7 +260,7 @@ struct ThumbnailQuery {
 async fn get_thumbnail(
     State(app): State<AppState>,
     Path(id): Path<String>,
-    crate::extract::ApiQuery(q): crate::extract::ApiQuery<ThumbnailQuery>,
+    crate::http::extract::ApiQuery(q): crate::http::extract::ApiQuery<ThumbnailQuery>,
 ) -> ApiResult<Response> {
     let media = app.store.media(&id, MediaKind::Video).await?;
     let width = q.width.unwrap_or(96).clamp(16, 640);

@@ -19,7 +19,7 @@ mod taog;
 mod transcripts;
 mod undo;
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use crate::openapi::ApiDoc;
 use crate::state::AppState;
 use axum::Json;
@@ -65,7 +65,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
     let (router, mut doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .nest("/api/v1", v1)
         .split_for_parts();
-    crate::boundary::document(&mut doc);
+    crate::http::boundary::document(&mut doc);
     crate::openapi::document_request_errors(&mut doc);
     crate::openapi::problems_as_problem_json(&mut doc);
     let router = router

@@ -1,9 +1,9 @@
 //! Learned models: list a project's (newest first, without bodies) and read
 //! one, with, for an And-Or graph, its nodes and edges ready to draw.
 
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::Actor;
-use crate::extract::{ApiQuery, Paging};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::Actor;
+use crate::http::extract::{ApiQuery, Paging};
 use crate::learning::aog_of;
 use crate::openapi::ModelPage;
 use crate::state::AppState;

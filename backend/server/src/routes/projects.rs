@@ -2,8 +2,8 @@
 
 use super::versioned;
 use crate::auth::Principal;
-use crate::error::{ApiResult, Problem};
-use crate::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
+use crate::http::error::{ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson, ApiQuery, IfMatch, Paging};
 use crate::openapi::ProjectPage;
 use crate::state::AppState;
 use axum::Json;

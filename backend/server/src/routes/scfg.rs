@@ -4,8 +4,8 @@
 //! associated with each object. Recognition itself runs as the
 //! `recognise-actions` job; re-estimating a grammar as `estimate-scfg`.
 
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{Actor, ApiJson, ApiQuery};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson, ApiQuery};
 use crate::scfg_studio::{
     ACTION_TIER, Association, Confusion, SCFG_KIND, associations, confusion, save_grammar,
 };
@@ -80,7 +80,8 @@ fn summary(report: ScfgReport) -> ScfgCheck {
     responses((status = 200, body = ScfgCheck)))]
 async fn check_grammar(ApiJson(body): ApiJson<ScfgText>) -> ApiResult<Json<ScfgCheck>> {
     let report =
-        crate::blocking::off_runtime(move || Ok(summary(read(&body.text, body.normalise)))).await?;
+        crate::http::blocking::off_runtime(move || Ok(summary(read(&body.text, body.normalise))))
+            .await?;
     Ok(Json(report))
 }
 

@@ -1,8 +1,8 @@
 //! `/demonstrations/{id}/streams/{name}`: numeric streams, uploaded and read
 //! as CSV or JSON.
 
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{Actor, ApiQuery, OptionalIfMatch};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, ApiQuery, OptionalIfMatch};
 use crate::openapi::StreamData;
 use crate::state::AppState;
 use axum::Json;
@@ -51,9 +51,10 @@ async fn put_stream(
         .unwrap_or("")
         .to_ascii_lowercase();
     let parsed = if content_type.starts_with("text/csv") {
-        crate::blocking::off_runtime(move || parse_csv(&body).map_err(ApiError::from)).await?
+        crate::http::blocking::off_runtime(move || parse_csv(&body).map_err(ApiError::from)).await?
     } else if content_type.starts_with("application/json") {
-        crate::blocking::off_runtime(move || parse_json(&body).map_err(ApiError::from)).await?
+        crate::http::blocking::off_runtime(move || parse_json(&body).map_err(ApiError::from))
+            .await?
     } else {
         return Err(ApiError::new(
             StatusCode::UNSUPPORTED_MEDIA_TYPE,

@@ -3,9 +3,9 @@
 //! as T-AOG models. Segmentation and grammar learning run as the
 //! `segment-glove` and `learn-taog` jobs.
 
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{Actor, ApiJson, ApiQuery};
 use crate::grammar_cli::{CorpusError, corpus_from_text, parse_names};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, ApiJson, ApiQuery};
 use crate::state::AppState;
 use crate::taog_studio::{glove_view, jaog_to_scfg, read_recording, save_taog};
 use axum::Json;
@@ -89,7 +89,7 @@ async fn import_jaog(
     let (names, corpus, grammar_text, seed) = (body.names, body.corpus, body.grammar, body.seed);
     // Parsing and induction run off the async workers, and induction stops
     // when the request's time is up.
-    let (grammar, source, corpus) = crate::blocking::off_runtime(move || {
+    let (grammar, source, corpus) = crate::http::blocking::off_runtime(move || {
         let problem = |e: CorpusError| {
             let at = if e.in_names { "names" } else { "corpus" };
             ApiError::bad_request(format!("{at}:{}", e.message))

@@ -1,8 +1,8 @@
 //! `POST /demonstrations/{id}/transcripts`: import a WebVTT, SRT, ELAN or
 //! TextGrid file as utterances and label tiers (see [`crate::transcript_import`]).
 
-use crate::error::{ApiError, ApiResult, Problem};
-use crate::extract::{Actor, ApiQuery};
+use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::extract::{Actor, ApiQuery};
 use crate::state::AppState;
 use crate::transcript_import::{ImportOptions, TranscriptImport, import};
 use axum::Json;

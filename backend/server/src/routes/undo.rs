@@ -3,8 +3,8 @@
 //! they survive reloads. See `taskstudio_storage`'s `undo` module for the rules.
 
 use crate::auth::Principal;
-use crate::error::{ApiResult, Problem};
-use crate::extract::Actor;
+use crate::http::error::{ApiResult, Problem};
+use crate::http::extract::Actor;
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};

@@ -2,7 +2,7 @@
 //! text) runs on the blocking pool, so one slow or hostile input never
 //! stalls the async workers that answer everyone else.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 
 /// Runs `work` on the blocking pool; a panic inside it is a 500, not a
 /// dead worker.

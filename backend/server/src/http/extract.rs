@@ -1,7 +1,7 @@
 //! Request extractors that turn bad input into problem responses: JSON bodies
 //! with line/column/field errors, query strings, `If-Match`, the acting user.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use axum::extract::{FromRequest, FromRequestParts, Query, Request};
 use axum::http::request::Parts;
 use axum::http::{StatusCode, header};

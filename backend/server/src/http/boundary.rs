@@ -13,7 +13,7 @@
 //!   text/plain forms included; programs that send neither (curl, the CLI)
 //!   are not browsers and pass.
 
-use crate::error::ApiError;
+use crate::http::error::ApiError;
 use crate::state::AppState;
 use axum::extract::{Request, State};
 use axum::http::{HeaderMap, StatusCode, header};
