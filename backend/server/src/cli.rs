@@ -1,11 +1,12 @@
 //! The command line: `serve`, `import`, `export` (every format of
-//! [`crate::export`]), `stream import`, `simulate cloth`, `learn aog`, `model export`,
+//! [`crate::io::export`]), `stream import`, `simulate cloth`, `learn aog`, `model export`,
 //! `parse pcfg`, `migrate`. Every flag can
 //! also come from the environment (`TASKSTUDIO_ADDR`, `TASKSTUDIO_DATA_DIR`,
 //! `TASKSTUDIO_DATABASE_URL`, …).
 
+use crate::io::{bundle as bundle_io, sample};
 use crate::state::{AppState, ServerConfig};
-use crate::{app, bundle_io, commands, sample};
+use crate::{app, commands};
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -452,13 +453,13 @@ async fn run(command: Command) -> anyhow::Result<()> {
         } => {
             let db = open(&store).await?;
             refuse_open_network(&addr, db.has_users().await?).await?;
-            let (scratch, left) = crate::housekeeping::prepare_scratch(&store.data_dir)
+            let (scratch, left) = crate::io::housekeeping::prepare_scratch(&store.data_dir)
                 .context("preparing the scratch folder")?;
             if left > 0 {
                 tracing::info!("removed {left} scratch folder(s) a previous run left");
             }
-            crate::housekeeping::sweep(&db, &scratch).await?;
-            crate::housekeeping::spawn(db.clone(), scratch);
+            crate::io::housekeeping::sweep(&db, &scratch).await?;
+            crate::io::housekeeping::spawn(db.clone(), scratch);
             if !no_sample {
                 sample::load_if_first_start(&db)
                     .await
@@ -466,7 +467,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             }
             // Media stored by an older version has no probe yet.
             let probing = db.clone();
-            tokio::spawn(async move { crate::media_probe::probe_unprobed(&probing).await });
+            tokio::spawn(async move { crate::io::media_probe::probe_unprobed(&probing).await });
             if !web_dir.join("index.html").is_file() {
                 tracing::warn!("no UI at {} (build it with `make web`)", web_dir.display());
             }
@@ -535,7 +536,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
         } => {
             let bytes = std::fs::read(&file)
                 .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", file.display()))?;
-            let options = crate::transcript_import::ImportOptions {
+            let options = crate::io::transcript_import::ImportOptions {
                 format: taskstudio_datasets::transcripts::Format::from_name(&format)
                     .map_err(anyhow::Error::msg)?,
                 file_name: file.file_name().map(|n| n.to_string_lossy().into_owned()),
@@ -543,7 +544,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             };
             let db = open(&store).await?;
             let result =
-                crate::transcript_import::import(&db, "cli", &demonstration, &bytes, &options)
+                crate::io::transcript_import::import(&db, "cli", &demonstration, &bytes, &options)
                     .await;
             db.close().await;
             let r = result.map_err(|e| anyhow::anyhow!("{}: {}", file.display(), e.message()))?;
@@ -568,9 +569,10 @@ async fn run(command: Command) -> anyhow::Result<()> {
             subtask_tier,
             store,
         } => {
-            let format = crate::export::Format::from_name(&format).map_err(anyhow::Error::msg)?;
+            let format =
+                crate::io::export::Format::from_name(&format).map_err(anyhow::Error::msg)?;
             let db = open(&store).await?;
-            let options = crate::export::Options {
+            let options = crate::io::export::Options {
                 tier,
                 fps,
                 subtask_tier,
@@ -583,7 +585,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
                         bar.set_length(total as u64);
                         bar.set_position(done as u64);
                     };
-                    let report = crate::export::export_project(
+                    let report = crate::io::export::export_project(
                         &db, project, format, &options, &out, &progress,
                     )
                     .await;
@@ -594,7 +596,8 @@ async fn run(command: Command) -> anyhow::Result<()> {
                     let [one] = demonstration.as_slice() else {
                         anyhow::bail!("without --project, name exactly one --demonstration");
                     };
-                    crate::export::export_demonstration(&db, one, format, &options, &out).await?
+                    crate::io::export::export_demonstration(&db, one, format, &options, &out)
+                        .await?
                 }
             };
             println!(

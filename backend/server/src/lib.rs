@@ -33,28 +33,23 @@
 
 pub mod app;
 pub mod auth;
-pub mod bundle_io;
 pub mod cli;
 pub mod commands;
 pub mod dialogue;
-pub mod export;
 pub mod failpoint;
 pub mod frame_grammar;
 pub mod grammar_cli;
-pub mod housekeeping;
 pub mod http;
+pub mod io;
 pub mod job_cli;
 pub mod jobs;
 pub mod learning;
-pub mod media_probe;
 pub mod openapi;
 pub mod routes;
-pub mod sample;
 pub mod scfg;
 pub mod scfg_studio;
 pub mod state;
 pub mod taog_studio;
-pub mod transcript_import;
 pub mod user_cli;
 
 pub use state::{AppState, ServerConfig};

@@ -5,7 +5,7 @@ mod common;
 
 use serde_json::{Value, json};
 use std::collections::HashMap;
-use taskstudio::bundle_io;
+use taskstudio::io::bundle as bundle_io;
 use taskstudio_datasets::bundle::{self, MANIFEST, Manifest};
 use taskstudio_storage::Store;
 

@@ -188,11 +188,11 @@ async fn generated_projects_survive_bundle_export_and_import() {
     for seed in 0..6 {
         let dir = tempfile::tempdir().unwrap();
         let written = generated_bundle(&dir.path().join("in"), seed, 4);
-        let report = taskstudio::bundle_io::import(&s.state.store, &dir.path().join("in"), "test")
+        let report = taskstudio::io::bundle::import(&s.state.store, &dir.path().join("in"), "test")
             .await
             .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
         let out = dir.path().join("out");
-        taskstudio::bundle_io::export(&s.state.store, &report.project.id, &out)
+        taskstudio::io::bundle::export(&s.state.store, &report.project.id, &out)
             .await
             .unwrap();
         let back = bundle::read(&out).unwrap();

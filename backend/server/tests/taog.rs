@@ -17,7 +17,7 @@ async fn glove_project(s: &TestServer, per_bottle: usize) -> String {
         ..Default::default()
     };
     write_bundle(&bundle, &simulate(&config, 2018)).unwrap();
-    taskstudio::bundle_io::import(&s.state.store, &bundle, "test")
+    taskstudio::io::bundle::import(&s.state.store, &bundle, "test")
         .await
         .unwrap()
         .project

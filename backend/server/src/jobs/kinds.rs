@@ -171,10 +171,10 @@ async fn compute_peaks(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         if !has_audio {
             continue;
         }
-        let peaks = crate::media_probe::peaks(
+        let peaks = crate::io::media_probe::peaks(
             &ctx.store,
             &m.sha256,
-            crate::media_probe::EDITOR_PEAKS_PER_SECOND,
+            crate::io::media_probe::EDITOR_PEAKS_PER_SECOND,
         )
         .await
         .map_err(|e| JobError::Failed(e.message()))?;

@@ -11,7 +11,7 @@
 
 use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
-use crate::export::project_demonstrations;
+use crate::io::export::project_demonstrations;
 use crate::scfg::DETECTORS_STREAM;
 use crate::scfg_studio::{SCFG_KIND, detector_rows, grammar_model, recognise};
 use serde::Deserialize;

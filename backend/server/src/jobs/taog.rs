@@ -20,7 +20,7 @@
 
 use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
-use crate::export::project_demonstrations;
+use crate::io::export::project_demonstrations;
 use crate::taog_studio::{
     EVENTS_TIER, REFINED_TIER, Recording, TRUTH_TIER, read_recording, replace_tier, save_taog,
     tier_labels, window_classes,

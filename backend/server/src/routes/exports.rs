@@ -4,10 +4,10 @@
 //! scratch folder (one demonstration in memory at a time) and streamed back
 //! from disk: a project comes as one `.tar`, a demonstration as its file.
 
-use crate::bundle_io::{ImportFormat, ImportOptions, import_as};
-use crate::export::{self, Format, Options, Refused};
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiQuery};
+use crate::io::bundle::{ImportFormat, ImportOptions, import_as};
+use crate::io::export::{self, Format, Options, Refused};
 use crate::state::AppState;
 use axum::Json;
 use axum::body::Body;

@@ -137,7 +137,7 @@ async fn put_media(
     // Checked before it is stored: a file ffprobe cannot read as this slot's
     // kind never gets a hash name (the probe also gives the editor the frame
     // rate and duration at once).
-    let probe = crate::media_probe::check_staged(&mut writer, kind).await?;
+    let probe = crate::io::media_probe::check_staged(&mut writer, kind).await?;
     let blob = writer.finish().await?;
     let mut tx = app.store.write(&actor).await?;
     let d = tx
@@ -145,7 +145,7 @@ async fn put_media(
         .await?;
     tx.commit().await?;
     if let Some(probe) = &probe {
-        crate::media_probe::store_probe(&app.store, &blob.sha256, probe).await;
+        crate::io::media_probe::store_probe(&app.store, &blob.sha256, probe).await;
     }
     // The waveform is decoded in the background.
     let d = app.store.demonstration(&d.id).await?;
@@ -228,10 +228,10 @@ async fn get_peaks(
 ) -> ApiResult<axum::Json<Peaks>> {
     let per_second = q
         .per_second
-        .unwrap_or(crate::media_probe::EDITOR_PEAKS_PER_SECOND)
+        .unwrap_or(crate::io::media_probe::EDITOR_PEAKS_PER_SECOND)
         .clamp(1, 1000);
     let media = app.store.media(&id, media_kind(&kind)?).await?;
-    let peaks = crate::media_probe::peaks(&app.store, &media.sha256, per_second).await?;
+    let peaks = crate::io::media_probe::peaks(&app.store, &media.sha256, per_second).await?;
     let duration_ms = media
         .probe
         .and_then(|p| p.duration_ms)
@@ -265,7 +265,7 @@ async fn get_thumbnail(
     let media = app.store.media(&id, MediaKind::Video).await?;
     let width = q.width.unwrap_or(96).clamp(16, 640);
     let jpeg =
-        crate::media_probe::thumbnail(&app.store, &media.sha256, q.t_ms.max(0), width).await?;
+        crate::io::media_probe::thumbnail(&app.store, &media.sha256, q.t_ms.max(0), width).await?;
     Ok((
         [
             (header::CONTENT_TYPE, "image/jpeg"),

@@ -1,10 +1,10 @@
 //! `POST /demonstrations/{id}/transcripts`: import a WebVTT, SRT, ELAN or
-//! TextGrid file as utterances and label tiers (see [`crate::transcript_import`]).
+//! TextGrid file as utterances and label tiers (see [`crate::io::transcript_import`]).
 
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiQuery};
+use crate::io::transcript_import::{ImportOptions, TranscriptImport, import};
 use crate::state::AppState;
-use crate::transcript_import::{ImportOptions, TranscriptImport, import};
 use axum::Json;
 use axum::body::Bytes;
 use axum::extract::{Path, State};

@@ -197,7 +197,7 @@ impl TestServer {
         let dir = tempfile::tempdir().unwrap();
         let bundle = dir.path().join("sample");
         taskstudio_datasets::sample::write_bundle(&bundle, None).unwrap();
-        let report = taskstudio::bundle_io::import(&self.state.store, &bundle, "test")
+        let report = taskstudio::io::bundle::import(&self.state.store, &bundle, "test")
             .await
             .unwrap();
         report.project.id

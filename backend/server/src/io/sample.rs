@@ -4,7 +4,7 @@
 //! demonstrations at once. "First start" means an empty history: once anything
 //! has been recorded, deleting the sample does not bring it back.
 
-use crate::bundle_io;
+use crate::io::bundle as bundle_io;
 use std::path::{Path, PathBuf};
 use taskstudio_storage::Store;
 

@@ -1,6 +1,6 @@
 //! Exporting a project, or one demonstration, in the formats of
 //! [`taskstudio_datasets::export`] (and the native bundle of
-//! [`crate::bundle_io`]). Reads one demonstration at a time from the store
+//! [`crate::io::bundle`]). Reads one demonstration at a time from the store
 //! into a [`DemoRecord`] and hands it to the format's writer off the async
 //! runtime, so an export's memory does not grow with the project. Used by
 //! the CLI (`taskstudio export`, no server needed) and by the API.
@@ -712,7 +712,7 @@ pub async fn export_project(
     let only = options.demonstrations.as_deref();
     if format == Format::Bundle {
         // The bundle writer lists (and checks) the selection itself.
-        let manifest = crate::bundle_io::export_selection(store, project_id, only, out).await?;
+        let manifest = crate::io::bundle::export_selection(store, project_id, only, out).await?;
         return Ok(Report {
             demonstrations: manifest.demonstrations,
             files: vec![out.display().to_string()],

@@ -92,9 +92,9 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
                     },
                 });
             }
-            match crate::media_probe::check_staged(&mut staged, kind).await {
+            match crate::io::media_probe::check_staged(&mut staged, kind).await {
                 Ok(_) => {}
-                Err(crate::media_probe::MediaCheck::NotMedia(why)) => {
+                Err(crate::io::media_probe::MediaCheck::NotMedia(why)) => {
                     return Err(ImportError::Rejected {
                         location: format!("{at}.path"),
                         problem: StorageError::Invalid {
@@ -103,7 +103,7 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
                         },
                     });
                 }
-                Err(crate::media_probe::MediaCheck::Failed(e)) => {
+                Err(crate::io::media_probe::MediaCheck::Failed(e)) => {
                     return Err(ImportError::Other(anyhow::anyhow!(e)));
                 }
             }
@@ -212,7 +212,7 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
     }
     failpoint::hit("import.before_commit").await;
     tx.commit().await?;
-    crate::media_probe::probe_unprobed(store).await;
+    crate::io::media_probe::probe_unprobed(store).await;
     Ok(ImportReport {
         project: store.project(&project.id).await?,
         demonstrations: m.demonstrations.len(),
@@ -272,7 +272,7 @@ pub async fn export_selection(
     let mut writer =
         BundleWriter::create(&root).with_context(|| format!("cannot write {}", root.display()))?;
     let project = store.project(project_id).await?;
-    let demonstrations = crate::export::project_demonstrations(store, project_id, only).await?;
+    let demonstrations = crate::io::export::project_demonstrations(store, project_id, only).await?;
     for (d, listed) in demonstrations.iter().enumerate() {
         // One demonstration in memory at a time, whatever the project's size.
         let demo = &store.demonstration(&listed.id).await?;
