@@ -38,10 +38,8 @@ pub mod commands;
 pub mod dialogue;
 pub mod failpoint;
 pub mod frame_grammar;
-pub mod grammar_cli;
 pub mod http;
 pub mod io;
-pub mod job_cli;
 pub mod jobs;
 pub mod learning;
 pub mod openapi;
@@ -50,7 +48,6 @@ pub mod scfg;
 pub mod scfg_studio;
 pub mod state;
 pub mod taog_studio;
-pub mod user_cli;
 
 pub use state::{AppState, ServerConfig};
 

@@ -3,7 +3,7 @@
 //! as T-AOG models. Segmentation and grammar learning run as the
 //! `segment-glove` and `learn-taog` jobs.
 
-use crate::grammar_cli::{CorpusError, corpus_from_text, parse_names};
+use crate::cli::grammar::{CorpusError, corpus_from_text, parse_names};
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiJson, ApiQuery};
 use crate::state::AppState;

@@ -4,6 +4,10 @@
 //! also come from the environment (`TASKSTUDIO_ADDR`, `TASKSTUDIO_DATA_DIR`,
 //! `TASKSTUDIO_DATABASE_URL`, …).
 
+pub mod grammar;
+pub mod job;
+pub mod user;
+
 use crate::io::{bundle as bundle_io, sample};
 use crate::state::{AppState, ServerConfig};
 use crate::{app, commands};
@@ -159,7 +163,7 @@ enum Command {
     /// Grammars as files: score one on a corpus, check an action grammar.
     Grammar {
         #[command(subcommand)]
-        what: crate::grammar_cli::GrammarCommand,
+        what: crate::cli::grammar::GrammarCommand,
     },
     /// Parse input with a grammar.
     Parse {
@@ -169,7 +173,7 @@ enum Command {
     /// Queue a job on a running server and follow it with a progress bar.
     Job {
         #[command(subcommand)]
-        what: crate::job_cli::JobCommand,
+        what: crate::cli::job::JobCommand,
         /// The server's address.
         #[arg(
             long,
@@ -198,7 +202,7 @@ enum Command {
     /// Manage the accounts of a data directory.
     User {
         #[command(subcommand)]
-        what: crate::user_cli::UserCommand,
+        what: crate::cli::user::UserCommand,
         #[command(flatten)]
         store: StoreArgs,
     },
@@ -629,13 +633,13 @@ async fn run(command: Command) -> anyhow::Result<()> {
             commands::export_model(what, db.as_ref()).await
         }
         Command::Parse { what } => commands::parse(what),
-        Command::Grammar { what } => crate::grammar_cli::run(what),
+        Command::Grammar { what } => crate::cli::grammar::run(what),
         Command::Job {
             what,
             server,
             actor,
             token,
-        } => crate::job_cli::run(what, &server, &actor, token.as_deref()).await,
+        } => crate::cli::job::run(what, &server, &actor, token.as_deref()).await,
         Command::Stream {
             what:
                 StreamCommand::Import {
@@ -838,7 +842,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::User { what, store } => {
             let db = open(&store).await?;
-            let done = crate::user_cli::run(&db, what).await;
+            let done = crate::cli::user::run(&db, what).await;
             db.close().await;
             done
         }
