@@ -1,53 +1,40 @@
 //! The taskstudio server: the HTTP API (axum), the CLI, and the glue between
-//! storage, datasets and the learners.
+//! storage, datasets and the learners. `docs/architecture.md` is the map.
 //!
-//! - [`app`]: the router (API under `/api/v1`, `/healthz`, the OpenAPI document,
-//!   the built UI) and graceful serving; [`boundary`]: the Host and Origin
-//!   checks every request passes first (DNS rebinding, other sites' pages);
-//!   [`auth`]: accounts, sessions and tokens, and each route's role.
-//! - [`routes`]: one module per resource; handlers extract, call storage, map.
-//! - [`error`]: the one error type, rendered as `application/problem+json`.
-//! - [`extract`]: JSON, query, `If-Match` and actor extractors.
-//! - [`bundle_io`]: bundle import and export; [`export`]: exports in other
-//!   tools' formats (LeRobot, EAF, TextGrid, WebVTT, SRT, Rerun, CSV/JSONL);
-//!   [`sample`]: the first-start samples (cloth, box study, glove).
-//! - [`housekeeping`]: the sweeps of unfinished uploads, unreferenced blobs
-//!   and stale scratch folders.
-//! - [`jobs`]: the job queue's workers, their settings' ranges and budgets, and the kinds of job (speech, learning,
-//!   parsing, cross-validation, action recognition and EM, glove segmentation
-//!   and T-AOG learning); [`transcript_import`]: transcripts into a demonstration.
-//! - [`scfg`], [`scfg_studio`]: action grammars (read, check, parse detector
-//!   streams) and what the studio keeps of them (grammar models,
-//!   recognitions, the confusion matrix, object associations).
-//! - [`taog_studio`]: glove recordings from their streams, the glove view,
-//!   label tiers, T-AOG models as And-Or graphs, jAOG import.
-//! - [`grammar_cli`]: `taskstudio grammar score | check` on files.
-//! - [`learning`]: demonstrations → the learners' inputs; [`commands`]: the
-//!   learning commands; [`dialogue`]: correction dialogues (parse under the
-//!   teacher's corrections, read an answer, store its labels, reply).
-//! - `taskstudio bench` runs the paper benchmarks of the `taskstudio-bench`
-//!   crate (`backend/bench`).
-//! - [`cli`]: `taskstudio serve | import | export | transcript | stream | learn | model | grammar | parse | job | simulate | bench | migrate`;
-//!   [`job_cli`]: `job run | watch | cancel` against a running server;
-//!   [`user_cli`]: `user add | list | remove | passwd`.
+//! Shared layers:
+//! - [`app`]: the router (API under `/api/v1`, `/healthz`, the OpenAPI
+//!   document, the built UI) and graceful serving; [`state`]: its state and
+//!   configuration; [`openapi`]: the API document.
+//! - [`http`]: the error type (problem+json), extractors, whole-list reads,
+//!   blocking work, and the Host/Origin boundary every request passes first.
+//! - [`auth`]: accounts, sessions and tokens, and each route's role.
+//! - [`routes`]: the resources every method shares (projects,
+//!   demonstrations, annotations, media, streams, exports, jobs, models, …).
+//! - [`jobs`]: the job queue's workers, budgets and settings' ranges, the
+//!   registry of job kinds, and the jobs no method owns (speech, peaks).
+//! - [`io`]: bundles, other tools' formats, the samples, media probing,
+//!   transcript import, housekeeping.
+//! - [`cli`]: `taskstudio serve | import | export | transcript | stream |
+//!   learn | model | grammar | parse | job | simulate | bench | user | migrate`
+//!   (`bench` runs the `taskstudio-bench` crate's paper benchmarks).
+//! - [`frame_grammar`]: a project's verb-frame grammar; [`failpoint`]: crash-test hooks.
+//!
+//! The methods, one folder each ([`methods`]): `aog` (And-Or graphs and the
+//! correction dialogue), `scfg` (stochastic action grammars), `taog`
+//! (temporal And-Or graphs from glove data).
 
 pub mod app;
 pub mod auth;
 pub mod cli;
-pub mod commands;
-pub mod dialogue;
 pub mod failpoint;
 pub mod frame_grammar;
 pub mod http;
 pub mod io;
 pub mod jobs;
-pub mod learning;
+pub mod methods;
 pub mod openapi;
 pub mod routes;
-pub mod scfg;
-pub mod scfg_studio;
 pub mod state;
-pub mod taog_studio;
 
 pub use state::{AppState, ServerConfig};
 

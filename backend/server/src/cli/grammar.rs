@@ -68,7 +68,7 @@ pub fn load_grammar(path: &Path, format: GrammarFormat) -> anyhow::Result<Scfg> 
             .to_scfg(&|p| p.to_string()),
         GrammarFormat::Pcfg => Scfg::from_pcfg(&Pcfg::parse(&text).with_context(at)?),
         GrammarFormat::Scfg => {
-            crate::scfg::read_grammar(&text, false)
+            crate::methods::scfg::grammar::read_grammar(&text, false)
                 .map_err(|e| anyhow::anyhow!("{}:\n{e}", at()))?
                 .0
         }

@@ -8,9 +8,10 @@ pub mod grammar;
 pub mod job;
 pub mod user;
 
+use crate::app;
 use crate::io::{bundle as bundle_io, sample};
+use crate::methods::aog::cli as commands;
 use crate::state::{AppState, ServerConfig};
-use crate::{app, commands};
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;

@@ -288,7 +288,7 @@ async fn parse_model(store: &Store, demonstration_id: &str) -> Option<rrd::Graph
         .into_iter()
         .next()?;
     let model = store.model(&parse.model_id).await.ok()?;
-    let aog = crate::learning::aog_of(&model).ok()?;
+    let aog = crate::methods::aog::learning::aog_of(&model).ok()?;
     let view = crate::routes::models::graph_view(&aog);
     Some(rrd::GraphSpec {
         nodes: view

@@ -57,7 +57,7 @@ async fn load_boxes(store: &Store, scratch: &Path) -> anyhow::Result<String> {
         taskstudio_datasets::boxes::write_bundle(dir, BOX_CLIPS, BOX_SEED, ffmpeg.as_deref())
     })
     .await?;
-    crate::scfg_studio::save_grammar(
+    crate::methods::scfg::studio::save_grammar(
         store,
         "sample",
         &report.project.id,

@@ -32,7 +32,10 @@
 //! A new run of a speech job replaces the proposals its previous run left
 //! that no teacher has accepted yet.
 
-use super::{JobContext, JobError, JobSuccess, learn, parse, recognise, speech, taog};
+use super::{JobContext, JobError, JobSuccess, speech};
+use crate::methods::aog::{learn_jobs as learn, parse_job as parse};
+use crate::methods::scfg::jobs as recognise;
+use crate::methods::taog::jobs as taog;
 
 /// (kind, what it does) of every kind.
 pub const KINDS: [(&str, &str); 10] = [

@@ -12,12 +12,8 @@
 //! The kinds of job, and what each does, are in [`kinds`].
 
 pub mod kinds;
-mod learn;
-mod parse;
-mod recognise;
 pub mod settings;
 mod speech;
-mod taog;
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -5,7 +5,6 @@
 mod annotations;
 mod auth;
 mod demonstrations;
-mod dialogues;
 mod events;
 mod exports;
 mod frame_grammar;
@@ -13,9 +12,7 @@ mod jobs;
 mod media;
 pub(crate) mod models;
 mod projects;
-mod scfg;
 mod streams;
-mod taog;
 mod transcripts;
 mod undo;
 
@@ -45,9 +42,9 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(undo::router())
         .merge(frame_grammar::router())
         .merge(models::router())
-        .merge(dialogues::router())
-        .merge(scfg::router())
-        .merge(taog::router())
+        .merge(crate::methods::aog::routes::router())
+        .merge(crate::methods::scfg::routes::router())
+        .merge(crate::methods::taog::routes::router())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))

@@ -4,10 +4,10 @@
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::Actor;
 use crate::http::extract::{ApiQuery, Paging};
-use crate::learning::aog_of;
+use crate::methods::aog::learning::aog_of;
+use crate::methods::taog::studio::{TAOG_KIND, grammar_graph, taog_corpus, taog_grammar};
 use crate::openapi::ModelPage;
 use crate::state::AppState;
-use crate::taog_studio::{TAOG_KIND, grammar_graph, taog_corpus, taog_grammar};
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::{StatusCode, header};

@@ -6,7 +6,7 @@
 //! object's colour ("the blue object goes into the box gently — PLACE").
 
 use crate::http::error::ApiError;
-use crate::scfg::{DETECTORS_STREAM, describe, prefix_by_action, weights};
+use crate::methods::scfg::grammar::{DETECTORS_STREAM, describe, prefix_by_action, weights};
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;

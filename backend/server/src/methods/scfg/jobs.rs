@@ -9,11 +9,11 @@
 //! `model_id`, optional `iterations`, `demonstration_ids`), stored as the
 //! grammar's next version.
 
-use super::settings::{self, Settings, range};
-use super::{JobContext, JobError, JobSuccess};
 use crate::io::export::project_demonstrations;
-use crate::scfg::DETECTORS_STREAM;
-use crate::scfg_studio::{SCFG_KIND, detector_rows, grammar_model, recognise};
+use crate::jobs::settings::{self, Settings, range};
+use crate::jobs::{JobContext, JobError, JobSuccess};
+use crate::methods::scfg::grammar::DETECTORS_STREAM;
+use crate::methods::scfg::studio::{SCFG_KIND, detector_rows, grammar_model, recognise};
 use serde::Deserialize;
 use std::sync::Arc;
 use taskstudio_learn::parse::{EarleyGrammar, EmConfig, Observations, RecognitionConfig, estimate};
@@ -34,7 +34,7 @@ impl Settings for RecogniseConfig {
     }
 }
 
-pub(super) fn check_recognise(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check_recognise(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<RecogniseConfig>(config).map(drop)
 }
 
@@ -133,7 +133,7 @@ impl Settings for EstimateConfig {
     }
 }
 
-pub(super) fn check_estimate(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check_estimate(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<EstimateConfig>(config).map(drop)
 }
 

@@ -10,7 +10,7 @@
 //! `taskstudio_learn::dialogue`.
 
 use crate::http::error::ApiError;
-use crate::learning::{ParseInput as Context, describe_parse, parse_input as load};
+use crate::methods::aog::learning::{ParseInput as Context, describe_parse, parse_input as load};
 use serde::{Deserialize, Serialize};
 use taskstudio_learn::dialogue::{
     self, Correction, Granularity, Outcome, Question, Reading, narrate,

@@ -6,7 +6,7 @@
 
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiJson, ApiQuery};
-use crate::scfg_studio::{
+use crate::methods::scfg::studio::{
     ACTION_TIER, Association, Confusion, SCFG_KIND, associations, confusion, save_grammar,
 };
 use crate::state::AppState;

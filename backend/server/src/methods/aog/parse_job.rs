@@ -2,9 +2,9 @@
 //! `model_id`, optional `k` and `temperature`); the parse is stored and the
 //! job's result names it (`parse_id`).
 
-use super::settings::{self, Settings, range};
-use super::{JobContext, JobError, JobSuccess};
-use crate::learning::{ParseInput, describe_parse, parse_input};
+use crate::jobs::settings::{self, Settings, range};
+use crate::jobs::{JobContext, JobError, JobSuccess};
+use crate::methods::aog::learning::{ParseInput, describe_parse, parse_input};
 use serde::Deserialize;
 use taskstudio_learn::parse::{Lattice, ParseConfig, parse};
 
@@ -23,7 +23,7 @@ impl Settings for ParseJobConfig {
     }
 }
 
-pub(super) fn check(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<ParseJobConfig>(config).map(drop)
 }
 

@@ -1,9 +1,9 @@
 //! `learn-aog`: an And-Or graph learned from a project's demonstrations (or a
 //! selection of them), stored as the project's next immutable `aog` model.
 
-use super::settings::{self, Settings, range};
-use super::{JobContext, JobError, JobSuccess};
-use crate::learning::{LearnInput, learn_aog, store_aog_model};
+use crate::jobs::settings::{self, Settings, range};
+use crate::jobs::{JobContext, JobError, JobSuccess};
+use crate::methods::aog::learning::{LearnInput, learn_aog, store_aog_model};
 use serde::Deserialize;
 use taskstudio_learn::aog::{AogConfig, InductionConfig, SimilarityConfig, SimilarityKind};
 
@@ -67,7 +67,7 @@ impl Settings for LearnConfig {
     }
 }
 
-pub(super) fn check(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<LearnConfig>(config).map(drop)
 }
 

@@ -18,10 +18,10 @@
 //! the result reports frame-wise accuracy with labels matched to
 //! primitives one-to-one, as Table I does.
 
-use super::settings::{self, Settings, range};
-use super::{JobContext, JobError, JobSuccess};
 use crate::io::export::project_demonstrations;
-use crate::taog_studio::{
+use crate::jobs::settings::{self, Settings, range};
+use crate::jobs::{JobContext, JobError, JobSuccess};
+use crate::methods::taog::studio::{
     EVENTS_TIER, REFINED_TIER, Recording, TRUTH_TIER, read_recording, replace_tier, save_taog,
     tier_labels, window_classes,
 };
@@ -53,11 +53,11 @@ fn check_common(features: Option<&str>, rate_hz: Option<f64>) -> Result<(), Stri
     range("rate_hz", rate_hz, 0.5, 100.0)
 }
 
-pub(super) fn check_segment(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check_segment(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<SegmentConfig>(config).map(drop)
 }
 
-pub(super) fn check_learn(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check_learn(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<LearnConfig>(config).map(drop)
 }
 

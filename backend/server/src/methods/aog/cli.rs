@@ -1,7 +1,7 @@
 //! The learning commands of the CLI: `learn aog`, `model export`, `parse pcfg`,
 //! `parse aog` and `parse scfg`.
 
-use crate::learning::{LearnInput, learn_aog};
+use crate::methods::aog::learning::{LearnInput, learn_aog};
 use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -102,7 +102,7 @@ pub enum ParseCommand {
     /// Parse detector probabilities (or a token string) with a stochastic
     /// action grammar (Earley–Stolcke) and print the action, the terminal
     /// path, the Viterbi and inside log probabilities and the tree.
-    Scfg(crate::scfg::ParseScfg),
+    Scfg(crate::methods::scfg::grammar::ParseScfg),
     /// Parse a demonstration of a bundle with a learned AoG (§5.3) and print
     /// the tree (node ids, state and time spans, labels, confidence) and the
     /// primitive and complex label sequences as JSON.
@@ -167,9 +167,10 @@ pub async fn learn(cmd: LearnCommand, store: Option<&Store>) -> anyhow::Result<(
     }
     if let (Some(project), Some(store)) = (&a.project, store) {
         let config = serde_json::json!({"similarity": similarity, "aog": config});
-        let m =
-            crate::learning::store_aog_model(store, "cli", project, &training, config, &g, None)
-                .await?;
+        let m = crate::methods::aog::learning::store_aog_model(
+            store, "cli", project, &training, config, &g, None,
+        )
+        .await?;
         println!("stored model {} (aog v{})", m.id, m.version);
     } else if a.out.is_none() {
         bail!("nothing kept the model: give --out (or learn from --project)");
@@ -221,7 +222,7 @@ pub fn parse(cmd: ParseCommand) -> anyhow::Result<()> {
             demonstration,
             k,
         } => return parse_aog(&model, &bundle, demonstration.as_deref(), k),
-        ParseCommand::Scfg(args) => return crate::scfg::run_cli(&args),
+        ParseCommand::Scfg(args) => return crate::methods::scfg::grammar::run_cli(&args),
     };
     let text = std::fs::read_to_string(&grammar)
         .with_context(|| format!("cannot read {}", grammar.display()))?;
@@ -271,14 +272,14 @@ fn parse_aog(
         .position(|s| s.name == "states")
         .with_context(|| format!("demonstration {:?} has no `states` stream", demo.name))?;
     let samples = &b.streams[d][s].samples;
-    let states = crate::learning::rows(samples);
+    let states = crate::methods::aog::learning::rows(samples);
     let config = ParseConfig {
         k,
         ..ParseConfig::default()
     };
     let lattice = Lattice::from_states(&g.states, &states, k, config.temperature);
     let result = taskstudio_learn::parse::parse(&g, &lattice, &config);
-    let report = crate::learning::describe_parse(&g, &result, &samples.t_ms);
+    let report = crate::methods::aog::learning::describe_parse(&g, &result, &samples.t_ms);
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
 }

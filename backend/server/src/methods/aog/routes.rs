@@ -1,10 +1,10 @@
 //! Parses and correction dialogues: read a demonstration's parses (made by
 //! `parse` jobs); start a dialogue about a demonstration and a model, read
-//! it back, and answer it turn by turn (the logic is in `crate::dialogue`).
+//! it back, and answer it turn by turn (the logic is in `crate::methods::aog::dialogue`).
 
-use crate::dialogue::{self, DialogueView, TurnResult};
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiJson, ApiQuery};
+use crate::methods::aog::dialogue::{self, DialogueView, TurnResult};
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
