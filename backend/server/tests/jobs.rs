@@ -385,3 +385,84 @@ async fn a_full_queue_refuses_more_jobs() {
         taskstudio::jobs::settings::MAX_QUEUED
     );
 }
+
+/// Every job kind's settings are checked at the door: a mistyped value, an
+/// unknown setting and a value out of its range each answer 400 with the
+/// setting named in the detail, and no job is stored.
+#[tokio::test]
+async fn every_kind_refuses_bad_settings_at_the_door() {
+    let s = TestServer::start_without_workers().await;
+    let (pid, did) = s.project_with_demonstration().await;
+    // (kind, runs on a project?, a setting, a value out of its range)
+    let kinds: [(&str, bool, &str, Value); 10] = [
+        ("detect-speech", false, "margin_db", json!(61.0)),
+        ("recognise-speech", false, "padding_ms", json!(20_000)),
+        ("compute-peaks", false, "", json!(null)),
+        ("learn-aog", true, "lambda", json!(7)),
+        ("parse", false, "k", json!(51)),
+        ("cross-validate", true, "folds", json!(1)),
+        (
+            "recognise-actions",
+            false,
+            "min_logprob_per_step",
+            json!(1.0),
+        ),
+        ("estimate-scfg", true, "iterations", json!(201)),
+        ("segment-glove", true, "k", json!(13)),
+        ("learn-taog", true, "restarts", json!(51)),
+    ];
+    for (kind, on_project, setting, out_of_range) in kinds {
+        let mut bad: Vec<(serde_json::Map<String, Value>, String)> = vec![(
+            json!({"no_such_setting": 1}).as_object().unwrap().clone(),
+            "config.no_such_setting: unknown field".to_string(),
+        )];
+        if !setting.is_empty() {
+            bad.push((
+                json!({ setting: "many" }).as_object().unwrap().clone(),
+                format!("config.{setting}: invalid type"),
+            ));
+            bad.push((
+                json!({ setting: out_of_range })
+                    .as_object()
+                    .unwrap()
+                    .clone(),
+                format!("config.{setting} must be between"),
+            ));
+        }
+        for (config, says) in bad {
+            let mut config = config;
+            if matches!(kind, "parse" | "recognise-actions" | "estimate-scfg") {
+                // Their one required setting, so the bad one is what is refused.
+                config.insert("model_id".into(), json!("some-model"));
+            }
+            let mut body = json!({"kind": kind, "config": config});
+            if on_project {
+                body["project_id"] = json!(pid);
+            } else {
+                body["demonstration_id"] = json!(did);
+            }
+            let r = s.post("/api/v1/jobs", body).await;
+            assert_eq!(r.status, 400, "{kind} {config:?}: {}", r.text());
+            let detail = r.json()["detail"].as_str().unwrap().to_string();
+            assert!(detail.starts_with(&says), "{kind}: {detail}");
+            assert_eq!(r.json()["field"], "config", "{kind}");
+        }
+    }
+    let missing = s
+        .post(
+            "/api/v1/jobs",
+            json!({"kind": "parse", "demonstration_id": did, "config": {}}),
+        )
+        .await;
+    assert_eq!(missing.status, 400);
+    assert!(
+        missing.json()["detail"]
+            .as_str()
+            .unwrap()
+            .starts_with("config.model_id: missing field"),
+        "{}",
+        missing.text()
+    );
+    let listed = s.get("/api/v1/jobs").await.json();
+    assert_eq!(listed["items"], json!([]), "no job was stored");
+}

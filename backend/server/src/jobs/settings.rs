@@ -32,7 +32,24 @@ pub(crate) fn read<T: Settings>(config: &serde_json::Value) -> Result<T, String>
         serde_json::Value::Null => serde_json::json!({}),
         v => v.clone(),
     };
-    let settings: T = serde_json::from_value(value).map_err(|e| format!("bad job config: {e}"))?;
+    let settings: T = serde_path_to_error::deserialize(value).map_err(|e| {
+        let inner = e.inner().to_string();
+        let path = e.path().to_string();
+        // Name the setting: the path to a mistyped value, the name of an unknown one.
+        let named = inner
+            .strip_prefix("unknown field `")
+            .or_else(|| inner.strip_prefix("missing field `"));
+        let field = match named {
+            Some(rest) => rest.split('`').next().unwrap_or_default().to_string(),
+            None if path != "." => path,
+            None => String::new(),
+        };
+        if field.is_empty() {
+            format!("bad job config: {inner}")
+        } else {
+            format!("config.{field}: {inner}")
+        }
+    })?;
     settings.check()?;
     Ok(settings)
 }
@@ -91,7 +108,10 @@ mod tests {
         let e = read::<Example>(&serde_json::json!({"lambda": -0.5})).unwrap_err();
         assert!(e.starts_with("config.lambda"), "{e}");
         let e = read::<Example>(&serde_json::json!({"beams": 2})).unwrap_err();
-        assert!(e.contains("unknown field `beams`"), "{e}");
+        assert!(e.starts_with("config.beams: unknown field `beams`"), "{e}");
+        let e = read::<Example>(&serde_json::json!({"beam": "wide"})).unwrap_err();
+        assert!(e.starts_with("config.beam: invalid type"), "{e}");
+
         let big = serde_json::json!({"pad": "x".repeat(MAX_CONFIG_BYTES)});
         assert!(read::<Example>(&big).unwrap_err().contains("at most"));
         assert!(range("x", Some(f64::NAN), 0.0, 1.0).is_err());
