@@ -37,6 +37,9 @@ pub struct ApiError {
     status: StatusCode,
     // Boxed so that `Result<T, ApiError>` stays small on the happy path.
     problem: Box<Problem>,
+    /// What really went wrong, for a failure of the server's own: never
+    /// answered over HTTP, but kept for the log, the CLI and a job's error.
+    cause: Option<Box<str>>,
 }
 
 pub type ApiResult<T> = Result<T, ApiError>;
@@ -55,6 +58,7 @@ impl ApiError {
                 column: None,
                 current_revision: None,
             }),
+            cause: None,
         }
     }
 
@@ -87,8 +91,12 @@ impl ApiError {
     }
 
     /// The problem as a person reads it: the detail, with the line and
-    /// column where there are some (for the CLI).
+    /// column where there are some, and the cause of a server failure (for
+    /// the CLI and a job's error; HTTP answers leave the cause out).
     pub fn message(&self) -> String {
+        if let Some(cause) = &self.cause {
+            return format!("the server failed: {cause}");
+        }
         match (self.problem.line, self.problem.column) {
             (Some(l), Some(c)) => format!("{} (line {l}, column {c})", self.problem.detail),
             (Some(l), None) => format!("{} (line {l})", self.problem.detail),
@@ -98,12 +106,15 @@ impl ApiError {
 
     /// A failure of the server's own: logged, and answered without details.
     pub fn internal(e: impl std::fmt::Display) -> Self {
-        tracing::error!("internal error: {e}");
-        Self::new(
+        let cause = e.to_string();
+        tracing::error!("internal error: {cause}");
+        let mut error = Self::new(
             StatusCode::INTERNAL_SERVER_ERROR,
             "internal",
             "the server failed; the log has the details",
-        )
+        );
+        error.cause = Some(cause.into());
+        error
     }
 }
 
@@ -177,5 +188,34 @@ impl From<std::io::Error> for ApiError {
 impl From<anyhow::Error> for ApiError {
     fn from(e: anyhow::Error) -> Self {
         ApiError::internal(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A failure of the server's own keeps its cause for the log, the CLI
+    /// and a job's error, and never sends it to the client (before, a job
+    /// that failed inside the server recorded only "the server failed").
+    #[tokio::test]
+    async fn a_server_failure_keeps_its_cause_but_does_not_answer_with_it() {
+        let e = ApiError::internal("disk full writing /srv/data/blobs/tmp/x.part");
+        assert_eq!(
+            e.message(),
+            "the server failed: disk full writing /srv/data/blobs/tmp/x.part"
+        );
+        let response = e.into_response();
+        assert_eq!(response.status(), StatusCode::INTERNAL_SERVER_ERROR);
+        let body = axum::body::to_bytes(response.into_body(), usize::MAX)
+            .await
+            .unwrap();
+        let text = String::from_utf8(body.to_vec()).unwrap();
+        assert!(text.contains("the log has the details"), "{text}");
+        assert!(!text.contains("disk full"), "{text}");
+        assert_eq!(
+            ApiError::bad_request("tier: must not be empty").message(),
+            "tier: must not be empty"
+        );
     }
 }
