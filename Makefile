@@ -63,11 +63,14 @@ $(SPEECH_VENV)/.installed:
 	$(SPEECH_VENV)/bin/pip install --quiet --disable-pip-version-check pocketsphinx==5.1.1
 	@touch $@
 
+# The viewer's web files come from the re_web_viewer_server crate, an optional
+# dependency of the server that nothing builds: `cargo fetch` brings it from the
+# Rust package registry into cargo's cache, where its sha256 is checked.
 $(RERUN_VIEWER_DIR)/.installed:
 	@mkdir -p build && crate=build/re_web_viewer_server-$(RERUN_VERSION).crate; \
-	cached=$$(ls $${CARGO_HOME:-$$HOME/.cargo}/registry/cache/*/re_web_viewer_server-$(RERUN_VERSION).crate 2>/dev/null | head -1); \
-	if [ -n "$$cached" ]; then cp "$$cached" $$crate; else \
-	  curl -sSfL -o $$crate https://static.crates.io/crates/re_web_viewer_server/re_web_viewer_server-$(RERUN_VERSION).crate; fi; \
+	cache="$${CARGO_HOME:-$$HOME/.cargo}/registry/cache"; \
+	ls $$cache/*/re_web_viewer_server-$(RERUN_VERSION).crate >/dev/null 2>&1 || cargo fetch --quiet; \
+	cp "$$(ls $$cache/*/re_web_viewer_server-$(RERUN_VERSION).crate | head -1)" $$crate && \
 	echo "$(RERUN_VIEWER_SHA256)  $$crate" | sha256sum -c --quiet - && \
 	rm -rf $(RERUN_VIEWER_DIR) && mkdir -p $(RERUN_VIEWER_DIR) && \
 	tar -xzf $$crate -C $(RERUN_VIEWER_DIR) --strip-components=2 re_web_viewer_server-$(RERUN_VERSION)/web_viewer && \
