@@ -44,7 +44,12 @@ pub struct Rule {
     pub scope: Scope,
 }
 
-const fn rule(method: &'static str, path: &'static str, role: Role, scope: Scope) -> Rule {
+pub(crate) const fn rule(
+    method: &'static str,
+    path: &'static str,
+    role: Role,
+    scope: Scope,
+) -> Rule {
     Rule {
         method,
         path,
@@ -58,6 +63,8 @@ use Role::*;
 use Scope::*;
 
 /// The rules, by route.
+/// The rules of the routes every method shares; each method lists its own
+/// (`methods::<m>::RULES`), and [`all_rules`] chains them.
 pub const RULES: &[Rule] = &[
     // Accounts.
     rule("GET", "/auth/me", Viewer, SignedIn),
@@ -87,8 +94,6 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/projects/{id}", Viewer, Path(Project)),
     rule("PATCH", "/projects/{id}", Teacher, Path(Project)),
     rule("DELETE", "/projects/{id}", Owner, Path(Project)),
-    rule("GET", "/projects/{id}/associations", Viewer, Path(Project)),
-    rule("GET", "/projects/{id}/confusion", Viewer, Path(Project)),
     rule(
         "GET",
         "/projects/{id}/demonstrations",
@@ -121,8 +126,6 @@ pub const RULES: &[Rule] = &[
         Viewer,
         Path(Project),
     ),
-    rule("POST", "/projects/{id}/grammars", Teacher, Path(Project)),
-    rule("POST", "/projects/{id}/taog/import", Teacher, Path(Project)),
     // Demonstrations and what hangs off them.
     rule("GET", "/demonstrations/{id}", Viewer, Path(Demonstration)),
     rule(
@@ -163,12 +166,6 @@ pub const RULES: &[Rule] = &[
     ),
     rule(
         "GET",
-        "/demonstrations/{id}/glove",
-        Viewer,
-        Path(Demonstration),
-    ),
-    rule(
-        "GET",
         "/demonstrations/{id}/labels",
         Viewer,
         Path(Demonstration),
@@ -200,12 +197,6 @@ pub const RULES: &[Rule] = &[
     rule(
         "GET",
         "/demonstrations/{id}/media/{kind}/peaks",
-        Viewer,
-        Path(Demonstration),
-    ),
-    rule(
-        "GET",
-        "/demonstrations/{id}/recognition",
         Viewer,
         Path(Demonstration),
     ),
@@ -263,23 +254,6 @@ pub const RULES: &[Rule] = &[
     rule("DELETE", "/alignments/{id}", Teacher, Path(Alignment)),
     rule("PATCH", "/labels/{id}", Reviewer, Path(Label)),
     rule("DELETE", "/labels/{id}", Reviewer, Path(Label)),
-    // Dialogues and parses.
-    rule(
-        "GET",
-        "/dialogues",
-        Viewer,
-        Query("demonstration_id", Demonstration),
-    ),
-    rule("POST", "/dialogues", Reviewer, Body),
-    rule("GET", "/dialogues/{id}", Viewer, Path(Dialogue)),
-    rule("POST", "/dialogues/{id}/turns", Reviewer, Path(Dialogue)),
-    rule(
-        "GET",
-        "/parses",
-        Viewer,
-        Query("demonstration_id", Demonstration),
-    ),
-    rule("GET", "/parses/{id}", Viewer, Path(Parse)),
     // Models.
     rule("GET", "/models", Viewer, Query("project_id", Project)),
     rule("GET", "/models/{id}", Viewer, Path(Model)),
@@ -294,8 +268,14 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/jobs/{id}/events", Viewer, Path(Job)),
     // Checks of drafts that touch no project.
     rule("POST", "/frame-grammar/check", Viewer, SignedIn),
-    rule("POST", "/scfg/check", Viewer, SignedIn),
 ];
+
+/// Every rule: the shared routes', then each method's.
+pub fn all_rules() -> impl Iterator<Item = &'static Rule> {
+    RULES
+        .iter()
+        .chain(crate::methods::rules().into_iter().flatten())
+}
 
 /// The rule of `method path` (a path as the router matched it, with `/api/v1`);
 /// HEAD follows GET's rule.
@@ -306,7 +286,7 @@ pub fn rule_for(method: &Method, matched: &str) -> Option<&'static Rule> {
     } else {
         method.as_str()
     };
-    RULES.iter().find(|r| r.method == method && r.path == path)
+    all_rules().find(|r| r.method == method && r.path == path)
 }
 
 /// The query parameter that [`Scope::PathAndOther`] also checks.
@@ -400,8 +380,7 @@ async fn check(
         let allowed: Vec<&str> = matched
             .and_then(|m| m.as_str().strip_prefix("/api/v1"))
             .map(|path| {
-                RULES
-                    .iter()
+                all_rules()
                     .filter(|r| r.path == path)
                     .map(|r| r.method)
                     .collect()
@@ -479,8 +458,9 @@ mod tests {
 
     #[test]
     fn every_rule_is_unique() {
-        for (i, a) in RULES.iter().enumerate() {
-            for b in &RULES[i + 1..] {
+        let rules: Vec<&Rule> = all_rules().collect();
+        for (i, a) in rules.iter().enumerate() {
+            for b in &rules[i + 1..] {
                 assert!(
                     !(a.method == b.method && a.path == b.path),
                     "{} {} twice",

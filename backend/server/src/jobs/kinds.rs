@@ -1,4 +1,8 @@
-//! The kinds of job the runner knows, what each needs, and the dispatch.
+//! The registry of job kinds: each [`JobKind`] says what it does, what it
+//! runs on, how its settings are checked at the door and how it runs. The
+//! kinds no method owns are here (speech and waveform peaks); each method
+//! lists its own in `methods::<m>::JOB_KINDS`, and [`all`] chains them in
+//! the order the API document lists them.
 //!
 //! - `detect-speech` (a demonstration): voice-activity detection over the
 //!   demonstration's audio (or its video's audio track); each region becomes
@@ -6,25 +10,6 @@
 //! - `recognise-speech` (a demonstration): PocketSphinx over each detected
 //!   region, with a word-loop grammar of the project's vocabulary; each
 //!   region's words become a proposed utterance with source `recogniser`.
-//!
-//! - `learn-aog` (a project): an And-Or graph from its demonstrations (config:
-//!   λ, threshold, min support, beam, a similarity project, a selection),
-//!   stored as the project's next model; the job's `model_id` names it.
-//! - `parse` (a demonstration): parsed with an AoG model (config `model_id`,
-//!   `k`); the parse is stored, and the job's result names it (`parse_id`).
-//! - `cross-validate` (a project): fold by fold, learn from the rest and
-//!   parse the fold; the result has primitive MED and complex P/R/F.
-//! - `recognise-actions` (a project or a demonstration): each
-//!   demonstration's `detectors` stream parsed with a stochastic action
-//!   grammar (config `model_id`); the recognitions are stored as parses.
-//! - `estimate-scfg` (a project): a grammar's rule probabilities
-//!   re-estimated by EM from the detectors, stored as its next version.
-//! - `segment-glove` (a project): the glove demonstrations segmented and
-//!   labelled without supervision (ACA, then k-means over the segments'
-//!   DTAK), written as the `events` tier.
-//! - `learn-taog` (a project): a T-AOG induced from the `events` tier,
-//!   stored as a `taog` model, and the labels annealed under it as the
-//!   `events_taog` tier.
 //! - `compute-peaks` (a demonstration): the waveform peaks of its media,
 //!   cached for the editor; queued on every media upload so long media is
 //!   decoded once, in the background.
@@ -33,53 +18,71 @@
 //! that no teacher has accepted yet.
 
 use super::{JobContext, JobError, JobSuccess, speech};
-use crate::methods::aog::{learn_jobs as learn, parse_job as parse};
-use crate::methods::scfg::jobs as recognise;
-use crate::methods::taog::jobs as taog;
+use std::future::Future;
+use std::pin::Pin;
 
-/// (kind, what it does) of every kind.
-pub const KINDS: [(&str, &str); 10] = [
-    (
-        "detect-speech",
-        "propose utterances where the demonstration's audio has speech",
-    ),
-    (
-        "recognise-speech",
-        "propose utterances with the words PocketSphinx recognises",
-    ),
-    (
-        "compute-peaks",
-        "compute and cache the waveform of the demonstration's media",
-    ),
-    (
-        "learn-aog",
-        "learn an And-Or graph from the project's demonstrations and store it as a model",
-    ),
-    (
-        "parse",
-        "parse the demonstration with an AoG model (config: model_id) and store the parse",
-    ),
-    (
-        "cross-validate",
-        "learn and parse fold by fold; report primitive MED and complex-action F",
-    ),
-    (
-        "recognise-actions",
-        "recognise the action of each demonstration's detectors with a grammar (config: model_id)",
-    ),
-    (
-        "estimate-scfg",
-        "re-estimate a grammar's rule probabilities by EM from the detectors (config: model_id)",
-    ),
-    (
-        "segment-glove",
-        "segment and label the glove demonstrations without supervision (the events tier)",
-    ),
-    (
-        "learn-taog",
-        "induce a T-AOG from the events tier and refine the labels with it (the events_taog tier)",
-    ),
+/// A running job's work, borrowing its context.
+pub type JobFuture<'a> = Pin<Box<dyn Future<Output = Result<JobSuccess, JobError>> + Send + 'a>>;
+
+/// What a kind of job runs on: the body of `POST /jobs` must name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunsOn {
+    Project,
+    Demonstration,
+    ProjectOrDemonstration,
+}
+
+/// One kind of job.
+#[derive(Debug)]
+pub struct JobKind {
+    /// The `kind` of `POST /jobs`.
+    pub name: &'static str,
+    /// What it does, in a line.
+    pub about: &'static str,
+    pub runs_on: RunsOn,
+    /// Its settings, read and checked as the job will read them (the error
+    /// names the setting).
+    pub check: fn(&serde_json::Value) -> Result<(), String>,
+    pub run: for<'a> fn(&'a JobContext) -> JobFuture<'a>,
+}
+
+/// The kinds no method owns.
+const SHARED: &[JobKind] = &[
+    JobKind {
+        name: "detect-speech",
+        about: "propose utterances where the demonstration's audio has speech",
+        runs_on: RunsOn::Demonstration,
+        check: speech::check,
+        run: |ctx| Box::pin(speech::detect(ctx)),
+    },
+    JobKind {
+        name: "recognise-speech",
+        about: "propose utterances with the words PocketSphinx recognises",
+        runs_on: RunsOn::Demonstration,
+        check: speech::check,
+        run: |ctx| Box::pin(speech::recognise(ctx)),
+    },
+    JobKind {
+        name: "compute-peaks",
+        about: "compute and cache the waveform of the demonstration's media",
+        runs_on: RunsOn::Demonstration,
+        check: no_settings,
+        run: |ctx| Box::pin(compute_peaks(ctx)),
+    },
 ];
+
+/// Every kind: the shared ones, then each method's, in the order of
+/// `methods::job_kinds` (the order the API document's enum shows).
+pub fn all() -> impl Iterator<Item = &'static JobKind> {
+    SHARED
+        .iter()
+        .chain(crate::methods::job_kinds().into_iter().flatten())
+}
+
+/// The kind named `name`.
+pub fn find(name: &str) -> Option<&'static JobKind> {
+    all().find(|k| k.name == name)
+}
 
 /// Checks a job request before it is queued: the kind, what it runs on,
 /// and every setting of `config` against its documented range.
@@ -89,45 +92,44 @@ pub fn validate(
     demonstration_id: Option<&str>,
     config: &serde_json::Value,
 ) -> Result<(), String> {
-    if !KINDS.iter().any(|(k, _)| *k == kind) {
-        let known: Vec<&str> = KINDS.iter().map(|(k, _)| *k).collect();
+    let Some(found) = find(kind) else {
+        let known: Vec<&str> = all().map(|k| k.name).collect();
         return Err(format!(
             "unknown job kind {kind:?}; known kinds: {}",
             known.join(", ")
         ));
+    };
+    let named = match found.runs_on {
+        RunsOn::Project => project_id.is_some(),
+        RunsOn::Demonstration => demonstration_id.is_some(),
+        RunsOn::ProjectOrDemonstration => project_id.is_some() || demonstration_id.is_some(),
+    };
+    if !named {
+        return Err(match found.runs_on {
+            RunsOn::Project => format!("a {kind} job needs a project_id"),
+            RunsOn::Demonstration => format!("a {kind} job needs a demonstration_id"),
+            RunsOn::ProjectOrDemonstration => {
+                format!("a {kind} job needs a project_id or a demonstration_id")
+            }
+        });
     }
-    if matches!(
-        kind,
-        "learn-aog" | "cross-validate" | "estimate-scfg" | "segment-glove" | "learn-taog"
-    ) {
-        if project_id.is_none() {
-            return Err(format!("a {kind} job needs a project_id"));
-        }
-    } else if kind == "recognise-actions" {
-        if project_id.is_none() && demonstration_id.is_none() {
-            return Err(format!(
-                "a {kind} job needs a project_id or a demonstration_id"
-            ));
-        }
-    } else if demonstration_id.is_none() {
-        return Err(format!("a {kind} job needs a demonstration_id"));
-    }
-    check_config(kind, config)
+    (found.check)(config)
 }
 
-/// The settings of each kind, checked as the job will read them.
-fn check_config(kind: &str, config: &serde_json::Value) -> Result<(), String> {
-    match kind {
-        "detect-speech" | "recognise-speech" => speech::check(config),
-        "learn-aog" | "cross-validate" => learn::check(config),
-        "parse" => parse::check(config),
-        "recognise-actions" => recognise::check_recognise(config),
-        "estimate-scfg" => recognise::check_estimate(config),
-        "segment-glove" => taog::check_segment(config),
-        "learn-taog" => taog::check_learn(config),
-        // compute-peaks has no settings.
-        _ => super::settings::read::<NoSettings>(config).map(drop),
+/// Runs one job to its end.
+pub async fn run(ctx: JobContext) -> Result<JobSuccess, JobError> {
+    match find(&ctx.job.kind) {
+        Some(kind) => (kind.run)(&ctx).await,
+        None => Err(JobError::Failed(format!(
+            "no runner for job kind {:?}",
+            ctx.job.kind
+        ))),
     }
+}
+
+/// The settings check of a kind that has none: `{}` or nothing.
+fn no_settings(config: &serde_json::Value) -> Result<(), String> {
+    super::settings::read::<NoSettings>(config).map(drop)
 }
 
 /// A kind without settings takes `{}` or nothing.
@@ -138,25 +140,6 @@ struct NoSettings {}
 impl super::settings::Settings for NoSettings {
     fn check(&self) -> Result<(), String> {
         Ok(())
-    }
-}
-
-/// Runs one job to its end.
-pub async fn run(ctx: JobContext) -> Result<JobSuccess, JobError> {
-    match ctx.job.kind.as_str() {
-        "detect-speech" => speech::detect(&ctx).await,
-        "recognise-speech" => speech::recognise(&ctx).await,
-        "compute-peaks" => compute_peaks(&ctx).await,
-        "learn-aog" => learn::learn(&ctx).await,
-        "cross-validate" => learn::cross_validate(&ctx).await,
-        "parse" => parse::run(&ctx).await,
-        "recognise-actions" => recognise::recognise_actions(&ctx).await,
-        "estimate-scfg" => recognise::estimate_scfg(&ctx).await,
-        "segment-glove" => taog::segment_glove(&ctx).await,
-        "learn-taog" => taog::learn_taog(&ctx).await,
-        other => Err(JobError::Failed(format!(
-            "no runner for job kind {other:?}"
-        ))),
     }
 }
 

@@ -36,7 +36,7 @@ impl Settings for DetectConfig {
     }
 }
 
-pub(super) fn check(config: &serde_json::Value) -> Result<(), String> {
+pub(crate) fn check(config: &serde_json::Value) -> Result<(), String> {
     settings::read::<DetectConfig>(config).map(drop)
 }
 

@@ -13,3 +13,23 @@
 pub mod aog;
 pub mod scfg;
 pub mod taog;
+
+/// Every method's job kinds, in the order the API document lists them
+/// (after the shared kinds of `jobs::kinds`). A new method adds its line.
+pub(crate) fn job_kinds() -> [&'static [crate::jobs::kinds::JobKind]; 3] {
+    [aog::JOB_KINDS, scfg::JOB_KINDS, taog::JOB_KINDS]
+}
+
+/// Every method's routes (under `/api/v1`, with the timed routes' limit and
+/// body limit of `routes`). A new method adds its line.
+pub(crate) fn routes() -> utoipa_axum::router::OpenApiRouter<crate::state::AppState> {
+    utoipa_axum::router::OpenApiRouter::new()
+        .merge(aog::routes::router())
+        .merge(scfg::routes::router())
+        .merge(taog::routes::router())
+}
+
+/// Every method's route rules (see `auth::policy`). A new method adds its line.
+pub(crate) fn rules() -> [&'static [crate::auth::policy::Rule]; 3] {
+    [aog::RULES, scfg::RULES, taog::RULES]
+}

@@ -49,7 +49,7 @@ pub struct JobRequest {
 }
 
 fn job_kinds() -> utoipa::openapi::schema::Object {
-    let kinds: Vec<&str> = crate::jobs::kinds::KINDS.iter().map(|(k, _)| *k).collect();
+    let kinds: Vec<&str> = crate::jobs::kinds::all().map(|k| k.name).collect();
     crate::openapi::one_of(&kinds)
 }
 

@@ -42,9 +42,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(undo::router())
         .merge(frame_grammar::router())
         .merge(models::router())
-        .merge(crate::methods::aog::routes::router())
-        .merge(crate::methods::scfg::routes::router())
-        .merge(crate::methods::taog::routes::router())
+        .merge(crate::methods::routes())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,
         ))
