@@ -3,10 +3,13 @@
 // generates from `openapi.json` (the document the backend serves).
 import type { components, paths } from './schema';
 import type { Recognition } from '../scfg/types';
-import type { GloveData } from '../glove/types';
 
 type Schemas = components['schemas'];
 export type Project = Schemas['Project'];
+/** GET /demonstrations/{id}/glove: a glove demonstration's channels and hand over time. */
+export type GloveData = Schemas['GloveView'];
+export type GloveChannels = Schemas['GloveChannels'];
+export type GloveHand = Schemas['GloveHand'];
 export type NewProject = Schemas['NewProject'];
 export type ProjectPatch = Schemas['ProjectPatch'];
 export type ProjectPage = Schemas['ProjectPage'];

@@ -11,7 +11,7 @@ import { useElementWidth } from '../hooks/useElementWidth';
 import { HandScene } from './HandScene';
 import { HeatMap } from './HeatMap';
 import { LabelTier } from './LabelTier';
-import type { GloveData } from './types';
+import type { GloveData } from '../api/client';
 
 interface Props {
   demonstrationId: string;

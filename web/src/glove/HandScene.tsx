@@ -5,7 +5,7 @@
 import { useEffect, useRef, useState } from 'react';
 import { boneColours, boneRgb, css, nearestFrame, palmForce } from './glove';
 import type { HandRenderer } from './handThree';
-import type { GloveChannels, GloveHand } from './types';
+import type { GloveChannels, GloveHand } from '../api/client';
 
 interface Props {
   hand: GloveHand;

@@ -4,7 +4,7 @@
 // cylinders coloured by their sensor's force, joints small spheres.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { GloveHand } from './types';
+import type { GloveHand } from '../api/client';
 
 export interface HandRenderer {
   /** Puts the hand in frame `points` (`[p] = [x, y, z]`), bones and the wrist in the given colours. */
@@ -102,8 +102,8 @@ export function createHandRenderer(container: HTMLElement, hand: GloveHand): Han
       hand.bones.forEach(([i, j], k) => {
         const mesh = bones[k];
         if (!mesh) return;
-        const pi = points[i];
-        const pj = points[j];
+        const pi = i === undefined ? undefined : points[i];
+        const pj = j === undefined ? undefined : points[j];
         mesh.visible = pi !== undefined && pj !== undefined;
         if (!pi || !pj) return;
         a.copy(vec(pi));

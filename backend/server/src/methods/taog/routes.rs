@@ -6,7 +6,7 @@
 use crate::cli::grammar::{CorpusError, corpus_from_text, parse_names};
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiJson, ApiQuery};
-use crate::methods::taog::studio::{glove_view, jaog_to_scfg, read_recording, save_taog};
+use crate::methods::taog::studio::{GloveView, glove_view, jaog_to_scfg, read_recording, save_taog};
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
@@ -41,12 +41,12 @@ struct GloveQuery {
 /// each bone; `palm_sensors`).
 #[utoipa::path(get, path = "/demonstrations/{id}/glove", tag = "taog",
     params(("id" = String, Path), GloveQuery),
-    responses((status = 200, body = Object), (status = 400, body = Problem), (status = 404, body = Problem)))]
+    responses((status = 200, body = GloveView), (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn get_glove(
     State(app): State<AppState>,
     Path(id): Path<String>,
     ApiQuery(q): ApiQuery<GloveQuery>,
-) -> ApiResult<Json<serde_json::Value>> {
+) -> ApiResult<Json<GloveView>> {
     let rec = read_recording(&app.store, &id).await?.ok_or_else(|| {
         ApiError::not_found(format!(
             "demonstration {id} has no {POSE_STREAM} stream (it is not a glove recording)"

@@ -155,7 +155,40 @@ fn skeleton() -> (Vec<[usize; 2]>, Vec<Option<usize>>) {
 
 /// What the glove view draws: frames at about `rate_hz`, the pose and
 /// force channels over them, and the hand's points per frame in the room.
-pub fn glove_view(rec: &Recording, rate_hz: f64) -> Value {
+/// Named channels over the frames: `values[channel][t]`.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct GloveChannels {
+    pub names: Vec<String>,
+    pub values: Vec<Vec<f64>>,
+}
+
+/// The hand skeleton the pose puts in the room, frame by frame.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct GloveHand {
+    /// `points[t][p] = [x, y, z]`, metres, room frame: 0 wrist, 1..15
+    /// phalanx joints, 16..20 fingertips.
+    pub points: Vec<Vec<[f64; 3]>>,
+    /// Point-index pairs drawn as bones.
+    pub bones: Vec<[usize; 2]>,
+    /// Per bone: the index into `force.names` of the sensor on it, or null.
+    pub bone_sensor: Vec<Option<usize>>,
+    /// The 16 force indices of palm_r0c0..palm_r3c3, row-major.
+    pub palm_sensors: Vec<usize>,
+}
+
+/// A glove demonstration's channels over time and its hand, resampled.
+#[derive(Debug, Serialize, utoipa::ToSchema)]
+pub struct GloveView {
+    /// Frame times, ms.
+    pub t_ms: Vec<i64>,
+    /// Euler angles, radians (48 channels).
+    pub pose: GloveChannels,
+    /// Normalised force, 0..1 (26 channels).
+    pub force: GloveChannels,
+    pub hand: GloveHand,
+}
+
+pub fn glove_view(rec: &Recording, rate_hz: f64) -> GloveView {
     let stride = rec.window(rate_hz);
     let at: Vec<usize> = (0..rec.t_ms.len()).step_by(stride).collect();
     let pose_rows: Vec<[f64; 3 * JOINTS]> = rec
@@ -175,20 +208,23 @@ pub fn glove_view(rec: &Recording, rate_hz: f64) -> Value {
         })
         .collect();
     let (bones, bone_sensor) = skeleton();
-    json!({
-        "t_ms": at.iter().map(|&i| rec.t_ms[i]).collect::<Vec<_>>(),
-        "pose": {
-            "names": taskstudio_datasets::glove::export::pose_names(),
-            "values": channels(&pose_rows, &at),
+    GloveView {
+        t_ms: at.iter().map(|&i| rec.t_ms[i]).collect(),
+        pose: GloveChannels {
+            names: taskstudio_datasets::glove::export::pose_names(),
+            values: channels(&pose_rows, &at),
         },
-        "force": {"names": channel_names(), "values": channels(&rec.forces, &at)},
-        "hand": {
-            "points": points,
-            "bones": bones,
-            "bone_sensor": bone_sensor,
-            "palm_sensors": (FINGER_SENSORS..FORCE_CHANNELS).collect::<Vec<_>>(),
+        force: GloveChannels {
+            names: channel_names(),
+            values: channels(&rec.forces, &at),
         },
-    })
+        hand: GloveHand {
+            points,
+            bones,
+            bone_sensor,
+            palm_sensors: (FINGER_SENSORS..FORCE_CHANNELS).collect(),
+        },
+    }
 }
 
 /// A demonstration's labels on `tier`, by start.
