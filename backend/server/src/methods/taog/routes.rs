@@ -6,7 +6,9 @@
 use crate::cli::grammar::{CorpusError, corpus_from_text, parse_names};
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiJson, ApiQuery};
-use crate::methods::taog::studio::{GloveView, glove_view, jaog_to_scfg, read_recording, save_taog};
+use crate::methods::taog::studio::{
+    GloveView, glove_view, jaog_to_scfg, read_recording, save_taog,
+};
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
