@@ -254,6 +254,14 @@ pub const RULES: &[Rule] = &[
     rule("DELETE", "/alignments/{id}", Teacher, Path(Alignment)),
     rule("PATCH", "/labels/{id}", Reviewer, Path(Label)),
     rule("DELETE", "/labels/{id}", Reviewer, Path(Label)),
+    // Parses, whichever method made them.
+    rule(
+        "GET",
+        "/parses",
+        Viewer,
+        Query("demonstration_id", Demonstration),
+    ),
+    rule("GET", "/parses/{id}", Viewer, Path(Parse)),
     // Models.
     rule("GET", "/models", Viewer, Query("project_id", Project)),
     rule("GET", "/models/{id}", Viewer, Path(Model)),

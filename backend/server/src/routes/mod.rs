@@ -11,6 +11,7 @@ mod frame_grammar;
 mod jobs;
 mod media;
 pub(crate) mod models;
+mod parses;
 mod projects;
 mod streams;
 mod transcripts;
@@ -42,6 +43,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(undo::router())
         .merge(frame_grammar::router())
         .merge(models::router())
+        .merge(parses::router())
         .merge(crate::methods::routes())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,

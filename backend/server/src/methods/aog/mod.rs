@@ -1,7 +1,7 @@
 //! And-Or graphs (the cloth-folding paper): demonstrations turned into the
 //! learner's input and models stored ([`learning`]), the `learn-aog`,
 //! `cross-validate` and `parse` jobs, correction dialogues over parses
-//! ([`dialogue`]), the `/parses` and `/dialogues` routes, and the
+//! ([`dialogue`]), the `/dialogues` routes, and the
 //! `learn aog`, `model export` and `parse` commands ([`cli`]).
 //!
 //! Its job kinds:
@@ -61,11 +61,4 @@ pub(crate) const RULES: &[Rule] = &[
     rule("POST", "/dialogues", Reviewer, Body),
     rule("GET", "/dialogues/{id}", Viewer, Path(Dialogue)),
     rule("POST", "/dialogues/{id}/turns", Reviewer, Path(Dialogue)),
-    rule(
-        "GET",
-        "/parses",
-        Viewer,
-        Query("demonstration_id", Demonstration),
-    ),
-    rule("GET", "/parses/{id}", Viewer, Path(Parse)),
 ];
