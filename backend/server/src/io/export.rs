@@ -289,7 +289,7 @@ async fn parse_model(store: &Store, demonstration_id: &str) -> Option<rrd::Graph
         .next()?;
     let model = store.model(&parse.model_id).await.ok()?;
     let aog = crate::methods::aog::learning::aog_of(&model).ok()?;
-    let view = crate::routes::models::graph_view(&aog);
+    let view = crate::methods::aog::model::graph_view(&aog);
     Some(rrd::GraphSpec {
         nodes: view
             .nodes

@@ -33,3 +33,9 @@ pub(crate) fn routes() -> utoipa_axum::router::OpenApiRouter<crate::state::AppSt
 pub(crate) fn rules() -> [&'static [crate::auth::policy::Rule]; 3] {
     [aog::RULES, scfg::RULES, taog::RULES]
 }
+
+/// Every method's model kinds (see `routes::models`). A new method that
+/// stores models adds its line.
+pub(crate) fn model_kinds() -> [&'static crate::routes::models::ModelKind; 2] {
+    [&aog::model::MODEL_KIND, &taog::model::MODEL_KIND]
+}

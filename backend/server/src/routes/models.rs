@@ -1,11 +1,11 @@
 //! Learned models: list a project's (newest first, without bodies) and read
-//! one, with, for an And-Or graph, its nodes and edges ready to draw.
+//! one, with its nodes and edges ready to draw where its method draws it
+//! (`ModelKind`, registered in `methods::model_kinds`).
 
-use crate::http::error::{ApiError, ApiResult, Problem};
+use crate::http::error::{ApiResult, Problem};
 use crate::http::extract::Actor;
 use crate::http::extract::{ApiQuery, Paging};
 use crate::methods::aog::learning::aog_of;
-use crate::methods::taog::studio::{TAOG_KIND, grammar_graph, taog_corpus, taog_grammar};
 use crate::openapi::ModelPage;
 use crate::state::AppState;
 use axum::Json;
@@ -14,7 +14,6 @@ use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use taskstudio_learn::aog::diff::{GraphDiff, diff};
-use taskstudio_learn::aog::{AndOrGraph, NodeKind};
 use taskstudio_storage::{Model, ModelSummary, Page};
 use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::router::OpenApiRouter;
@@ -85,47 +84,32 @@ pub struct ModelView {
     pub occurrences: serde_json::Value,
 }
 
-/// Nodes and edges of an And-Or graph.
-pub fn graph_view(g: &AndOrGraph) -> GraphView {
-    let mut edges = Vec::new();
-    let nodes = g
-        .nodes
-        .iter()
-        .map(|n| {
-            let kind = match &n.kind {
-                NodeKind::Terminal => "terminal",
-                NodeKind::And { children } => {
-                    edges.extend(children.iter().enumerate().map(|(i, &c)| GraphEdge {
-                        from: n.id,
-                        to: c,
-                        order: Some(i),
-                        probability: None,
-                    }));
-                    "and"
-                }
-                NodeKind::Or { branches } => {
-                    edges.extend(branches.iter().map(|b| GraphEdge {
-                        from: n.id,
-                        to: b.child,
-                        order: None,
-                        probability: Some(b.probability),
-                    }));
-                    "or"
-                }
-            };
-            GraphNode {
-                id: n.id,
-                kind: kind.into(),
-                start_state: n.start,
-                end_state: n.end,
-                label: n.name().map(ToString::to_string),
-                labels: serde_json::to_value(&n.labels).unwrap_or_default(),
-                support: n.support,
-                root: n.id == g.root,
-            }
-        })
-        .collect();
-    GraphView { nodes, edges }
+/// What a method says about its models (`methods::<m>::MODEL_KINDS`): how
+/// one is drawn and how it is exported.
+#[derive(Debug)]
+pub struct ModelKind {
+    /// The model's `kind` as stored.
+    pub name: &'static str,
+    /// Its nodes and edges, for the graph view.
+    pub graph: fn(&Model) -> ApiResult<GraphView>,
+    /// The model in an export format of the kind's.
+    pub export: fn(&Model, &str) -> ApiResult<ModelExport>,
+}
+
+/// A model as text: the body of `GET /models/{id}/export`.
+#[derive(Debug)]
+pub struct ModelExport {
+    pub text: String,
+    pub media_type: &'static str,
+    /// Without its folder: `aog-v3.pcfg`.
+    pub file_name: String,
+}
+
+/// The registered kind of `model`, if its method registered one.
+fn kind_of(model: &Model) -> Option<&'static ModelKind> {
+    crate::methods::model_kinds()
+        .into_iter()
+        .find(|k| k.name == model.summary.kind)
 }
 
 /// A project's models, newest first, without their bodies.
@@ -149,13 +133,9 @@ async fn get_model(
     Path(id): Path<String>,
 ) -> ApiResult<Json<ModelView>> {
     let model = app.store.model(&id).await?;
-    let graph = match model.summary.kind.as_str() {
-        "aog" => Some(graph_view(&aog_of(&model)?)),
-        TAOG_KIND => Some(grammar_graph(
-            &taog_grammar(&model.body)?,
-            &taog_corpus(&model.body),
-        )),
-        _ => None,
+    let graph = match kind_of(&model) {
+        Some(kind) => Some((kind.graph)(&model)?),
+        None => None,
     };
     let Model {
         summary,
@@ -209,77 +189,22 @@ async fn export_model(
     ApiQuery(q): ApiQuery<ExportQuery>,
 ) -> ApiResult<Response> {
     let model = app.store.model(&id).await?;
-    if model.summary.kind == TAOG_KIND {
-        return export_taog(&model, &q.format);
-    }
-    let name = format!("aog-v{}", model.summary.version);
-    let (text, mime, ext) = match q.format.as_str() {
-        "json" => (
-            serde_json::to_string_pretty(&model.body).map_err(ApiError::internal)?,
-            "application/json",
-            "json",
-        ),
-        "pcfg" => (
-            aog_of(&model)?.to_pcfg(),
-            "text/plain; charset=utf-8",
-            "pcfg",
-        ),
-        "dot" => (
-            aog_of(&model)?.to_dot(),
-            "text/vnd.graphviz; charset=utf-8",
-            "dot",
-        ),
-        other => {
-            return Err(ApiError::bad_request(format!(
-                "unknown export format {other:?}; use json, pcfg or dot"
-            ))
-            .with_field("format"));
-        }
-    };
+    // A kind without formats of its own (an action grammar) exports as an
+    // AoG does: `json` is its body, and `pcfg`/`dot` say it is no AoG.
+    let export = kind_of(&model).map_or(
+        crate::methods::aog::model::export as fn(&Model, &str) -> ApiResult<ModelExport>,
+        |k| k.export,
+    );
+    let out = export(&model, &q.format)?;
     Ok((
         [
-            (header::CONTENT_TYPE, mime.to_string()),
+            (header::CONTENT_TYPE, out.media_type.to_string()),
             (
                 header::CONTENT_DISPOSITION,
-                format!("inline; filename=\"{name}.{ext}\""),
+                format!("inline; filename=\"{}\"", out.file_name),
             ),
         ],
-        text,
-    )
-        .into_response())
-}
-
-/// A T-AOG as its JSON body, NLTK's PCFG text or taskstudio's SCFG text.
-fn export_taog(model: &Model, format: &str) -> ApiResult<Response> {
-    let grammar = taog_grammar(&model.body)?;
-    let (text, ext) = match format {
-        "json" => (
-            serde_json::to_string_pretty(&model.body).map_err(ApiError::internal)?,
-            "json",
-        ),
-        "pcfg" => (grammar.to_nltk(), "pcfg"),
-        "scfg" => (grammar.to_text(), "scfg"),
-        other => {
-            return Err(ApiError::bad_request(format!(
-                "unknown export format {other:?} for a T-AOG; use json, pcfg or scfg"
-            ))
-            .with_field("format"));
-        }
-    };
-    let mime = if ext == "json" {
-        "application/json"
-    } else {
-        "text/plain; charset=utf-8"
-    };
-    Ok((
-        [
-            (header::CONTENT_TYPE, mime.to_string()),
-            (
-                header::CONTENT_DISPOSITION,
-                format!("inline; filename=\"taog-v{}.{ext}\"", model.summary.version),
-            ),
-        ],
-        text,
+        out.text,
     )
         .into_response())
 }

@@ -17,6 +17,7 @@ pub mod cli;
 pub mod dialogue;
 pub(crate) mod learn_jobs;
 pub mod learning;
+pub mod model;
 pub(crate) mod parse_job;
 pub(crate) mod routes;
 

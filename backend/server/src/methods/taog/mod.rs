@@ -12,6 +12,7 @@
 //!   `events_taog` tier.
 
 pub(crate) mod jobs;
+pub mod model;
 pub(crate) mod routes;
 pub mod studio;
 
