@@ -1,6 +1,7 @@
 # taskstudio: the two commands of the README, and the ones they are made of.
 #   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
 #   make test   install what is missing, run every test (cargo, fuzzing, web unit, browser end-to-end)
+#   make screenshots  the README's screenshots, from the running samples
 #   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
@@ -26,7 +27,7 @@ RERUN_VIEWER_SHA256 := 82d1d7ba0b0f236a054ec1e2bf044fbf03f23f2ba408ebaff00b2d1bd
 RERUN_VIEWER_DIR := build/rerun-viewer
 export TASKSTUDIO_RERUN_VIEWER_DIR := $(CURDIR)/$(RERUN_VIEWER_DIR)
 
-.PHONY: help run test bench lint web web-deps e2e-deps speech-venv rerun-viewer openapi run-deps test-deps clean fuzz fuzz-deps
+.PHONY: help run test bench screenshots lint web web-deps e2e-deps speech-venv rerun-viewer openapi run-deps test-deps clean fuzz fuzz-deps
 
 help:
 	@sed -n 's/^#   //p' Makefile
@@ -117,6 +118,11 @@ test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow $(API_VENV)/.installed rerun
 	cargo build -p taskstudio
 	scripts/schemathesis.sh $(API_VENV)/bin/schemathesis $(CARGO_TARGET_DIR)/debug/taskstudio
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist npm test
+
+# The README's screenshots, from the real UI on the samples (e2e/screenshots.mjs).
+screenshots: test-deps rerun-viewer web e2e-deps
+	cargo build -p taskstudio
+	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist node screenshots.mjs
 
 # Fuzzing: every parser of uploaded text, FUZZ_SECONDS each, with cargo-fuzz
 # on stable Rust (`-s none`: libFuzzer's coverage guidance, no sanitizer).
