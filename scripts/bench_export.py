@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of issue 6: exporting a project of simulated demonstrations as
+"""Benchmark of exports: exporting a project of simulated demonstrations as
 LeRobot and as a bundle, throughput and peak RSS, beside the same LeRobot
 export done by a short pyarrow script (scripts/lerobot_peer.py) over the same
 data.

@@ -2,7 +2,7 @@
 // test): a 30-minute video with 1,000 utterances and 5,000 key states.
 // Prints how long the page takes until the editor shows every utterance,
 // and the longest main-thread task (long-task observer) during a scripted
-// zoom and scroll. Goal (issue #4): open in under 1 s, no task over 50 ms.
+// zoom and scroll. Goal: open in under 1 s, no task over 50 ms.
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';

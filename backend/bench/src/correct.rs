@@ -1,6 +1,6 @@
 //! `taskstudio bench correct`: how much dialogue-style correction helps, on
 //! simulated cloth folding with a simulated teacher answering from ground
-//! truth (issue 5).
+//! truth.
 //!
 //! The main set is split into a training set (the model is learned from
 //! it), a correction set (each demonstration is parsed and corrected in a

@@ -1,5 +1,5 @@
 //! Hostile requests against a real server, one per hole the security probe
-//! of issue 15 found: each was answered wrongly before its fix, and after
+//! found (see docs/security.md): each was answered wrongly before its fix, and after
 //! each the server must still answer `/healthz`.
 
 mod common;

@@ -171,7 +171,6 @@ export type ImportFormat = 'bundle' | 'lerobot' | 'labelstudio';
 
 /** The answer to POST /projects/import (201). */
 export type ProjectImport = Schemas['ProjectImport'];
-// ---- end of issue 6
 
 export type Query = Record<string, string | number | null | undefined>;
 

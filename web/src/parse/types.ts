@@ -1,4 +1,4 @@
-// The shapes of parses and dialogues as the API contract (issue 5) describes
+// The shapes of parses and dialogues as the API contract describes
 // them. The generated schema types parse bodies and edits as bare objects, so
 // these spell them out (loopApi.ts puts them on the client's answers).
 

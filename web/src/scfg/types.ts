@@ -1,4 +1,4 @@
-// The shapes the server sends for SCFG action recognition (issue 7): grammar
+// The shapes the server sends for SCFG action recognition: grammar
 // checks, one demonstration's recognition, the confusion matrix over many, and
 // what was learned by associating objects with recognised actions.
 export interface Diagnostic { line: number; column: number; end_column: number; severity: 'error' | 'warning'; message: string }

@@ -1,4 +1,4 @@
-//! Dialogue-style correction of a parse (issue 5): the studio narrates its
+//! Dialogue-style correction of a parse: the studio narrates its
 //! reading of a demonstration, asks about its least confident node, reads
 //! the teacher's answer ([`acts`]), turns it into corrections (labels), and
 //! re-parses with the corrections as constraints ([`reading::bias`]).
