@@ -4,8 +4,10 @@
 //! also come from the environment (`TASKSTUDIO_ADDR`, `TASKSTUDIO_DATA_DIR`,
 //! `TASKSTUDIO_DATABASE_URL`, …).
 
+mod bench;
 pub mod grammar;
 pub mod job;
+mod simulate;
 pub mod user;
 
 use crate::app;
@@ -193,12 +195,12 @@ enum Command {
     /// Write simulated demonstrations as a bundle (for benchmarks and demos).
     Simulate {
         #[command(subcommand)]
-        what: SimulateCommand,
+        what: simulate::SimulateCommand,
     },
     /// Run a benchmark and print its tables.
     Bench {
         #[command(subcommand)]
-        what: BenchCommand,
+        what: bench::BenchCommand,
     },
     /// Manage the accounts of a data directory.
     User {
@@ -245,120 +247,6 @@ enum StreamCommand {
         #[arg(long)]
         kind: Option<String>,
         file: PathBuf,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-enum SimulateCommand {
-    /// The SCFG paper's box-handling study: per clip the seven detector
-    /// probabilities per 100 ms step, the object's colour histogram, the
-    /// participant's words and the true action and phases; video with --video.
-    Boxes {
-        /// How many clips (the study has 300: ten participants, ten sets of three actions).
-        #[arg(long, default_value_t = 30)]
-        clips: usize,
-        #[arg(long, default_value_t = 2011)]
-        seed: u64,
-        /// Draw each clip's scene as a video (needs ffmpeg).
-        #[arg(long)]
-        video: bool,
-        /// The bundle folder to write (must not exist or be empty).
-        #[arg(long)]
-        out: PathBuf,
-    },
-    /// The tactile-glove paper's bottle opening: per frame the 16 joints'
-    /// IMU angles and 26 force readings, and the true primitive and bottle
-    /// as label tiers.
-    Glove {
-        /// Demonstrations of each of the three bottles.
-        #[arg(long, default_value_t = 10)]
-        per_bottle: usize,
-        #[arg(long, default_value_t = 2018)]
-        seed: u64,
-        /// The bundle folder to write (must not exist or be empty).
-        #[arg(long)]
-        out: PathBuf,
-    },
-    /// T-shirt folding (the AoG paper's domain): states, utterances with
-    /// verb frames, alignments and ground-truth labels; video with --video.
-    Cloth {
-        #[arg(long, default_value_t = 10)]
-        demonstrations: usize,
-        #[arg(long, default_value_t = 2016)]
-        seed: u64,
-        /// Render each demonstration's video (needs ffmpeg; slow for many).
-        #[arg(long)]
-        video: bool,
-        /// The bundle folder to write (must not exist or be empty).
-        #[arg(long)]
-        out: PathBuf,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-enum BenchCommand {
-    /// The AoG paper's evaluation on simulated cloth folding (Figure 5, Table 1).
-    Aog {
-        /// Two folds and two training sizes instead of five and four.
-        #[arg(long)]
-        quick: bool,
-        /// Also write the report as JSON here (and Figure 5 as SVG beside it).
-        #[arg(long)]
-        json: Option<PathBuf>,
-        #[arg(long, default_value_t = 2016)]
-        seed: u64,
-        /// Multiply the simulator's vision noise (1 = the calibrated defaults).
-        #[arg(long, default_value_t = 1.0)]
-        noise_scale: f64,
-        /// Beam width of the grammar induction (1 = greedy).
-        #[arg(long, default_value_t = 1)]
-        beam: usize,
-        /// Softmax temperature of the state hypotheses (default: the parser's).
-        #[arg(long)]
-        temperature: Option<f64>,
-    },
-    /// The SCFG paper's box-handling study on the simulator: the confusion
-    /// matrix beside Table IV, failures by length, and EM on half the participants.
-    Boxes {
-        /// Also write the report as JSON here.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        #[arg(long, default_value_t = 2011)]
-        seed: u64,
-    },
-    /// Table I of the tactile-glove paper on the glove simulator: accuracy
-    /// per bottle for pose, force, pose + force, and with a T-AOG.
-    Glove {
-        /// Also write the report as JSON here.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        /// The first study's seed; study i has seed + i.
-        #[arg(long, default_value_t = 2018)]
-        seed: u64,
-        /// How many simulated studies to average over.
-        #[arg(long, default_value_t = 5)]
-        studies: usize,
-    },
-    /// T-AOG induction on the real OpenBottle corpus beside jAOG's grammar:
-    /// log-likelihood, size, and 5-fold held-out coverage.
-    Openbottle {
-        /// Also write the report as JSON here.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        #[arg(long, default_value_t = 2017)]
-        seed: u64,
-    },
-    /// Dialogue-style correction with a simulated teacher: F and MED after
-    /// 0, 5, 10 and 20 answers (least-confident-first vs random), and relearning.
-    Correct {
-        /// Fewer demonstrations: the same code paths in a fraction of the time.
-        #[arg(long)]
-        quick: bool,
-        /// Also write the report as JSON here.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        #[arg(long, default_value_t = 2016)]
-        seed: u64,
     },
 }
 
@@ -685,162 +573,8 @@ async fn run(command: Command) -> anyhow::Result<()> {
             );
             Ok(())
         }
-        Command::Simulate {
-            what:
-                SimulateCommand::Boxes {
-                    clips,
-                    seed,
-                    video,
-                    out,
-                },
-        } => {
-            let ffmpeg = match video {
-                true => Some(
-                    taskstudio_datasets::video::find_ffmpeg()
-                        .context("--video needs ffmpeg on the PATH")?,
-                ),
-                false => None,
-            };
-            let written = out.clone();
-            let manifest = tokio::task::spawn_blocking(move || {
-                taskstudio_datasets::boxes::write_bundle(&written, clips, seed, ffmpeg.as_deref())
-            })
-            .await??;
-            println!(
-                "wrote {} simulated clips of the box study to {}",
-                manifest.demonstrations.len(),
-                out.display()
-            );
-            Ok(())
-        }
-        Command::Simulate {
-            what:
-                SimulateCommand::Glove {
-                    per_bottle,
-                    seed,
-                    out,
-                },
-        } => {
-            let config = taskstudio_datasets::glove::GloveConfig {
-                demonstrations_per_bottle: per_bottle,
-                ..Default::default()
-            };
-            let written = out.clone();
-            let manifest = tokio::task::spawn_blocking(move || {
-                let demos = taskstudio_datasets::glove::simulate(&config, seed);
-                taskstudio_datasets::glove::write_bundle(&written, &demos)
-            })
-            .await??;
-            println!(
-                "wrote {} simulated glove demonstrations to {}",
-                manifest.demonstrations.len(),
-                out.display()
-            );
-            Ok(())
-        }
-        Command::Simulate {
-            what:
-                SimulateCommand::Cloth {
-                    demonstrations,
-                    seed,
-                    video,
-                    out,
-                },
-        } => {
-            let ffmpeg = match video {
-                true => Some(
-                    taskstudio_datasets::video::find_ffmpeg()
-                        .context("--video needs ffmpeg on the PATH")?,
-                ),
-                false => None,
-            };
-            let written = tokio::task::spawn_blocking(move || {
-                taskstudio_datasets::cloth::write_bundle(
-                    &out,
-                    ffmpeg.as_deref(),
-                    demonstrations,
-                    seed,
-                )
-                .map(|m| (m, out))
-            })
-            .await??;
-            println!(
-                "wrote {} simulated demonstrations to {}",
-                written.0.demonstrations.len(),
-                written.1.display()
-            );
-            Ok(())
-        }
-        Command::Bench {
-            what:
-                BenchCommand::Aog {
-                    quick,
-                    json,
-                    seed,
-                    noise_scale,
-                    beam,
-                    temperature,
-                },
-        } => {
-            let mut options = if quick {
-                taskstudio_bench::aog::BenchOptions::quick()
-            } else {
-                taskstudio_bench::aog::BenchOptions::full()
-            };
-            options.seed = seed;
-            options.noise_scale = noise_scale;
-            options.beam_width = beam;
-            if let Some(t) = temperature {
-                options.parse.temperature = t;
-            }
-            tokio::task::spawn_blocking(move || {
-                taskstudio_bench::aog::run(&options, json.as_deref()).map(|_| ())
-            })
-            .await?
-        }
-        Command::Bench {
-            what:
-                BenchCommand::Glove {
-                    json,
-                    seed,
-                    studies,
-                },
-        } => {
-            tokio::task::spawn_blocking(move || {
-                taskstudio_bench::glove::run(seed, studies, json.as_deref()).map(|_| ())
-            })
-            .await?
-        }
-        Command::Bench {
-            what: BenchCommand::Openbottle { json, seed },
-        } => {
-            tokio::task::spawn_blocking(move || {
-                taskstudio_bench::openbottle::run(seed, json.as_deref()).map(|_| ())
-            })
-            .await?
-        }
-        Command::Bench {
-            what: BenchCommand::Boxes { json, seed },
-        } => {
-            tokio::task::spawn_blocking(move || {
-                taskstudio_bench::boxes::run(seed, json.as_deref()).map(|_| ())
-            })
-            .await?
-        }
-        Command::Bench {
-            what: BenchCommand::Correct { quick, json, seed },
-        } => {
-            let mut options = if quick {
-                taskstudio_bench::correct::CorrectOptions::quick()
-            } else {
-                taskstudio_bench::correct::CorrectOptions::full()
-            };
-            options.seed = seed;
-            tokio::task::spawn_blocking(move || {
-                taskstudio_bench::correct::run(&options, json.as_deref()).map(|_| ())
-            })
-            .await?
-        }
+        Command::Simulate { what } => simulate::run(what).await,
+        Command::Bench { what } => bench::run(what).await,
         Command::User { what, store } => {
             let db = open(&store).await?;
             let done = crate::cli::user::run(&db, what).await;

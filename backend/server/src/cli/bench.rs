@@ -1,0 +1,135 @@
+//! `taskstudio bench aog | boxes | glove | openbottle | correct`: the
+//! papers' tables, computed by the `taskstudio-bench` crate.
+
+use clap::Subcommand;
+use std::path::PathBuf;
+
+#[derive(Debug, Subcommand)]
+pub(super) enum BenchCommand {
+    /// The AoG paper's evaluation on simulated cloth folding (Figure 5, Table 1).
+    Aog {
+        /// Two folds and two training sizes instead of five and four.
+        #[arg(long)]
+        quick: bool,
+        /// Also write the report as JSON here (and Figure 5 as SVG beside it).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
+        /// Multiply the simulator's vision noise (1 = the calibrated defaults).
+        #[arg(long, default_value_t = 1.0)]
+        noise_scale: f64,
+        /// Beam width of the grammar induction (1 = greedy).
+        #[arg(long, default_value_t = 1)]
+        beam: usize,
+        /// Softmax temperature of the state hypotheses (default: the parser's).
+        #[arg(long)]
+        temperature: Option<f64>,
+    },
+    /// The SCFG paper's box-handling study on the simulator: the confusion
+    /// matrix beside Table IV, failures by length, and EM on half the participants.
+    Boxes {
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2011)]
+        seed: u64,
+    },
+    /// Table I of the tactile-glove paper on the glove simulator: accuracy
+    /// per bottle for pose, force, pose + force, and with a T-AOG.
+    Glove {
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// The first study's seed; study i has seed + i.
+        #[arg(long, default_value_t = 2018)]
+        seed: u64,
+        /// How many simulated studies to average over.
+        #[arg(long, default_value_t = 5)]
+        studies: usize,
+    },
+    /// T-AOG induction on the real OpenBottle corpus beside jAOG's grammar:
+    /// log-likelihood, size, and 5-fold held-out coverage.
+    Openbottle {
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2017)]
+        seed: u64,
+    },
+    /// Dialogue-style correction with a simulated teacher: F and MED after
+    /// 0, 5, 10 and 20 answers (least-confident-first vs random), and relearning.
+    Correct {
+        /// Fewer demonstrations: the same code paths in a fraction of the time.
+        #[arg(long)]
+        quick: bool,
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
+    },
+}
+
+pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
+    match what {
+        BenchCommand::Aog {
+            quick,
+            json,
+            seed,
+            noise_scale,
+            beam,
+            temperature,
+        } => {
+            let mut options = if quick {
+                taskstudio_bench::aog::BenchOptions::quick()
+            } else {
+                taskstudio_bench::aog::BenchOptions::full()
+            };
+            options.seed = seed;
+            options.noise_scale = noise_scale;
+            options.beam_width = beam;
+            if let Some(t) = temperature {
+                options.parse.temperature = t;
+            }
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::aog::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        BenchCommand::Glove {
+            json,
+            seed,
+            studies,
+        } => {
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::glove::run(seed, studies, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        BenchCommand::Openbottle { json, seed } => {
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::openbottle::run(seed, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        BenchCommand::Boxes { json, seed } => {
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::boxes::run(seed, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        BenchCommand::Correct { quick, json, seed } => {
+            let mut options = if quick {
+                taskstudio_bench::correct::CorrectOptions::quick()
+            } else {
+                taskstudio_bench::correct::CorrectOptions::full()
+            };
+            options.seed = seed;
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::correct::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+    }
+}
