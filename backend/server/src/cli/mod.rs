@@ -8,6 +8,8 @@ mod bench;
 pub mod grammar;
 pub mod job;
 mod simulate;
+mod stream;
+mod transcript;
 pub mod user;
 
 use crate::app;
@@ -29,7 +31,7 @@ struct Cli {
 }
 
 #[derive(Debug, Args)]
-struct StoreArgs {
+pub(super) struct StoreArgs {
     /// Where the database and media live.
     #[arg(
         long,
@@ -138,14 +140,14 @@ enum Command {
     /// Work with a demonstration's transcripts.
     Transcript {
         #[command(subcommand)]
-        what: TranscriptCommand,
+        what: transcript::TranscriptCommand,
         #[command(flatten)]
         store: StoreArgs,
     },
     /// Work with a demonstration's numeric streams.
     Stream {
         #[command(subcommand)]
-        what: StreamCommand,
+        what: stream::StreamCommand,
         #[command(flatten)]
         store: StoreArgs,
     },
@@ -216,40 +218,6 @@ enum Command {
     },
 }
 
-#[derive(Debug, Subcommand)]
-enum TranscriptCommand {
-    /// Import a WebVTT, SRT, ELAN (.eaf) or Praat TextGrid file into a
-    /// demonstration as utterances and label tiers (all or nothing).
-    Import {
-        #[arg(long)]
-        demonstration: String,
-        file: PathBuf,
-        /// auto (from the content, then the extension), vtt, srt, eaf or textgrid.
-        #[arg(long, default_value = "auto")]
-        format: String,
-        /// The tier to take as utterances.
-        #[arg(long)]
-        tier: Option<String>,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-enum StreamCommand {
-    /// Import a stream from CSV (`t_ms,<dimension names…>`) or JSON (by the
-    /// file's extension), replacing a stream of that name.
-    Import {
-        #[arg(long)]
-        demonstration: String,
-        /// The stream's name (default: the file name without its extension).
-        #[arg(long)]
-        name: Option<String>,
-        /// What it holds (`states`, `joints`, `glove_force`, …; default: the name).
-        #[arg(long)]
-        kind: Option<String>,
-        file: PathBuf,
-    },
-}
-
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     if !matches!(cli.command, Command::Serve { .. }) {
@@ -317,7 +285,7 @@ async fn refuse_open_network(addr: &str, has_users: bool) -> anyhow::Result<()> 
     }
 }
 
-async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
+pub(super) async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
     Store::open(&store.data_dir, store.database_url.as_deref())
         .await
         .with_context(|| {
@@ -417,41 +385,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             db.close().await;
             Ok(())
         }
-        Command::Transcript {
-            what:
-                TranscriptCommand::Import {
-                    demonstration,
-                    file,
-                    format,
-                    tier,
-                },
-            store,
-        } => {
-            let bytes = std::fs::read(&file)
-                .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", file.display()))?;
-            let options = crate::io::transcript_import::ImportOptions {
-                format: taskstudio_datasets::transcripts::Format::from_name(&format)
-                    .map_err(anyhow::Error::msg)?,
-                file_name: file.file_name().map(|n| n.to_string_lossy().into_owned()),
-                utterance_tier: tier,
-            };
-            let db = open(&store).await?;
-            let result =
-                crate::io::transcript_import::import(&db, "cli", &demonstration, &bytes, &options)
-                    .await;
-            db.close().await;
-            let r = result.map_err(|e| anyhow::anyhow!("{}: {}", file.display(), e.message()))?;
-            println!(
-                "imported {} ({}): {} utterances ({} with verb frames), {} labels; tiers {:?}",
-                file.display(),
-                r.format,
-                r.utterances,
-                r.frames,
-                r.labels,
-                r.tiers
-            );
-            Ok(())
-        }
+        Command::Transcript { what, store } => transcript::run(what, &store).await,
         Command::Export {
             project,
             demonstration,
@@ -529,50 +463,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
             actor,
             token,
         } => crate::cli::job::run(what, &server, &actor, token.as_deref()).await,
-        Command::Stream {
-            what:
-                StreamCommand::Import {
-                    demonstration,
-                    name,
-                    kind,
-                    file,
-                },
-            store,
-        } => {
-            let bytes =
-                std::fs::read(&file).with_context(|| format!("cannot read {}", file.display()))?;
-            let json = file
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-            let parsed = match json {
-                true => taskstudio_datasets::streams::parse_json(&bytes),
-                false => taskstudio_datasets::streams::parse_csv(&bytes),
-            }
-            .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
-            let name = name
-                .or_else(|| file.file_stem().map(|s| s.to_string_lossy().into_owned()))
-                .context("name the stream with --name")?;
-            let kind = kind.or(parsed.kind).unwrap_or_else(|| name.clone());
-            let db = open(&store).await?;
-            let mut tx = db.write("cli").await?;
-            let summary = tx
-                .put_stream(
-                    &demonstration,
-                    &name,
-                    &kind,
-                    parsed.schema,
-                    &parsed.samples,
-                    None,
-                )
-                .await?;
-            tx.commit().await?;
-            db.close().await;
-            println!(
-                "imported stream {:?} ({}): {} samples × {}",
-                summary.name, summary.kind, summary.n_samples, summary.dim
-            );
-            Ok(())
-        }
+        Command::Stream { what, store } => stream::run(what, &store).await,
         Command::Simulate { what } => simulate::run(what).await,
         Command::Bench { what } => bench::run(what).await,
         Command::User { what, store } => {
