@@ -92,11 +92,6 @@ impl BlobStore {
         })
     }
 
-    /// Copies a file into the store.
-    pub async fn put_file(&self, source: &Path) -> Result<BlobRef> {
-        self.stage_file(source).await?.finish().await
-    }
-
     /// Copies a file into a writer and leaves it unfinished, so the copy can
     /// be checked (its hash, its content) before [`BlobWriter::finish`]
     /// stores it; dropping the writer discards the copy.

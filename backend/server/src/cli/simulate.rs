@@ -59,13 +59,7 @@ pub(super) async fn run(what: SimulateCommand) -> anyhow::Result<()> {
             video,
             out,
         } => {
-            let ffmpeg = match video {
-                true => Some(
-                    taskstudio_datasets::video::find_ffmpeg()
-                        .context("--video needs ffmpeg on the PATH")?,
-                ),
-                false => None,
-            };
+            let ffmpeg = ffmpeg_for(video)?;
             let written = out.clone();
             let manifest = tokio::task::spawn_blocking(move || {
                 taskstudio_datasets::boxes::write_bundle(&written, clips, seed, ffmpeg.as_deref())
@@ -106,13 +100,7 @@ pub(super) async fn run(what: SimulateCommand) -> anyhow::Result<()> {
             video,
             out,
         } => {
-            let ffmpeg = match video {
-                true => Some(
-                    taskstudio_datasets::video::find_ffmpeg()
-                        .context("--video needs ffmpeg on the PATH")?,
-                ),
-                false => None,
-            };
+            let ffmpeg = ffmpeg_for(video)?;
             let written = tokio::task::spawn_blocking(move || {
                 taskstudio_datasets::cloth::write_bundle(
                     &out,
@@ -131,4 +119,14 @@ pub(super) async fn run(what: SimulateCommand) -> anyhow::Result<()> {
             Ok(())
         }
     }
+}
+
+/// The ffmpeg to render with when `--video` asks for video, else none.
+fn ffmpeg_for(video: bool) -> anyhow::Result<Option<PathBuf>> {
+    if !video {
+        return Ok(None);
+    }
+    taskstudio_datasets::video::find_ffmpeg()
+        .context("--video needs ffmpeg on the PATH")
+        .map(Some)
 }

@@ -70,6 +70,8 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
     // the write lock. Each file is checked (its hash, that it is media of its
     // slot's kind) before it is stored.
     let mut blobs: HashMap<String, BlobRef> = HashMap::new();
+    // What the check read of each file, stored with its blob after the commit.
+    let mut probes = Vec::new();
     for (d, demo) in b.manifest.demonstrations.iter().enumerate() {
         for (kind, media) in [
             (MediaKind::Video, &demo.video),
@@ -93,7 +95,7 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
                 });
             }
             match crate::io::media_probe::check_staged(&mut staged, kind).await {
-                Ok(_) => {}
+                Ok(probe) => probes.extend(probe.map(|p| (sha256.clone(), p))),
                 Err(crate::io::media_probe::MediaCheck::NotMedia(why)) => {
                     return Err(ImportError::Rejected {
                         location: format!("{at}.path"),
@@ -212,6 +214,10 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
     }
     failpoint::hit("import.before_commit").await;
     tx.commit().await?;
+    for (sha256, probe) in &probes {
+        crate::io::media_probe::store_probe(store, sha256, probe).await;
+    }
+    // Whatever the check could not read (no ffprobe) stays for the start-up probe.
     crate::io::media_probe::probe_unprobed(store).await;
     Ok(ImportReport {
         project: store.project(&project.id).await?,
