@@ -31,9 +31,29 @@ pub struct DialogueTurn {
     pub speaker: String,
     pub text: String,
     /// The edits this turn applied, with their event seqs.
-    #[schema(value_type = Vec<Object>)]
+    #[schema(value_type = Vec<TurnEdit>)]
     pub edits: serde_json::Value,
     pub created_at: DateTime<Utc>,
+}
+
+/// One change a teacher's turn made: a label created by a correction, or a
+/// change undone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct TurnEdit {
+    /// `confirm`, `relabel`, `reject`, `split`, `merge`, `name` or `undo`.
+    pub act: String,
+    /// The label made (for an undo: the entity whose change was undone).
+    pub label_id: String,
+    /// The label's tier; for an undo, the kind of entity undone.
+    pub tier: String,
+    /// The label's value (empty for an undo).
+    pub value: String,
+    /// The key-state span `[i, j]` of the label (null for an undo).
+    #[schema(required)]
+    pub state_span: Option<(i64, i64)>,
+    /// The event that recorded it (for an undo: the event reversed).
+    #[schema(required)]
+    pub event_seq: Option<i64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]

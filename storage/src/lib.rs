@@ -44,7 +44,7 @@ pub use annotations::MAX_TEXT;
 pub use blobs::{BlobRef, BlobStore, BlobWriter, SweepReport};
 pub use bulk::{BulkError, ROWS_PER_STATEMENT};
 pub use db::{Store, WriteTx};
-pub use dialogues::{Dialogue, DialogueTurn, StoredParse};
+pub use dialogues::{Dialogue, DialogueTurn, StoredParse, TurnEdit};
 pub use error::{NotFoundAsNone, StorageError};
 pub use jobs::{Job, JobFilter, JobOutcome, JobStatus, MAX_JOB_RESTARTS, NewJob, Requeued};
 pub use page::{Page, PageRequest};

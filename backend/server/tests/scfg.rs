@@ -322,3 +322,22 @@ async fn em_re_estimates_the_grammar_as_its_next_version() {
     assert_eq!(drop["rhs"][0]["name"], "DROP");
     assert!(drop["probability"].as_f64().unwrap() > 0.99, "{text}");
 }
+
+#[tokio::test]
+async fn a_grammar_model_reads_as_documented_and_has_no_diff() {
+    let s = TestServer::start().await;
+    let (project, _) = s.project_with_demonstration().await;
+    let model = save_grammar(&s, &project, GRAMMAR).await;
+    let id = model["id"].as_str().unwrap();
+    let v = s.get(&format!("/api/v1/models/{id}")).await.json();
+    // `occurrences` is a list for every kind (a grammar has none).
+    assert_eq!(v["occurrences"], json!([]), "{v}");
+    assert_eq!(v["body"]["grammar"]["start"], "BEGIN", "{v}");
+    assert!(v["body"]["text"].is_string(), "{v}");
+    // Only And-Or graphs have a diff: a grammar's is a conflict with what it is.
+    let r = s
+        .get(&format!("/api/v1/models/{id}/diff?against={id}"))
+        .await;
+    assert_eq!(r.status, 409, "{}", r.text());
+    assert!(r.text().contains("only And-Or graphs"), "{}", r.text());
+}

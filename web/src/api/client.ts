@@ -2,7 +2,6 @@
 // goes through here; the types come from `schema.d.ts`, which `npm run gen:api`
 // generates from `openapi.json` (the document the backend serves).
 import type { components, paths } from './schema';
-import type { Recognition } from '../scfg/types';
 
 type Schemas = components['schemas'];
 export type Project = Schemas['Project'];
@@ -31,6 +30,10 @@ export type Problem = Schemas['Problem'];
 export type TranscriptImport = Schemas['TranscriptImport'];
 export type Job = Schemas['Job'];
 export type JobRequest = Schemas['JobRequest'];
+/** A job of one kind: its settings and its result typed by the kind. */
+export type JobOf<K extends Job['kind']> = Extract<Job, { kind: K }>;
+/** A job apart from its kind, settings and result. */
+export type JobState = Omit<JobOf<'compute-peaks'>, 'kind' | 'config' | 'result'>;
 export type JobList = Schemas['JobList'];
 export type Alignment = Schemas['Alignment'];
 export type NewAlignment = Schemas['NewAlignment'];
@@ -65,8 +68,22 @@ export type DialogueView = Schemas['DialogueView'];
 export type DialogueList = Schemas['DialogueList'];
 export type NewDialogue = Schemas['NewDialogue'];
 export type TurnResult = Schemas['TurnResult'];
+export type DialogueTurn = Schemas['DialogueTurn'];
+export type TurnEdit = Schemas['TurnEdit'];
+export type StepView = Schemas['StepView'];
+export type QuestionView = Schemas['QuestionView'];
+export type Granularity = Schemas['Granularity'];
+/** An And-Or graph's parse without its ids (what a dialogue carries). */
+export type AogParse = Schemas['AogParse'];
+/** A stored And-Or graph parse (`GET /parses` of `kind=aog`). */
+export type AogParseView = Extract<ParseView, { trees: unknown }>;
+export type ParseNode = Schemas['ParseNode'];
 // stochastic action grammars
 export type ScfgCheck = Schemas['ScfgCheck'];
+export type Diagnostic = Schemas['Diagnostic'];
+export type Recognition = Schemas['Recognition'];
+export type ScfgTree = Schemas['ScfgTree'];
+export type PathSegment = Schemas['PathSegment'];
 export type Confusion = Schemas['Confusion'];
 export type Association = Schemas['Association'];
 

@@ -2,7 +2,7 @@
 // threshold, min support, beam and optionally the model it refines; queues a
 // learn-aog job and follows it with a progress bar until the model is made.
 import { useEffect, useState, type SubmitEvent } from 'react';
-import { api, type Job, type JobRequest, type ModelSummary } from '../api/client';
+import { api, type Job, type ModelSummary } from '../api/client';
 import { isFinished, useJob } from '../hooks/useJob';
 import { ErrorMessage } from './ErrorMessage';
 import { JobProgress } from './JobProgress';
@@ -55,9 +55,7 @@ export function LearnForm({ projectId, models, onLearned }: Props) {
     }
     setError(null);
     try {
-      // The generated type leaves `config` without fields (it is kind-specific).
-      const config = checked.config as unknown as JobRequest['config'];
-      const j = await api.createJob({ kind: 'learn-aog', project_id: projectId, config });
+      const j = await api.createJob({ kind: 'learn-aog', project_id: projectId, config: checked.config });
       setJobId(j.id);
     } catch (err) {
       setError(err);

@@ -2,7 +2,7 @@
 import { cleanup, fireEvent, render, screen, waitFor } from '@testing-library/react';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { fullTree } from '../parse/fixtures';
-import type { DialogueView, Turn } from '../parse/types';
+import type { DialogueView, DialogueTurn as Turn } from '../api/client';
 import { DialoguePanel } from './DialoguePanel';
 
 const turn = (seq: number, speaker: Turn['speaker'], text: string): Turn => ({ seq, speaker, text, edits: [], created_at: '2026-01-01T00:00:00Z' });
@@ -16,7 +16,7 @@ const dialogue: DialogueView = {
   created_at: '2026-01-01T00:00:00Z',
   updated_at: '2026-01-01T00:00:00Z',
   turns: [turn(1, 'studio', 'Was 0:01–0:02 fold the left sleeve?')],
-  parse: { demonstration_id: 'd1', model_id: 'm1', partial: false, log_score: -3, states: [0, 1, 2, 3], trees: [fullTree], primitive: [], complex: [] },
+  parse: { partial: false, log_score: -3, states: [0, 1, 2, 3], trees: [fullTree], primitive: [], complex: [] },
   steps: [
     { index: 1, node: 1, name: 'GRASP', state_span: [0, 1], time_span_ms: [0, 1000], confidence: 0.8, corrected: false },
     { index: 2, node: null, name: null, state_span: [1, 2], time_span_ms: [1000, 2000], confidence: 0.5, corrected: true },

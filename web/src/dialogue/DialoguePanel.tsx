@@ -7,7 +7,7 @@ import type { Job } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
 import { isFinished, useJob } from '../hooks/useJob';
-import type { DialogueView, Granularity } from '../parse/types';
+import type { DialogueView, Granularity } from '../api/client';
 import { Steps, Turns, type SpanToMs } from './DialogueParts';
 import { attachEdits, spanText } from './dialogueText';
 import { loopApi, type ModelSummary } from './loopApi';

@@ -3,7 +3,7 @@
 // reads in the demonstration.
 import { useEffect, useRef } from 'react';
 import { percentText } from '../parse/parseTree';
-import type { Step, Turn } from '../parse/types';
+import type { StepView as Step, DialogueTurn as Turn } from '../api/client';
 import { describeEdit, spanText } from './dialogueText';
 
 export type SpanToMs = (stateSpan: [number, number]) => [number, number];

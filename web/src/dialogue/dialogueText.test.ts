@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import type { Label } from '../api/client';
-import type { Edit, Turn } from '../parse/types';
+import type { TurnEdit as Edit, DialogueTurn as Turn } from '../api/client';
 import { attachEdits, correctionText, corrections, describeEdit, parseProvenance, provenanceText, shortClock, spanText } from './dialogueText';
 
 const edit = (act: Edit['act'], value: string, tier = 'action'): Edit => ({ act, label_id: 'l1', tier, value, state_span: [2, 3], event_seq: 7 });

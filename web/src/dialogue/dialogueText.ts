@@ -2,7 +2,7 @@
 // from (its provenance), what an edit did, in the teacher's terms, and short
 // clock times ("0:12") for spans.
 import type { Label } from '../api/client';
-import type { Edit, Turn } from '../parse/types';
+import type { TurnEdit as Edit, DialogueTurn as Turn } from '../api/client';
 
 /** 12345 → "0:12"; 725000 → "12:05"; 3723000 → "1:02:03" */
 export function shortClock(ms: number): string {
@@ -57,6 +57,8 @@ export function describeEdit(edit: Edit, toMs?: (span: [number, number]) => [num
       return `marked ${where} as one step`;
     case 'name':
       return `named ${where} ${edit.value}`;
+    default:
+      return `${edit.act} ${where}${edit.value ? ` ${edit.value}` : ''}`;
   }
 }
 

@@ -1,16 +1,14 @@
 // The calls of the learning loop on the demonstration page: models, parses,
-// dialogues and the jobs that make them, through the typed client. The
-// generated schema leaves parse bodies and edits as bare objects; the shapes
-// the contract gives them (../parse/types) are put on here, in one place.
-import { api, type Job, type JobRequest, type ModelSummary } from '../api/client';
+// dialogues and the jobs that make them, through the typed client.
+import { api, type AogParseView, type DialogueView, type Granularity, type Job, type ModelSummary, type ParseView, type TurnResult } from '../api/client';
 import { readMetrics } from '../inspector/model';
-import type { DialogueView, Granularity, ParseSummary, ParseView, TurnResult } from '../parse/types';
 
 export type { ModelSummary };
 
-/** A job's settings (the generated schema types `config` as an empty object). */
-function jobConfig(config: Record<string, unknown>): JobRequest['config'] {
-  return config as unknown as JobRequest['config'];
+/** An And-Or graph's parse; a recognition (an action grammar's) is refused. */
+function aogParse(p: ParseView): AogParseView {
+  if ('trees' in p) return p;
+  throw new Error(`parse ${p.id} is an action recognition, not an And-Or graph parse`);
 }
 
 export const loopApi = {
@@ -22,36 +20,36 @@ export const loopApi = {
   getModel(id: string): Promise<ModelSummary> {
     return api.getModel(id);
   },
-  async getParse(id: string): Promise<ParseView> {
-    return (await api.getParse(id)) as unknown as ParseView;
+  async getParse(id: string): Promise<AogParseView> {
+    return aogParse(await api.getParse(id));
   },
-  async listParses(demonstrationId: string): Promise<ParseSummary[]> {
-    return (await api.listParses(demonstrationId, 20)).items as unknown as ParseSummary[];
+  async listParses(demonstrationId: string): Promise<AogParseView[]> {
+    // The listing's default kind is `aog`.
+    return (await api.listParses(demonstrationId, 20)).items.map(aogParse);
   },
   startParse(demonstrationId: string, modelId: string): Promise<Job> {
-    return api.createJob({ kind: 'parse', demonstration_id: demonstrationId, config: jobConfig({ model_id: modelId }) });
+    return api.createJob({ kind: 'parse', demonstration_id: demonstrationId, config: { model_id: modelId } });
   },
   startLearning(projectId: string, parentModelId: string): Promise<Job> {
-    return api.createJob({ kind: 'learn-aog', project_id: projectId, config: jobConfig({ parent_model_id: parentModelId }) });
+    return api.createJob({ kind: 'learn-aog', project_id: projectId, config: { parent_model_id: parentModelId } });
   },
-  async createDialogue(demonstrationId: string, modelId: string, granularity: Granularity): Promise<DialogueView> {
-    return (await api.createDialogue({ demonstration_id: demonstrationId, model_id: modelId, granularity })) as unknown as DialogueView;
+  createDialogue(demonstrationId: string, modelId: string, granularity: Granularity): Promise<DialogueView> {
+    return api.createDialogue({ demonstration_id: demonstrationId, model_id: modelId, granularity });
   },
-  async getDialogue(id: string): Promise<DialogueView> {
-    return (await api.getDialogue(id)) as unknown as DialogueView;
+  getDialogue(id: string): Promise<DialogueView> {
+    return api.getDialogue(id);
   },
   async listDialogues(demonstrationId: string): Promise<DialogueView[]> {
-    return (await api.listDialogues(demonstrationId, 50)).items as unknown as DialogueView[];
+    return (await api.listDialogues(demonstrationId, 50)).items;
   },
-  async sendTurn(dialogueId: string, text: string): Promise<TurnResult> {
-    return (await api.sendTurn(dialogueId, text)) as unknown as TurnResult;
+  sendTurn(dialogueId: string, text: string): Promise<TurnResult> {
+    return api.sendTurn(dialogueId, text);
   },
 };
 
 /** The parse a succeeded parse job made. */
 export function parseIdOf(job: Job): string | null {
-  const r = job.result as { parse_id?: unknown } | null;
-  return typeof r?.parse_id === 'string' ? r.parse_id : null;
+  return job.kind === 'parse' && 'parse_id' in job.result ? job.result.parse_id : null;
 }
 
 /** "v3 · 12 nodes" */

@@ -8,7 +8,7 @@ import { api, type ModelSummary, type Project } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { AssociationList } from '../scfg/AssociationList';
 import { ConfusionTable } from '../scfg/ConfusionTable';
-import type { Association, Confusion } from '../scfg/types';
+import type { Association, Confusion } from '../api/client';
 
 export function ConfusionPage({ projectId }: { projectId: string }) {
   const [search, setSearch] = useSearchParams();

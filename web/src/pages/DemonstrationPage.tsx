@@ -19,9 +19,9 @@ import { GloveView } from '../glove/GloveView';
 import { parseDeepLink } from '../parse/deepLink';
 import { ParsePanel } from '../parse/ParsePanel';
 import { RecognitionPanel } from '../scfg/RecognitionPanel';
-import type { Recognition } from '../scfg/types';
+import type { Recognition } from '../api/client';
 import { stateMs } from '../parse/parseTree';
-import type { DialogueView, Granularity } from '../parse/types';
+import type { DialogueView, Granularity } from '../api/client';
 import { UtteranceList } from '../components/UtteranceList';
 import { VideoPlayer, type PlayerHandle } from '../components/VideoPlayer';
 import { TimelineEditor } from '../timeline/TimelineEditor';
@@ -259,6 +259,7 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
               onGranularityChange={setGranularity}
               modelsVersion={modelsVersion}
               dialogueParse={dialogue?.parse ?? null}
+              dialogueModelId={dialogue?.model_id ?? null}
               question={question}
               onSeek={focus}
             />

@@ -4,13 +4,13 @@
 // the rule probabilities by EM, and see what the studio has learned.
 import { useCallback, useEffect, useState } from 'react';
 import { Link, useSearchParams } from 'react-router-dom';
-import { api, type Job, type JobRequest, type ModelSummary, type Project, type ScfgCheck } from '../api/client';
+import { api, type Job, type ModelSummary, type Project, type ScfgCheck } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
 import { isFinished, useJob } from '../hooks/useJob';
 import { AssociationList } from '../scfg/AssociationList';
 import { GrammarTextArea } from '../scfg/GrammarTextArea';
-import type { Association } from '../scfg/types';
+import type { Association } from '../api/client';
 
 /** A starting point for a project that has no grammar yet: Table I's DROP. */
 export const TEMPLATE = `# One top-level action per alternative of the start symbol.
@@ -153,8 +153,7 @@ export function GrammarPage({ projectId }: { projectId: string }) {
     if (!selected) return;
     setError(null);
     try {
-      const config = { model_id: selected } as unknown as JobRequest['config'];
-      follow((await api.createJob({ kind, project_id: projectId, config })).id);
+      follow((await api.createJob({ kind, project_id: projectId, config: { model_id: selected } })).id);
     } catch (e) {
       setError(e);
     }

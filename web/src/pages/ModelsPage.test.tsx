@@ -2,7 +2,7 @@
 import { cleanup, fireEvent, render, screen, waitFor, within } from '@testing-library/react';
 import { MemoryRouter } from 'react-router-dom';
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { api, type Job, type ModelSummary, type Project } from '../api/client';
+import { api, type Job, type JobState, type ModelSummary, type Project } from '../api/client';
 import { ModelsPage } from './ModelsPage';
 
 const model = (id: string, version: number, parent: string | null = null): ModelSummary => ({
@@ -17,18 +17,16 @@ const model = (id: string, version: number, parent: string | null = null): Model
   created_at: '2026-12-13T10:00:00Z',
 });
 
-const job = (over: Partial<Job>): Job => ({
+const state: JobState = {
   id: 'j1',
-  kind: 'learn-aog',
   status: 'queued',
-  config: {},
   progress: 0,
   message: 'queued',
   log: '',
-  result: {},
   created_at: '2026-12-13T10:00:00Z',
-  ...over,
-});
+};
+
+const job = (over: Partial<JobState> = {}): Job => ({ ...state, ...over, kind: 'learn-aog', config: {}, result: {} });
 
 afterEach(() => {
   cleanup();
@@ -100,7 +98,7 @@ describe('ModelsPage', () => {
   it('follows a learning job that was already running', async () => {
     vi.spyOn(api, 'listModels').mockResolvedValue({ items: [], next_cursor: null });
     vi.spyOn(api, 'getJob').mockResolvedValue(job({ id: 'j0', status: 'running', progress: 0.7, message: 'clustering' }));
-    renderPage([job({ id: 'j9', kind: 'detect-speech', status: 'running' }), job({ id: 'j0', status: 'running' })]);
+    renderPage([{ ...state, id: 'j9', status: 'running', kind: 'detect-speech', config: {}, result: {} }, job({ id: 'j0', status: 'running' })]);
     expect((await screen.findByTestId('job-message')).textContent).toBe('clustering');
     expect(screen.getByTestId<HTMLButtonElement>('learn-submit').disabled).toBe(true);
   });

@@ -2,23 +2,35 @@
 import { cleanup, fireEvent, render, screen, waitFor, within } from '@testing-library/react';
 import { MemoryRouter } from 'react-router-dom';
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { api, type Demonstration, type Job, type ModelSummary, type Project } from '../api/client';
+import { api, type Demonstration, type Job, type JobOf, type JobState, type ModelSummary, type Project } from '../api/client';
 import { TaogPage } from './TaogPage';
 import { jobSummary } from './taogSummary';
 
-const result = (r: Record<string, unknown>): Job['result'] => r as unknown as Job['result'];
-
-const job = (over: Partial<Job>): Job => ({
+const state: JobState = {
   id: 'j1',
-  kind: 'segment-glove',
   status: 'succeeded',
-  config: {},
   progress: 1,
   message: '',
   log: '',
-  result: {},
   created_at: '2026-12-14T10:00:00Z',
+};
+
+const job = (over: Partial<JobState> = {}, result: JobOf<'segment-glove'>['result'] = {}): Job => ({
+  ...state,
   ...over,
+  kind: 'segment-glove',
+  config: {},
+  result,
+});
+
+const segmented = (segments: number, demonstrations: number, accuracy: number | null) => ({
+  segments,
+  demonstrations,
+  accuracy,
+  features: 'force_vectors',
+  k: 5,
+  sigma: 1,
+  demonstration_names: [],
 });
 
 const taog = (id: string, version: number, source: string, metrics: Record<string, number>): ModelSummary => ({
@@ -40,17 +52,19 @@ afterEach(() => {
 
 describe('jobSummary', () => {
   it('says what segmentation found, with the accuracy only when there is one', () => {
-    expect(jobSummary(job({ result: result({ segments: 53, demonstrations: 9, accuracy: 0.651 }) }))).toBe(
+    expect(jobSummary(job({}, segmented(53, 9, 0.651)))).toBe(
       '53 segments in 9 demonstrations; 65.1 % of frames match the primitive tier.',
     );
-    expect(jobSummary(job({ result: result({ segments: 4, demonstrations: 1, accuracy: null }) }))).toBe('4 segments in 1 demonstrations.');
+    expect(jobSummary(job({}, segmented(4, 1, null)))).toBe('4 segments in 1 demonstrations.');
   });
 
   it('says what learning found, and a failure as its error', () => {
-    const learned = job({
+    const learned: Job = {
+      ...state,
       kind: 'learn-taog',
-      result: result({ rules: 37, strings: 9, relabelled: 2, segments: 53, accuracy_before: 0.5, accuracy_after: 0.55 }),
-    });
+      config: {},
+      result: { model_id: 'm1', fragments: 4, rules: 37, strings: 9, relabelled: 2, segments: 53, accuracy_before: 0.5, accuracy_after: 0.55 },
+    };
     expect(jobSummary(learned)).toBe(
       'A T-AOG of 37 rules from 9 label strings; annealing relabelled 2 of 53 segments; frame accuracy 50.0 % → 55.0 %.',
     );

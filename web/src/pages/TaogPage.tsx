@@ -71,9 +71,12 @@ export function TaogPage({ projectId }: { projectId: string }) {
     async (kind: 'segment-glove' | 'learn-taog') => {
       setError(null);
       const common = only.trim() ? { demonstration_ids: selected.map((d) => d.id) } : {};
-      const config = kind === 'segment-glove' ? { features, k, n_max: nMax, seed, ...common } : { features, seed, refine, ...common };
+      const request: JobRequest =
+        kind === 'segment-glove'
+          ? { kind, project_id: projectId, config: { features, k, n_max: nMax, seed, ...common } }
+          : { kind, project_id: projectId, config: { features, seed, refine, ...common } };
       try {
-        const j = await api.createJob({ kind, project_id: projectId, config: config as unknown as JobRequest['config'] });
+        const j = await api.createJob(request);
         setJobId(j.id);
       } catch (e) {
         setError(e);

@@ -38,6 +38,7 @@ describe('ParsePanel', () => {
         stateTimes={[0, 1000, 2000, 3000, 4000]}
         currentMs={0}
         modelId="m1"
+        dialogueModelId={null}
         onModelChange={() => undefined}
         onModelsLoaded={onModelsLoaded}
         granularity="primitive"

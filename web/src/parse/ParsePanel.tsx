@@ -10,7 +10,7 @@ import { loopApi, modelText, parseIdOf, type ModelSummary } from '../dialogue/lo
 import { isFinished, useJob } from '../hooks/useJob';
 import { GRANULARITIES } from './parseTree';
 import { ParseTree } from './ParseTree';
-import type { Granularity, ParseBody, ParseView, Question } from './types';
+import type { Granularity, AogParse as ParseBody, AogParseView as ParseView, QuestionView as Question } from '../api/client';
 
 interface Props {
   demonstrationId: string;
@@ -28,6 +28,8 @@ interface Props {
   modelsVersion: number;
   /** The open dialogue's reading of the demonstration (re-parsed under its corrections). */
   dialogueParse: ParseBody | null;
+  /** The model the dialogue parses with. */
+  dialogueModelId: string | null;
   question: Question | null;
   onSeek: (startMs: number, endMs: number) => void;
 }
@@ -113,7 +115,8 @@ export function ParsePanel(p: Props) {
 
   const showingDialogue = p.dialogueParse !== null && !showSaved;
   const shown = showingDialogue ? p.dialogueParse : saved;
-  const shownModel = shown ? models?.find((m) => m.id === shown.model_id) : undefined;
+  const shownModelId = showingDialogue ? p.dialogueModelId : saved?.model_id;
+  const shownModel = shownModelId ? models?.find((m) => m.id === shownModelId) : undefined;
 
   return (
     <section className="card parse-panel" aria-labelledby="parse-heading" data-testid="parse-panel">

@@ -14,7 +14,7 @@ import {
   sameSpan,
   type TimeContext,
 } from './parseTree';
-import type { Granularity, ParseBody, Question } from './types';
+import type { Granularity, AogParse as ParseBody, QuestionView as Question } from '../api/client';
 
 const ROW_PX = 30;
 

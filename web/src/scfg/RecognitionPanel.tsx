@@ -5,14 +5,14 @@
 // newest grammar on request.
 import { useEffect, useRef, useState } from 'react';
 import { Link } from 'react-router-dom';
-import { api, ApiError, type JobRequest } from '../api/client';
+import { api, ApiError } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
 import { useElementWidth } from '../hooks/useElementWidth';
 import { isFinished, useJob } from '../hooks/useJob';
 import { ActionSummary } from './ActionSummary';
 import { RecognitionTiers } from './RecognitionTiers';
-import type { Recognition } from './types';
+import type { Recognition } from '../api/client';
 
 interface Props {
   demonstrationId: string;
@@ -61,8 +61,7 @@ export function RecognitionPanel({ demonstrationId, projectId, inTimeline, onRec
       const grammars = await api.listModelsOfKind(projectId, 'scfg');
       const newest = grammars[0];
       if (!newest) throw new Error('This project has no action grammar yet: write one on the grammar page.');
-      const config = { model_id: newest.id } as unknown as JobRequest['config'];
-      setJobId((await api.createJob({ kind: 'recognise-actions', demonstration_id: demonstrationId, config })).id);
+      setJobId((await api.createJob({ kind: 'recognise-actions', demonstration_id: demonstrationId, config: { model_id: newest.id } })).id);
     } catch (e) {
       setError(e);
     }

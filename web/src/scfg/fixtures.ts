@@ -1,6 +1,6 @@
 // A recognition for the tests: the detector outputs of the paper's Table II
 // (12 steps of 250 ms, 7 terminals), recognised as DROP.
-import type { Recognition } from './types';
+import type { Recognition } from '../api/client';
 
 const terminals = ['abox', 'lbox', 'aobj', 'lobj', 'contact', 'ogone', 'hgone'];
 const detectors = [
@@ -38,6 +38,8 @@ export const recognition: Recognition = {
     { action: 'PLACE', inside_logprob: null, viterbi_logprob: null },
   ],
   min_logprob_per_step: -2.5,
+  kind: 'scfg',
+  object_colour: null,
   t_ms,
   step_ms: 250,
   terminals,

@@ -5,7 +5,7 @@
 import { useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
 import type { Alignment, Label, Utterance } from '../api/client';
 import { RecognitionTiers } from '../scfg/RecognitionTiers';
-import type { Recognition } from '../scfg/types';
+import type { Recognition } from '../api/client';
 import { msToX, snap, timeAndFrame, xToMs, type Scale } from './time';
 
 const SNAP_PX = 8;

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 /// Symbolic states: the clusters of observed state vectors and the similarity
 /// that formed them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct StateClusters {
     pub similarity: Similarity,
     /// `members[c]` holds the state vectors of cluster `c`.

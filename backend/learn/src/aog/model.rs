@@ -18,6 +18,7 @@ pub type NodeId = usize;
 
 /// How often a verb frame co-occurred with a node's instances.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct LabelCount {
     pub frame: VerbFrame,
     pub count: usize,
@@ -25,6 +26,7 @@ pub struct LabelCount {
 
 /// One alternative of an Or-node.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema), schema(as = AogBranch))]
 pub struct Branch {
     pub child: NodeId,
     /// Θ: p(child | this Or-node), the branch's share of the node's instances.
@@ -33,6 +35,7 @@ pub struct Branch {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema), schema(as = AogNodeKind))]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum NodeKind {
     /// A primitive action: the change `start → end`.
@@ -45,6 +48,7 @@ pub enum NodeKind {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema), schema(as = AogNode))]
 pub struct Node {
     pub id: NodeId,
     #[serde(flatten)]
@@ -72,6 +76,7 @@ impl Node {
 
 /// A learned task model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct AndOrGraph {
     pub version: u32,
     pub nodes: Vec<Node>,

@@ -50,6 +50,7 @@ impl Default for SimilarityConfig {
 
 /// A fitted similarity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema), schema(as = StateSimilarity))]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Similarity {
     Distance {

@@ -151,7 +151,9 @@ impl ScfgTree {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct ActionScore {
     pub action: String,
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub inside_logprob: Option<f64>,
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub viterbi_logprob: Option<f64>,
 }
 

@@ -266,7 +266,6 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/models", Viewer, Query("project_id", Project)),
     rule("GET", "/models/{id}", Viewer, Path(Model)),
     rule("DELETE", "/models/{id}", Teacher, Path(Model)),
-    rule("GET", "/models/{id}/diff", Viewer, PathAndOther(Model)),
     rule("GET", "/models/{id}/export", Viewer, Path(Model)),
     // Jobs.
     rule("GET", "/jobs", Viewer, SignedIn),

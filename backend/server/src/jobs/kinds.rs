@@ -20,6 +20,7 @@
 use super::{JobContext, JobError, JobSuccess, speech};
 use std::future::Future;
 use std::pin::Pin;
+use utoipa::openapi::{RefOr, Schema};
 
 /// A running job's work, borrowing its context.
 pub type JobFuture<'a> = Pin<Box<dyn Future<Output = Result<JobSuccess, JobError>> + Send + 'a>>;
@@ -44,6 +45,21 @@ pub struct JobKind {
     /// names the setting).
     pub check: fn(&serde_json::Value) -> Result<(), String>,
     pub run: for<'a> fn(&'a JobContext) -> JobFuture<'a>,
+    /// The schema of its `config` (the type `check` reads), for the API document.
+    pub config: SchemaOf,
+    /// The schema of its `result` once it succeeded.
+    pub result: SchemaOf,
+}
+
+/// Adds a type's schema (and those it refers to) to a document's list and
+/// names it: [`schema`]`::<T>`.
+pub type SchemaOf = fn(&mut Vec<(String, RefOr<Schema>)>) -> String;
+
+/// [`SchemaOf`] for `T`.
+pub fn schema<T: utoipa::ToSchema>(out: &mut Vec<(String, RefOr<Schema>)>) -> String {
+    T::schemas(out);
+    out.push((T::name().into_owned(), T::schema()));
+    T::name().into_owned()
 }
 
 /// The kinds no method owns.
@@ -54,6 +70,8 @@ const SHARED: &[JobKind] = &[
         runs_on: RunsOn::Demonstration,
         check: speech::check,
         run: |ctx| Box::pin(speech::detect(ctx)),
+        config: schema::<speech::DetectConfig>,
+        result: schema::<speech::DetectSpeechResult>,
     },
     JobKind {
         name: "recognise-speech",
@@ -61,6 +79,8 @@ const SHARED: &[JobKind] = &[
         runs_on: RunsOn::Demonstration,
         check: speech::check,
         run: |ctx| Box::pin(speech::recognise(ctx)),
+        config: schema::<speech::DetectConfig>,
+        result: schema::<speech::RecogniseSpeechResult>,
     },
     JobKind {
         name: "compute-peaks",
@@ -68,6 +88,8 @@ const SHARED: &[JobKind] = &[
         runs_on: RunsOn::Demonstration,
         check: no_settings,
         run: |ctx| Box::pin(compute_peaks(ctx)),
+        config: schema::<NoSettings>,
+        result: schema::<PeaksResult>,
     },
 ];
 
@@ -133,7 +155,7 @@ fn no_settings(config: &serde_json::Value) -> Result<(), String> {
 }
 
 /// A kind without settings takes `{}` or nothing.
-#[derive(Debug, serde::Deserialize)]
+#[derive(Debug, serde::Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 struct NoSettings {}
 
@@ -164,11 +186,28 @@ async fn compute_peaks(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         )
         .await
         .map_err(|e| JobError::Failed(e.message()))?;
-        done.push(serde_json::json!({"sha256": m.sha256, "peaks": peaks.len()}));
+        done.push(CachedPeaks {
+            sha256: m.sha256.clone(),
+            peaks: peaks.len(),
+        });
     }
-    Ok(JobSuccess {
-        message: format!("{} waveform(s) cached", done.len()),
-        result: serde_json::json!({"media": done}),
-        model_id: None,
-    })
+    JobSuccess::new(
+        format!("{} waveform(s) cached", done.len()),
+        &PeaksResult { media: done },
+        None,
+    )
+}
+
+/// What `compute-peaks` cached.
+#[derive(Debug, serde::Serialize, utoipa::ToSchema)]
+struct PeaksResult {
+    media: Vec<CachedPeaks>,
+}
+
+/// One medium's cached waveform.
+#[derive(Debug, serde::Serialize, utoipa::ToSchema)]
+struct CachedPeaks {
+    sha256: String,
+    /// How many peaks (min/max pairs) it holds.
+    peaks: usize,
 }

@@ -11,6 +11,7 @@
 //!
 //! The kinds of job, and what each does, are in [`kinds`].
 
+pub mod document;
 pub mod kinds;
 pub mod settings;
 mod speech;
@@ -128,6 +129,22 @@ pub struct JobSuccess {
     pub result: serde_json::Value,
     pub model_id: Option<String>,
     pub message: String,
+}
+
+impl JobSuccess {
+    /// A success with its kind's result (the type its `JobKind` documents).
+    pub fn new(
+        message: String,
+        result: &impl serde::Serialize,
+        model_id: Option<String>,
+    ) -> Result<Self, JobError> {
+        Ok(JobSuccess {
+            result: serde_json::to_value(result)
+                .map_err(|e| JobError::Failed(format!("the result is not JSON: {e}")))?,
+            model_id,
+            message,
+        })
+    }
 }
 
 impl JobContext {

@@ -3,22 +3,33 @@
 
 use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
-use serde::Deserialize;
-use serde_json::json;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use taskstudio_datasets::audio::{self, SpeechRegion, VadConfig};
 use taskstudio_storage::{NewUtterance, UtteranceSource};
 use tokio::io::{AsyncBufReadExt, BufReader};
+use utoipa::ToSchema;
 
-/// Job config fields that override the detector's defaults.
-#[derive(Debug, Default, Deserialize)]
+/// The settings of `detect-speech` and `recognise-speech`: each overrides
+/// the detector's default.
+#[derive(Debug, Default, Deserialize, ToSchema)]
 #[serde(default, deny_unknown_fields)]
-struct DetectConfig {
+pub(crate) struct DetectConfig {
+    /// How far above the noise floor speech lies (dB).
+    #[schema(minimum = 0, maximum = 60)]
     margin_db: Option<f64>,
+    /// The shortest speech region (ms).
+    #[schema(minimum = 0, maximum = 60000)]
     min_speech_ms: Option<u32>,
+    /// The shortest pause that splits two regions (ms).
+    #[schema(minimum = 0, maximum = 60000)]
     min_silence_ms: Option<u32>,
+    /// Added before and after each region (ms).
+    #[schema(minimum = 0, maximum = 10000)]
     padding_ms: Option<u32>,
-    /// recognise-speech only: words to add to the project's vocabulary.
+    /// recognise-speech only: words to add to the project's vocabulary
+    /// (each at most 64 characters).
+    #[schema(max_items = 1000)]
     words: Vec<String>,
 }
 
@@ -182,14 +193,49 @@ pub async fn detect(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         .map(|r| (r.start_ms, r.end_ms, String::new()))
         .collect();
     let ids = propose(ctx, UtteranceSource::SpeechDetector, proposals).await?;
-    Ok(JobSuccess {
-        result: json!({
-            "regions": found.iter().map(|r| json!({"start_ms": r.start_ms, "end_ms": r.end_ms, "confidence": r.confidence})).collect::<Vec<_>>(),
-            "utterance_ids": ids,
-        }),
-        model_id: None,
-        message: format!("{} speech region(s) proposed", found.len()),
-    })
+    JobSuccess::new(
+        format!("{} speech region(s) proposed", found.len()),
+        &DetectSpeechResult {
+            regions: found
+                .iter()
+                .map(|r| Region {
+                    start_ms: r.start_ms,
+                    end_ms: r.end_ms,
+                    confidence: r.confidence,
+                })
+                .collect(),
+            utterance_ids: ids,
+        },
+        None,
+    )
+}
+
+/// What `detect-speech` found and proposed.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct DetectSpeechResult {
+    regions: Vec<Region>,
+    /// The proposed utterances, one per region.
+    utterance_ids: Vec<String>,
+}
+
+/// A stretch of the audio with speech.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct Region {
+    start_ms: i64,
+    end_ms: i64,
+    /// 0..1
+    confidence: f64,
+}
+
+/// What `recognise-speech` proposed.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct RecogniseSpeechResult {
+    /// The proposed utterances with their recognised words.
+    utterance_ids: Vec<String>,
+    /// How many speech regions were recognised.
+    regions: usize,
+    /// The size of the word-loop grammar's vocabulary.
+    vocabulary: usize,
 }
 
 /// The words of every utterance of the demonstration's project, plus `extra`.
@@ -304,9 +350,13 @@ pub async fn recognise(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     }
     let n = proposals.len();
     let ids = propose(ctx, UtteranceSource::Recogniser, proposals).await?;
-    Ok(JobSuccess {
-        result: json!({"utterance_ids": ids, "regions": found.len(), "vocabulary": words.len()}),
-        model_id: None,
-        message: format!("{n} utterance(s) recognised"),
-    })
+    JobSuccess::new(
+        format!("{n} utterance(s) recognised"),
+        &RecogniseSpeechResult {
+            utterance_ids: ids,
+            regions: found.len(),
+            vocabulary: words.len(),
+        },
+        None,
+    )
 }

@@ -10,6 +10,8 @@
 //! - [`taog`]: temporal And-Or graphs from tactile-glove data (segmenting,
 //!   induction, annealing), and jAOG grammars.
 
+use utoipa::openapi::{RefOr, Schema};
+
 pub mod aog;
 pub mod scfg;
 pub mod taog;
@@ -25,6 +27,7 @@ pub(crate) fn job_kinds() -> [&'static [crate::jobs::kinds::JobKind]; 3] {
 pub(crate) fn routes() -> utoipa_axum::router::OpenApiRouter<crate::state::AppState> {
     utoipa_axum::router::OpenApiRouter::new()
         .merge(aog::routes::router())
+        .merge(aog::diff_route::router())
         .merge(scfg::routes::router())
         .merge(taog::routes::router())
 }
@@ -32,6 +35,49 @@ pub(crate) fn routes() -> utoipa_axum::router::OpenApiRouter<crate::state::AppSt
 /// Every method's route rules (see `auth::policy`). A new method adds its line.
 pub(crate) fn rules() -> [&'static [crate::auth::policy::Rule]; 3] {
     [aog::RULES, scfg::RULES, taog::RULES]
+}
+
+/// The body of a stored model, by its kind: the schema of `ModelView.body`
+/// (the body itself passes through as stored). A new method that stores
+/// models adds its type to [`model_bodies`].
+#[derive(Debug)]
+pub struct ModelBody;
+
+/// Adds each model kind's body schema to `out`; returns their names.
+fn model_bodies(out: &mut Vec<(String, RefOr<Schema>)>) -> Vec<String> {
+    use crate::jobs::kinds::schema;
+    vec![
+        schema::<taskstudio_learn::aog::AndOrGraph>(out),
+        schema::<scfg::studio::GrammarBody>(out),
+        schema::<taog::studio::TaogBody>(out),
+    ]
+}
+
+impl utoipa::PartialSchema for ModelBody {
+    // anyOf, not oneOf: a grammar's body is also a T-AOG's without its corpus.
+    fn schema() -> RefOr<Schema> {
+        let mut any = utoipa::openapi::schema::AnyOfBuilder::new()
+            .description(Some("The model's body, as its kind stores it."));
+        for name in model_bodies(&mut Vec::new()) {
+            any = any.item(utoipa::openapi::Ref::from_schema_name(name));
+        }
+        any.into()
+    }
+}
+
+impl utoipa::ToSchema for ModelBody {
+    fn schemas(out: &mut Vec<(String, RefOr<Schema>)>) {
+        model_bodies(out);
+    }
+}
+
+/// A stored parse's body, by the method that made it: what `GET /parses`
+/// returns. A new method that stores parses adds its variant.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[serde(untagged)]
+pub enum ParseBody {
+    Recognition(Box<scfg::studio::StoredRecognition>),
+    Aog(aog::parse_body::AogParse),
 }
 
 /// Every method's model kinds (see `routes::models`). A new method that

@@ -63,6 +63,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .nest("/api/v1", v1)
         .split_for_parts();
     crate::http::boundary::document(&mut doc);
+    crate::jobs::document::document(&mut doc);
     crate::openapi::document_request_errors(&mut doc);
     crate::openapi::problems_as_problem_json(&mut doc);
     let router = router

@@ -5,7 +5,6 @@
 use crate::http::error::{ApiResult, Problem};
 use crate::http::extract::Actor;
 use crate::http::extract::{ApiQuery, Paging};
-use crate::methods::aog::learning::aog_of;
 use crate::openapi::ModelPage;
 use crate::state::AppState;
 use axum::Json;
@@ -13,7 +12,7 @@ use axum::extract::{Path, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
-use taskstudio_learn::aog::diff::{GraphDiff, diff};
+use taskstudio_learn::aog::LabelCount;
 use taskstudio_storage::{Model, ModelSummary, Page};
 use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::router::OpenApiRouter;
@@ -24,7 +23,6 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(list_models))
         .routes(routes!(get_model, delete_model))
         .routes(routes!(export_model))
-        .routes(routes!(diff_models))
 }
 
 #[derive(Debug, Deserialize, IntoParams)]
@@ -44,9 +42,8 @@ pub struct GraphNode {
     pub end_state: Option<usize>,
     /// The most frequent linguistic label (a verb frame's text), if any.
     pub label: Option<String>,
-    /// Every label with its count.
-    #[schema(value_type = Vec<Object>)]
-    pub labels: serde_json::Value,
+    /// Every label with its count (a T-AOG's: its symbol, as a frame without arguments).
+    pub labels: Vec<LabelCount>,
     pub support: usize,
     pub root: bool,
 }
@@ -74,13 +71,13 @@ pub struct ModelView {
     #[serde(flatten)]
     #[schema(inline)]
     pub model: ModelSummary,
-    #[schema(value_type = Object)]
+    /// As its kind stores it.
+    #[schema(value_type = crate::methods::ModelBody)]
     pub body: serde_json::Value,
     pub nodes: Option<Vec<GraphNode>>,
     pub edges: Option<Vec<GraphEdge>>,
-    /// Where each node occurs in the training data:
-    /// `[{node, demonstration_id, state_span, time_span_ms}]`.
-    #[schema(value_type = Vec<Object>)]
+    /// Where each node occurs in the training data (an AoG's; empty for other kinds).
+    #[schema(value_type = Vec<crate::methods::aog::parse_body::Occurrence>)]
     pub occurrences: serde_json::Value,
 }
 
@@ -151,7 +148,12 @@ async fn get_model(
         body,
         nodes,
         edges,
-        occurrences,
+        // Grammars stored before this was typed have `{}` here.
+        occurrences: if occurrences.is_array() {
+            occurrences
+        } else {
+            serde_json::json!([])
+        },
     }))
 }
 
@@ -181,7 +183,9 @@ struct ExportQuery {
 /// A model exported as AoG JSON, PCFG text or DOT.
 #[utoipa::path(get, path = "/models/{id}/export", tag = "models",
     params(("id" = String, Path), ExportQuery),
-    responses((status = 200, body = String, content_type = "text/plain"),
+    responses((status = 200, description = "The model in that format", content(
+            (String = "text/plain"), (String = "text/vnd.graphviz"),
+            (crate::methods::ModelBody = "application/json"))),
         (status = 400, body = Problem), (status = 404, body = Problem)))]
 async fn export_model(
     State(app): State<AppState>,
@@ -207,26 +211,4 @@ async fn export_model(
         out.text,
     )
         .into_response())
-}
-
-#[derive(Debug, Deserialize, IntoParams)]
-#[into_params(parameter_in = Query)]
-struct DiffQuery {
-    /// The model to compare with (its values are the "before").
-    against: String,
-}
-
-/// How one AoG differs from another: nodes added, removed, relabelled, and
-/// Or-branch probabilities changed (nodes matched by structure).
-#[utoipa::path(get, path = "/models/{id}/diff", tag = "models",
-    params(("id" = String, Path), DiffQuery),
-    responses((status = 200, body = GraphDiff), (status = 400, body = Problem), (status = 404, body = Problem)))]
-async fn diff_models(
-    State(app): State<AppState>,
-    Path(id): Path<String>,
-    ApiQuery(q): ApiQuery<DiffQuery>,
-) -> ApiResult<Json<GraphDiff>> {
-    let this = aog_of(&app.store.model(&id).await?)?;
-    let other = aog_of(&app.store.model(&q.against).await?)?;
-    Ok(Json(diff(&this, &other)))
 }

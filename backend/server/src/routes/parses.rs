@@ -2,8 +2,9 @@
 //! an AoG, `recognise-actions` of an action grammar): listed newest first,
 //! and read one by one.
 
-use crate::http::error::{ApiResult, Problem};
+use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::ApiQuery;
+use crate::methods::ParseBody;
 use crate::state::AppState;
 use axum::Json;
 use axum::extract::{Path, State};
@@ -42,22 +43,23 @@ pub struct ParseView {
     pub model_id: String,
     pub job_id: Option<String>,
     pub created_at: chrono::DateTime<chrono::Utc>,
-    /// `{partial, log_score, states, trees, primitive, complex}`.
-    #[schema(value_type = Object)]
     #[serde(flatten)]
-    pub result: serde_json::Value,
+    pub result: ParseBody,
 }
 
-impl From<StoredParse> for ParseView {
-    fn from(p: StoredParse) -> Self {
-        ParseView {
+impl TryFrom<StoredParse> for ParseView {
+    type Error = ApiError;
+    fn try_from(p: StoredParse) -> Result<Self, ApiError> {
+        let result = serde_json::from_value(p.result)
+            .map_err(|e| ApiError::internal(format!("parse {} is unreadable: {e}", p.id)))?;
+        Ok(ParseView {
             id: p.id,
             demonstration_id: p.demonstration_id,
             model_id: p.model_id,
             job_id: p.job_id,
             created_at: p.created_at,
-            result: p.result,
-        }
+            result,
+        })
     }
 }
 
@@ -78,7 +80,10 @@ async fn list_parses(
     let kind = q.kind.as_deref().unwrap_or("aog");
     let items = app.store.parses(&q.demonstration_id, kind, limit).await?;
     Ok(Json(ParseList {
-        items: items.into_iter().map(ParseView::from).collect(),
+        items: items
+            .into_iter()
+            .map(ParseView::try_from)
+            .collect::<Result<_, _>>()?,
     }))
 }
 
@@ -88,5 +93,5 @@ async fn get_parse(
     State(app): State<AppState>,
     Path(id): Path<String>,
 ) -> ApiResult<Json<ParseView>> {
-    Ok(Json(app.store.parse(&id).await?.into()))
+    Ok(Json(app.store.parse(&id).await?.try_into()?))
 }

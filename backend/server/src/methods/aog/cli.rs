@@ -279,7 +279,11 @@ fn parse_aog(
     };
     let lattice = Lattice::from_states(&g.states, &states, k, config.temperature);
     let result = taskstudio_learn::parse::parse(&g, &lattice, &config);
-    let report = crate::methods::aog::learning::describe_parse(&g, &result, &samples.t_ms);
-    println!("{}", serde_json::to_string_pretty(&report)?);
+    let report = crate::methods::aog::parse_body::describe_parse(&g, &result, &samples.t_ms);
+    // Through a Value, so the keys print sorted as they always have.
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&serde_json::to_value(&report)?)?
+    );
     Ok(())
 }

@@ -10,14 +10,15 @@
 //! `taskstudio_learn::dialogue`.
 
 use crate::http::error::ApiError;
-use crate::methods::aog::learning::{ParseInput as Context, describe_parse, parse_input as load};
+use crate::methods::aog::learning::{ParseInput as Context, parse_input as load};
+use crate::methods::aog::parse_body::{AogParse, describe_parse};
 use serde::{Deserialize, Serialize};
 use taskstudio_learn::dialogue::{
     self, Correction, Granularity, Outcome, Question, Reading, narrate,
 };
 use taskstudio_learn::parse::{ParseConfig, ParseResult};
 use taskstudio_storage::{
-    Dialogue, DialogueTurn, LabelUnit, NewLabel, PageRequest, Store, UndoDirection,
+    Dialogue, DialogueTurn, LabelUnit, NewLabel, PageRequest, Store, TurnEdit, UndoDirection,
 };
 use utoipa::ToSchema;
 
@@ -65,24 +66,32 @@ pub struct DialogueView {
     pub id: String,
     pub demonstration_id: String,
     pub model_id: String,
+    #[schema(value_type = DialogueStatus)]
     pub status: String,
-    pub granularity: String,
+    pub granularity: Granularity,
     pub created_at: chrono::DateTime<chrono::Utc>,
     pub updated_at: chrono::DateTime<chrono::Utc>,
     pub turns: Vec<DialogueTurn>,
     /// The parse under the corrections (as `GET /parses/{id}` describes one).
-    #[schema(value_type = Object)]
-    pub parse: serde_json::Value,
+    pub parse: AogParse,
     pub steps: Vec<StepView>,
     pub question: Option<QuestionView>,
+}
+
+/// Whether a dialogue still takes turns.
+#[derive(Debug, ToSchema)]
+#[serde(rename_all = "lowercase")]
+#[allow(dead_code)] // a schema only: the status is stored as its text
+pub enum DialogueStatus {
+    Open,
+    Closed,
 }
 
 #[derive(Debug, Serialize, ToSchema)]
 pub struct TurnResult {
     pub dialogue: DialogueView,
     pub reply: DialogueTurn,
-    #[schema(value_type = Vec<Object>)]
-    pub edits: serde_json::Value,
+    pub edits: Vec<TurnEdit>,
 }
 
 /// The demonstration's corrections, oldest first.
@@ -166,7 +175,7 @@ fn view(
         demonstration_id: d.demonstration_id,
         model_id: d.model_id,
         status: d.status,
-        granularity: state.granularity.as_str().into(),
+        granularity: state.granularity,
         created_at: d.created_at,
         updated_at: d.updated_at,
         turns: d.turns,
@@ -308,10 +317,14 @@ pub async fn answer(
                     )
                     .await?;
                 let event_seq = tx.last_event_seq(&label.id).await?;
-                edits.push(serde_json::json!({
-                    "act": act_name, "label_id": label.id, "tier": label.tier, "value": label.value,
-                    "state_span": [c.span.0, c.span.1], "event_seq": event_seq,
-                }));
+                edits.push(TurnEdit {
+                    act: act_name.to_string(),
+                    label_id: label.id,
+                    tier: label.tier,
+                    value: label.value,
+                    state_span: Some((c.span.0 as i64, c.span.1 as i64)),
+                    event_seq,
+                });
                 said.push(acknowledge(act_name, c, &ctx.t_ms));
             }
             state.question = None;
@@ -319,10 +332,14 @@ pub async fn answer(
         }
         Outcome::Undo => match tx.undo(&d.demonstration_id, UndoDirection::Undo).await? {
             Some(r) => {
-                edits.push(serde_json::json!({
-                    "act": "undo", "label_id": r.entity_id, "tier": r.entity, "value": "",
-                    "state_span": serde_json::Value::Null, "event_seq": r.reversed_seq,
-                }));
+                edits.push(TurnEdit {
+                    act: "undo".into(),
+                    label_id: r.entity_id,
+                    tier: r.entity,
+                    value: String::new(),
+                    state_span: None,
+                    event_seq: Some(r.reversed_seq),
+                });
                 state.question = None;
                 "Undone.".to_string()
             }
@@ -341,8 +358,8 @@ pub async fn answer(
         }
         Outcome::Clarify(q) => q.clone(),
     };
-    let edits = serde_json::Value::Array(edits);
-    tx.set_turn_edits(id, seq, &edits).await?;
+    let edits_json = serde_json::to_value(&edits).map_err(|e| ApiError::internal(e.to_string()))?;
+    tx.set_turn_edits(id, seq, &edits_json).await?;
     tx.commit().await?;
 
     // Re-parse under the corrections as they are now, and ask the next question.

@@ -4,21 +4,33 @@
 use crate::jobs::settings::{self, Settings, range};
 use crate::jobs::{JobContext, JobError, JobSuccess};
 use crate::methods::aog::learning::{LearnInput, learn_aog, store_aog_model};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use taskstudio_learn::aog::{AogConfig, InductionConfig, SimilarityConfig, SimilarityKind};
+use utoipa::ToSchema;
 
-/// The job's settings; every field has the learner's default.
-#[derive(Debug, Deserialize)]
+/// The settings of `learn-aog` and `cross-validate`; every field has the
+/// learner's default.
+#[derive(Debug, Deserialize, ToSchema)]
 #[serde(default, deny_unknown_fields)]
-struct LearnConfig {
+#[schema(as = LearnAogConfig)]
+pub(crate) struct LearnConfig {
     /// λ of h(A): 0.5 "tight", 0 "loose".
+    #[schema(minimum = 0, maximum = 1)]
     lambda: f64,
     /// Stop when no candidate's h(A) reaches this.
+    #[schema(minimum = 0, maximum = 1)]
     threshold: f64,
+    /// The fewest instances a new node needs.
+    #[schema(minimum = 1, maximum = 1000)]
     min_support: usize,
+    /// Candidates kept per step (1: greedy).
+    #[schema(minimum = 1, maximum = 16)]
     beam: usize,
+    /// States more similar than this share a cluster.
+    #[schema(minimum = 0, maximum = 1)]
     cluster_threshold: f64,
     /// Distance similarity's bandwidth (z units).
+    #[schema(minimum = 0.001, maximum = 1000)]
     bandwidth: f64,
     /// Learn the "same status?" model from this project's `status` labels
     /// (the paper's separate set) instead of using a plain distance.
@@ -28,8 +40,10 @@ struct LearnConfig {
     /// The model this one refines (e.g. after corrections).
     parent_model_id: Option<String>,
     /// cross-validate only: how many folds.
+    #[schema(minimum = 2, maximum = 20)]
     folds: usize,
     /// cross-validate only: hypotheses per observation when parsing.
+    #[schema(minimum = 1, maximum = 50)]
     k: usize,
 }
 
@@ -149,11 +163,58 @@ pub async fn learn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         c.parent_model_id,
     )
     .await?;
-    Ok(JobSuccess {
-        result: serde_json::json!({"model_id": stored.id, "version": stored.version, "summary": summary}),
-        model_id: Some(stored.id),
-        message: format!("learned aog v{}: {summary}", stored.version),
-    })
+    JobSuccess::new(
+        format!("learned aog v{}: {summary}", stored.version),
+        &LearnAogResult {
+            model_id: stored.id.clone(),
+            version: stored.version,
+            summary,
+        },
+        Some(stored.id),
+    )
+}
+
+/// What `learn-aog` stored.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct LearnAogResult {
+    model_id: String,
+    version: i64,
+    /// The graph in a line: states, nodes, labelled non-terminals.
+    summary: String,
+}
+
+/// Precision, recall and F of the complex actions.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct ComplexScores {
+    p: f64,
+    r: f64,
+    f: f64,
+}
+
+/// One fold of `cross-validate`.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct Fold {
+    /// 1-based.
+    fold: usize,
+    /// The demonstrations parsed (the rest trained).
+    test: Vec<String>,
+    /// The learned graph's states.
+    states: usize,
+    /// The normalised edit distance of the primitive labels.
+    primitive_med: f64,
+    complex: ComplexScores,
+    /// How many of `test` parsed whole.
+    full_parses: usize,
+}
+
+/// What `cross-validate` measured.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct CrossValidation {
+    folds: Vec<Fold>,
+    primitive_med: f64,
+    complex: ComplexScores,
+    /// The share of demonstrations that parsed whole.
+    full_parse_fraction: f64,
 }
 
 /// `cross-validate`: the project's demonstrations in `folds` folds; each
@@ -239,12 +300,18 @@ pub async fn cross_validate(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         .await
         .map_err(|e| JobError::Failed(format!("learning crashed: {e}")))??;
         let (prf, med, f, states) = fold_result;
-        rows.push(serde_json::json!({
-            "fold": fold + 1, "test": test_ids, "states": states,
-            "primitive_med": med / test.len().max(1) as f64,
-            "complex": {"p": prf.precision(), "r": prf.recall(), "f": prf.f()},
-            "full_parses": f,
-        }));
+        rows.push(Fold {
+            fold: fold + 1,
+            test: test_ids,
+            states,
+            primitive_med: med / test.len().max(1) as f64,
+            complex: ComplexScores {
+                p: prf.precision(),
+                r: prf.recall(),
+                f: prf.f(),
+            },
+            full_parses: f,
+        });
         med_sum += med;
         med_n += test.len();
         total.true_positives += prf.true_positives;
@@ -253,17 +320,21 @@ pub async fn cross_validate(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         full += f;
     }
     let med = med_sum / med_n.max(1) as f64;
-    Ok(JobSuccess {
-        message: format!(
+    JobSuccess::new(
+        format!(
             "{folds} folds: primitive MED {med:.3}, complex F {:.3}, {full} of {n} parsed whole",
             total.f()
         ),
-        result: serde_json::json!({
-            "folds": rows,
-            "primitive_med": med,
-            "complex": {"p": total.precision(), "r": total.recall(), "f": total.f()},
-            "full_parse_fraction": full as f64 / n as f64,
-        }),
-        model_id: None,
-    })
+        &CrossValidation {
+            folds: rows,
+            primitive_med: med,
+            complex: ComplexScores {
+                p: total.precision(),
+                r: total.recall(),
+                f: total.f(),
+            },
+            full_parse_fraction: full as f64 / n as f64,
+        },
+        None,
+    )
 }

@@ -9,15 +9,14 @@
 //! status of states, which the learned state similarity trains on.
 
 use crate::http::error::ApiError;
+use crate::methods::aog::parse_body::Occurrence;
 use anyhow::{Context, bail};
 use std::collections::HashMap;
 use taskstudio_datasets::bundle::Bundle;
-use taskstudio_learn::aog::NodeKind;
-use taskstudio_learn::aog::evaluate;
 use taskstudio_learn::aog::{
     self, AlignedFrame, AndOrGraph, AogConfig, Similarity, SimilarityConfig, SimilarityKind,
 };
-use taskstudio_learn::parse::{Lattice, ParseConfig, ParseResult, ParseTree};
+use taskstudio_learn::parse::{Lattice, ParseConfig, ParseTree};
 use taskstudio_learn::{Samples, VerbFrame};
 use taskstudio_storage::{DemonstrationFilter, LabelUnit, PageRequest, Store, UtteranceFilter};
 
@@ -249,16 +248,16 @@ fn corrected_frames(labels: &[taskstudio_storage::Label]) -> Vec<AlignedFrame> {
 
 /// Where each node of `g` occurs when the training demonstrations are
 /// parsed with it (the inspector's occurrences).
-pub fn occurrences(g: &AndOrGraph, training: &LearnInput) -> serde_json::Value {
-    fn walk(t: &ParseTree, demo: &str, t_ms: &[i64], out: &mut Vec<serde_json::Value>) {
+pub fn occurrences(g: &AndOrGraph, training: &LearnInput) -> Vec<Occurrence> {
+    fn walk(t: &ParseTree, demo: &str, t_ms: &[i64], out: &mut Vec<Occurrence>) {
         if let Some(node) = t.node {
             let at = |i: usize| t_ms.get(i).copied();
-            out.push(serde_json::json!({
-                "node": node,
-                "demonstration_id": demo,
-                "state_span": [t.span.0, t.span.1],
-                "time_span_ms": [at(t.span.0), at(t.span.1)],
-            }));
+            out.push(Occurrence {
+                node,
+                demonstration_id: demo.to_string(),
+                state_span: t.span,
+                time_span_ms: (at(t.span.0), at(t.span.1)),
+            });
         }
         for c in &t.children {
             walk(c, demo, t_ms, out);
@@ -274,7 +273,7 @@ pub fn occurrences(g: &AndOrGraph, training: &LearnInput) -> serde_json::Value {
             walk(t, &training.provenance[d].0, t_ms, &mut out);
         }
     }
-    serde_json::Value::Array(out)
+    out
 }
 
 /// Fits the state similarity: the distance one on the training states, or the
@@ -312,44 +311,6 @@ pub fn learn_aog(
 ) -> anyhow::Result<AndOrGraph> {
     let sim = fit_similarity(training, similarity_set, similarity)?;
     Ok(aog::fit(&training.demonstrations, &sim, config))
-}
-
-/// A parse as JSON: the trees (node id and kind, name and other labels, state
-/// span, time span from the stream's sample times, confidence), the chosen
-/// states, and the primitive and complex label sequences (§6).
-pub fn describe_parse(g: &AndOrGraph, result: &ParseResult, t_ms: &[i64]) -> serde_json::Value {
-    fn tree(g: &AndOrGraph, t: &ParseTree, t_ms: &[i64]) -> serde_json::Value {
-        let node = t.node.map(|n| g.node(n));
-        let kind = match node.map(|n| &n.kind) {
-            None => "unknown",
-            Some(NodeKind::Terminal) => "terminal",
-            Some(NodeKind::And { .. }) => "and",
-            Some(NodeKind::Or { .. }) => "or",
-        };
-        let time = |i: usize| t_ms.get(i).copied();
-        serde_json::json!({
-            "node": t.node,
-            "kind": kind,
-            "name": node.and_then(|n| n.name()).map(|f| f.to_string()),
-            "labels": node.map(|n| n.labels.iter().map(|l| serde_json::json!({"frame": l.frame.to_string(), "count": l.count})).collect::<Vec<_>>()),
-            "state_span": [t.span.0, t.span.1],
-            "time_span_ms": [time(t.span.0), time(t.span.1)],
-            "states": [t.start_state, t.end_state],
-            "confidence": t.confidence,
-            "children": t.children.iter().map(|c| tree(g, c, t_ms)).collect::<Vec<_>>(),
-        })
-    }
-    serde_json::json!({
-        "partial": result.partial,
-        "log_score": result.log_score,
-        "states": result.states,
-        "trees": result.trees.iter().map(|t| tree(g, t, t_ms)).collect::<Vec<_>>(),
-        "primitive": evaluate::primitive_labels(g, result).iter().map(|f| f.to_string()).collect::<Vec<_>>(),
-        "complex": evaluate::complex_labels(g, result)
-            .iter()
-            .map(|(f, span)| serde_json::json!({"frame": f.to_string(), "state_span": [span.0, span.1]}))
-            .collect::<Vec<_>>(),
-    })
 }
 
 /// The And-Or graph of a stored `aog` model.
@@ -447,7 +408,7 @@ pub async fn store_aog_model(
                     "demonstrations": training.demonstrations.len(),
                 }),
                 training_data: serde_json::Value::Array(training_data),
-                occurrences,
+                occurrences: serde_json::to_value(occurrences)?,
             },
         )
         .await?;

@@ -15,13 +15,15 @@
 
 pub mod cli;
 pub mod dialogue;
+pub(crate) mod diff_route;
 pub(crate) mod learn_jobs;
 pub mod learning;
 pub mod model;
+pub mod parse_body;
 pub(crate) mod parse_job;
 pub(crate) mod routes;
 
-use crate::jobs::kinds::{JobKind, RunsOn};
+use crate::jobs::kinds::{JobKind, RunsOn, schema};
 
 /// Its kinds of job, in the order the API document lists them.
 pub(crate) const JOB_KINDS: &[JobKind] = &[
@@ -31,6 +33,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::Project,
         check: learn_jobs::check,
         run: |ctx| Box::pin(learn_jobs::learn(ctx)),
+        config: schema::<learn_jobs::LearnConfig>,
+        result: schema::<learn_jobs::LearnAogResult>,
     },
     JobKind {
         name: "parse",
@@ -38,6 +42,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::Demonstration,
         check: parse_job::check,
         run: |ctx| Box::pin(parse_job::run(ctx)),
+        config: schema::<parse_job::ParseJobConfig>,
+        result: schema::<parse_job::ParseJobResult>,
     },
     JobKind {
         name: "cross-validate",
@@ -45,6 +51,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::Project,
         check: learn_jobs::check,
         run: |ctx| Box::pin(learn_jobs::cross_validate(ctx)),
+        config: schema::<learn_jobs::LearnConfig>,
+        result: schema::<learn_jobs::CrossValidation>,
     },
 ];
 
@@ -62,4 +70,5 @@ pub(crate) const RULES: &[Rule] = &[
     rule("POST", "/dialogues", Reviewer, Body),
     rule("GET", "/dialogues/{id}", Viewer, Path(Dialogue)),
     rule("POST", "/dialogues/{id}/turns", Reviewer, Path(Dialogue)),
+    rule("GET", "/models/{id}/diff", Viewer, PathAndOther(Model)),
 ];

@@ -48,7 +48,7 @@ pub fn graph_view(g: &AndOrGraph) -> GraphView {
                 start_state: n.start,
                 end_state: n.end,
                 label: n.name().map(ToString::to_string),
-                labels: serde_json::to_value(&n.labels).unwrap_or_default(),
+                labels: n.labels.clone(),
                 support: n.support,
                 root: n.id == g.root,
             }

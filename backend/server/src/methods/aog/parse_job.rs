@@ -4,15 +4,23 @@
 
 use crate::jobs::settings::{self, Settings, range};
 use crate::jobs::{JobContext, JobError, JobSuccess};
-use crate::methods::aog::learning::{ParseInput, describe_parse, parse_input};
-use serde::Deserialize;
+use crate::methods::aog::learning::{ParseInput, parse_input};
+use crate::methods::aog::parse_body::describe_parse;
+use serde::{Deserialize, Serialize};
 use taskstudio_learn::parse::{Lattice, ParseConfig, parse};
+use utoipa::ToSchema;
 
-#[derive(Debug, Deserialize)]
+/// The settings of `parse`.
+#[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-struct ParseJobConfig {
+pub(crate) struct ParseJobConfig {
+    /// The AoG model to parse with.
     model_id: String,
+    /// Hypotheses per observation (default 10).
+    #[schema(minimum = 1, maximum = 50)]
     k: Option<usize>,
+    /// The softness of the state likelihoods (default 0.2).
+    #[schema(minimum = 0.001, maximum = 1000)]
     temperature: Option<f64>,
 }
 
@@ -54,17 +62,34 @@ pub async fn run(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     ctx.check()?;
     let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
     let stored = tx
-        .create_parse(&demo_id, &c.model_id, Some(&ctx.job.id), &described)
+        .create_parse(
+            &demo_id,
+            &c.model_id,
+            Some(&ctx.job.id),
+            &serde_json::to_value(&described).map_err(|e| JobError::Failed(e.to_string()))?,
+        )
         .await?;
     tx.commit().await?;
-    let partial = described["partial"].as_bool().unwrap_or(true);
-    Ok(JobSuccess {
-        message: if partial {
+    let partial = described.partial;
+    JobSuccess::new(
+        if partial {
             "parsed (partial: the model does not cover the whole demonstration)".into()
         } else {
             "parsed".into()
         },
-        result: serde_json::json!({"parse_id": stored.id, "partial": partial}),
-        model_id: None,
-    })
+        &ParseJobResult {
+            parse_id: stored.id,
+            partial,
+        },
+        None,
+    )
+}
+
+/// What `parse` stored.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct ParseJobResult {
+    /// The parse (`GET /parses/{id}`).
+    parse_id: String,
+    /// The model does not cover the whole demonstration.
+    partial: bool,
 }

@@ -3,10 +3,14 @@
 //! describing a parse as JSON. The CLI (`taskstudio parse scfg`), the
 //! recognition job and the API all go through here.
 
-use serde_json::{Value, json};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use taskstudio_learn::Samples;
 use taskstudio_learn::grammar::{Scfg, ScfgOptions, parse_scfg};
-use taskstudio_learn::parse::{EarleyGrammar, EarleyParse, RecognitionConfig};
+use taskstudio_learn::parse::{
+    ActionScore, EarleyGrammar, EarleyParse, RecognitionConfig, ScfgTree,
+};
+use utoipa::ToSchema;
 
 /// The stream kind recognition reads.
 pub const DETECTORS_STREAM: &str = "detectors";
@@ -65,29 +69,62 @@ pub fn weights(
 }
 
 /// A parse as the CLI prints it and the studio stores it: natural logs,
-/// `null` where there is no parse; `action` is null when the parse does not
-/// recognise one (`best_action` still names the most probable).
-pub fn describe(parse: &EarleyParse, recognition: &RecognitionConfig) -> Value {
+/// `null` where there is no parse.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct ScfgParse {
+    /// The recognised action; null when the parse does not recognise one.
+    #[schema(required)]
+    pub action: Option<String>,
+    pub recognised: bool,
+    /// The most probable action even when it is not recognised; null: no parse at all.
+    #[schema(required)]
+    pub best_action: Option<String>,
+    /// One terminal per time step (`SKIP` where the wildcard absorbed it).
+    #[schema(required)]
+    pub path: Option<Vec<String>>,
+    #[schema(required)]
+    pub viterbi_logprob: Option<f64>,
+    #[schema(required)]
+    pub inside_logprob: Option<f64>,
+    #[schema(required)]
+    pub tree: Option<ScfgTree>,
+    #[schema(minimum = 0)]
+    pub steps: usize,
+    pub actions: Vec<ActionScore>,
+    /// The recognition threshold it was judged by.
+    pub min_logprob_per_step: f64,
+}
+
+/// Describes a parse; `action` is null when the parse does not recognise
+/// one (`best_action` still names the most probable).
+pub fn describe(parse: &EarleyParse, recognition: &RecognitionConfig) -> ScfgParse {
     let recognised = parse.recognised(recognition);
-    json!({
-        "action": if recognised { parse.action.clone() } else { None },
-        "recognised": recognised,
-        "best_action": parse.action,
-        "path": parse.tree.as_ref().map(|_| parse.path()),
-        "viterbi_logprob": parse.viterbi_logprob,
-        "inside_logprob": parse.inside_logprob,
-        "tree": parse.tree,
-        "steps": parse.steps,
-        "actions": parse.actions,
-        "min_logprob_per_step": recognition.min_logprob_per_step,
-    })
+    ScfgParse {
+        action: if recognised {
+            parse.action.clone()
+        } else {
+            None
+        },
+        recognised,
+        best_action: parse.action.clone(),
+        path: parse.tree.as_ref().map(|_| parse.path()),
+        viterbi_logprob: parse.viterbi_logprob,
+        inside_logprob: parse.inside_logprob,
+        tree: parse.tree.clone(),
+        steps: parse.steps,
+        actions: parse.actions.clone(),
+        min_logprob_per_step: recognition.min_logprob_per_step,
+    }
 }
 
 /// The prefix probabilities per action after each step, for the timeline:
 /// `{"ACTION": [ln p, …]}` (JSON has no −∞: `null` where it is 0).
-pub fn prefix_by_action(g: &EarleyGrammar, parse: &EarleyParse) -> Value {
+pub fn prefix_by_action(
+    g: &EarleyGrammar,
+    parse: &EarleyParse,
+) -> BTreeMap<String, Vec<Option<f64>>> {
     let finite = |x: f64| (x > f64::NEG_INFINITY).then_some(x);
-    let mut out = serde_json::Map::new();
+    let mut out = BTreeMap::new();
     if g.tracks_actions() {
         for (a, name) in g.actions().iter().enumerate() {
             let series: Vec<Option<f64>> = parse
@@ -95,10 +132,10 @@ pub fn prefix_by_action(g: &EarleyGrammar, parse: &EarleyParse) -> Value {
                 .iter()
                 .map(|p| p.by_action.get(a).copied().and_then(finite))
                 .collect();
-            out.insert(name.clone(), json!(series));
+            out.insert(name.clone(), series);
         }
     }
-    Value::Object(out)
+    out
 }
 
 /// `taskstudio parse scfg`.
@@ -158,7 +195,8 @@ pub fn run_cli(args: &ParseScfg) -> anyhow::Result<()> {
         min_logprob_per_step: args.min_logprob_per_step,
     };
     if args.json {
-        println!("{}", describe(&parse, &recognition));
+        // Through a Value, so the keys print sorted as they always have.
+        println!("{}", serde_json::to_value(describe(&parse, &recognition))?);
         return Ok(());
     }
     match (&parse.tree, parse.recognised(&recognition)) {

@@ -13,17 +13,26 @@ use crate::io::export::project_demonstrations;
 use crate::jobs::settings::{self, Settings, range};
 use crate::jobs::{JobContext, JobError, JobSuccess};
 use crate::methods::scfg::grammar::DETECTORS_STREAM;
-use crate::methods::scfg::studio::{SCFG_KIND, detector_rows, grammar_model, recognise};
-use serde::Deserialize;
+use crate::methods::scfg::studio::{
+    GrammarBody, SCFG_KIND, detector_rows, grammar_model, recognise,
+};
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use taskstudio_learn::parse::{EarleyGrammar, EmConfig, Observations, RecognitionConfig, estimate};
 use taskstudio_storage::NewModel;
+use utoipa::ToSchema;
 
-#[derive(Debug, Deserialize)]
+/// The settings of `recognise-actions`.
+#[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-struct RecogniseConfig {
+pub(crate) struct RecogniseConfig {
+    /// The grammar (`scfg` model) to parse with.
     model_id: String,
+    /// The recognition threshold (default −3).
+    #[schema(minimum = -1000, maximum = 0)]
     min_logprob_per_step: Option<f64>,
+    /// Only these demonstrations (default: all of the project's).
+    #[schema(max_items = 10000)]
     demonstration_ids: Option<Vec<String>>,
 }
 
@@ -86,14 +95,19 @@ pub async fn recognise_actions(ctx: &JobContext) -> Result<JobSuccess, JobError>
             without += 1;
             continue;
         };
-        if result["recognised"].as_bool() == Some(true) {
+        if result.parse.recognised {
             recognised += 1;
         } else {
             failed_count += 1;
         }
         let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
         let stored = tx
-            .create_parse(id, &c.model_id, Some(&ctx.job.id), &result)
+            .create_parse(
+                id,
+                &c.model_id,
+                Some(&ctx.job.id),
+                &serde_json::to_value(&result).map_err(|e| failed(e.to_string()))?,
+            )
             .await?;
         tx.commit().await?;
         parse_ids.push(stored.id);
@@ -104,25 +118,51 @@ pub async fn recognise_actions(ctx: &JobContext) -> Result<JobSuccess, JobError>
             demos.len()
         )));
     }
-    Ok(JobSuccess {
-        message: format!(
+    JobSuccess::new(
+        format!(
             "{recognised} recognised, {failed_count} not recognised, {without} without detectors"
         ),
-        result: serde_json::json!({
-            "recognised": recognised,
-            "not_recognised": failed_count,
-            "without_detectors": without,
-            "parse_ids": parse_ids,
-        }),
-        model_id: None,
-    })
+        &RecogniseActionsResult {
+            recognised,
+            not_recognised: failed_count,
+            without_detectors: without,
+            parse_ids,
+        },
+        None,
+    )
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct EstimateConfig {
+/// What `recognise-actions` found.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct RecogniseActionsResult {
+    recognised: usize,
+    not_recognised: usize,
+    /// Demonstrations without a `detectors` stream (skipped).
+    without_detectors: usize,
+    /// The stored recognitions (`GET /parses/{id}`).
+    parse_ids: Vec<String>,
+}
+
+/// What `estimate-scfg` stored.
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct EstimateResult {
+    /// The re-estimated grammar, the next version.
     model_id: String,
+    /// ln likelihood of the demonstrations after each iteration.
+    log_likelihoods: Vec<f64>,
+}
+
+/// The settings of `estimate-scfg`.
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct EstimateConfig {
+    /// The grammar (`scfg` model) to re-estimate.
+    model_id: String,
+    /// EM iterations at most (default 20).
+    #[schema(minimum = 1, maximum = 200)]
     iterations: Option<usize>,
+    /// Only these demonstrations (default: all of the project's).
+    #[schema(max_items = 10000)]
     demonstration_ids: Option<Vec<String>>,
 }
 
@@ -208,7 +248,11 @@ pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
                 kind: SCFG_KIND.into(),
                 parent_id: Some(c.model_id.clone()),
                 config: serde_json::json!({"estimated": true, "iterations": iterations}),
-                body: serde_json::json!({"text": text, "grammar": result.grammar}),
+                body: serde_json::to_value(GrammarBody {
+                    text,
+                    grammar: result.grammar.clone(),
+                })
+                .map_err(|e| failed(e.to_string()))?,
                 metrics: serde_json::json!({
                     "log_likelihoods": result.log_likelihoods,
                     "parsed": result.parsed,
@@ -216,22 +260,22 @@ pub async fn estimate_scfg(ctx: &JobContext) -> Result<JobSuccess, JobError> {
                     "rules": result.grammar.rules.len(),
                 }),
                 training_data: serde_json::json!({"demonstration_ids": used}),
-                occurrences: serde_json::json!({}),
+                occurrences: serde_json::json!([]),
             },
         )
         .await?;
     tx.commit().await?;
     let first = result.log_likelihoods.first().copied().unwrap_or_default();
     let last = result.log_likelihoods.last().copied().unwrap_or_default();
-    Ok(JobSuccess {
-        message: format!(
+    JobSuccess::new(
+        format!(
             "re-estimated from {} of {} demonstration(s): log-likelihood {first:.3} → {last:.3}",
             result.parsed, result.total
         ),
-        result: serde_json::json!({
-            "model_id": stored.id,
-            "log_likelihoods": result.log_likelihoods,
-        }),
-        model_id: Some(stored.id),
-    })
+        &EstimateResult {
+            model_id: stored.id.clone(),
+            log_likelihoods: result.log_likelihoods.clone(),
+        },
+        Some(stored.id),
+    )
 }

@@ -15,7 +15,7 @@ pub(crate) mod jobs;
 pub(crate) mod routes;
 pub mod studio;
 
-use crate::jobs::kinds::{JobKind, RunsOn};
+use crate::jobs::kinds::{JobKind, RunsOn, schema};
 
 /// Its kinds of job, in the order the API document lists them.
 pub(crate) const JOB_KINDS: &[JobKind] = &[
@@ -25,6 +25,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::ProjectOrDemonstration,
         check: jobs::check_recognise,
         run: |ctx| Box::pin(jobs::recognise_actions(ctx)),
+        config: schema::<jobs::RecogniseConfig>,
+        result: schema::<jobs::RecogniseActionsResult>,
     },
     JobKind {
         name: "estimate-scfg",
@@ -32,6 +34,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::Project,
         check: jobs::check_estimate,
         run: |ctx| Box::pin(jobs::estimate_scfg(ctx)),
+        config: schema::<jobs::EstimateConfig>,
+        result: schema::<jobs::EstimateResult>,
     },
 ];
 

@@ -7,7 +7,8 @@
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::{Actor, ApiJson, ApiQuery};
 use crate::methods::scfg::studio::{
-    ACTION_TIER, Association, Confusion, SCFG_KIND, associations, confusion, save_grammar,
+    ACTION_TIER, Association, Confusion, SCFG_KIND, StoredRecognition, associations, confusion,
+    save_grammar,
 };
 use crate::state::AppState;
 use axum::Json;
@@ -135,12 +136,12 @@ struct ByModel {
 /// prefix probability of every action after each step.
 #[utoipa::path(get, path = "/demonstrations/{id}/recognition", tag = "scfg",
     params(("id" = String, Path), ByModel),
-    responses((status = 200, body = Object), (status = 404, body = Problem)))]
+    responses((status = 200, body = Recognition), (status = 404, body = Problem)))]
 async fn get_recognition(
     State(app): State<AppState>,
     Path(id): Path<String>,
     ApiQuery(q): ApiQuery<ByModel>,
-) -> ApiResult<Json<serde_json::Value>> {
+) -> ApiResult<Json<Recognition>> {
     app.store.demonstration(&id).await?;
     let parses = app.store.parses(&id, SCFG_KIND, 200).await?;
     let p = parses
@@ -155,11 +156,24 @@ async fn get_recognition(
                     .unwrap_or_default()
             ))
         })?;
-    let mut out = p.result;
-    out["parse_id"] = serde_json::json!(p.id);
-    out["model_id"] = serde_json::json!(p.model_id);
-    out["created_at"] = serde_json::json!(p.created_at);
-    Ok(Json(out))
+    let recognition = serde_json::from_value(p.result)
+        .map_err(|e| ApiError::internal(format!("recognition {} is unreadable: {e}", p.id)))?;
+    Ok(Json(Recognition {
+        parse_id: p.id,
+        model_id: p.model_id,
+        created_at: p.created_at,
+        recognition,
+    }))
+}
+
+/// A demonstration's recognition: the stored parse with its ids.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Recognition {
+    pub parse_id: String,
+    pub model_id: String,
+    pub created_at: chrono::DateTime<chrono::Utc>,
+    #[serde(flatten)]
+    pub recognition: StoredRecognition,
 }
 
 #[derive(Debug, Deserialize, IntoParams)]

@@ -6,9 +6,11 @@
 //! object's colour ("the blue object goes into the box gently — PLACE").
 
 use crate::http::error::ApiError;
-use crate::methods::scfg::grammar::{DETECTORS_STREAM, describe, prefix_by_action, weights};
-use serde::Serialize;
-use serde_json::{Value, json};
+use crate::methods::scfg::grammar::{
+    DETECTORS_STREAM, ScfgParse, describe, prefix_by_action, weights,
+};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
 use std::collections::BTreeMap;
 use taskstudio_learn::grammar::{Diagnostic, Scfg, ScfgOptions, Severity, check_scfg};
 use taskstudio_learn::parse::{EarleyGrammar, EarleyParse, RecognitionConfig, parse_weights};
@@ -20,6 +22,14 @@ pub const SCFG_KIND: &str = "scfg";
 /// The label tier that holds a demonstration's true action.
 pub const ACTION_TIER: &str = "action";
 pub use taskstudio_datasets::boxes::export::OBJECT_COLOUR_STREAM;
+
+/// The body of an `scfg` model: the text as written and the grammar it reads as.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GrammarBody {
+    pub text: String,
+    pub grammar: Scfg,
+}
 
 /// A stored grammar: the model, its grammar and the text the teacher wrote.
 #[derive(Debug, Clone)]
@@ -96,9 +106,13 @@ pub async fn save_grammar(
                     "terminals": grammar.terminals(),
                     "warnings": report.diagnostics.len(),
                 }),
-                body: json!({"text": text, "grammar": grammar}),
+                body: serde_json::to_value(GrammarBody {
+                    text: text.to_string(),
+                    grammar: grammar.clone(),
+                })
+                .map_err(ApiError::internal)?,
                 training_data: json!({"written_by": actor}),
-                occurrences: json!({}),
+                occurrences: json!([]),
             },
         )
         .await?;
@@ -113,8 +127,42 @@ fn step_ms(t_ms: &[i64]) -> i64 {
     gaps.get(gaps.len() / 2).copied().unwrap_or(100).max(1)
 }
 
+/// A run of one terminal along the parsed path.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct PathSegment {
+    pub terminal: String,
+    pub start_ms: i64,
+    pub end_ms: i64,
+}
+
+/// What a recognition stores: the parse, plus what the timeline draws.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct StoredRecognition {
+    #[serde(flatten)]
+    pub parse: ScfgParse,
+    /// `scfg`.
+    pub kind: String,
+    /// The start time of each step (ms).
+    pub t_ms: Vec<i64>,
+    /// A step's duration (ms).
+    pub step_ms: i64,
+    /// The grammar's terminals: the order of each row of `detectors`.
+    pub terminals: Vec<String>,
+    /// Per step, per terminal, the detector's probability in [0, 1].
+    pub detectors: Vec<Vec<f64>>,
+    /// Per action, ln of the prefix probability after each step (null: 0).
+    pub prefix: BTreeMap<String, Vec<Option<f64>>>,
+    /// The runs of equal terminals along the path, in ms.
+    pub segments: Vec<PathSegment>,
+    /// The colour word of the object's learned histogram (the box study),
+    /// when the demonstration has one.
+    #[serde(default)]
+    #[schema(required)]
+    pub object_colour: Option<String>,
+}
+
 /// Runs of one terminal along the path, in ms.
-fn segments(path: &[String], t_ms: &[i64], step: i64) -> Vec<Value> {
+fn segments(path: &[String], t_ms: &[i64], step: i64) -> Vec<PathSegment> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < path.len() {
@@ -122,11 +170,11 @@ fn segments(path: &[String], t_ms: &[i64], step: i64) -> Vec<Value> {
         while j < path.len() && path[j] == path[i] {
             j += 1;
         }
-        out.push(json!({
-            "terminal": path[i],
-            "start_ms": t_ms[i],
-            "end_ms": t_ms[j - 1] + step,
-        }));
+        out.push(PathSegment {
+            terminal: path[i].clone(),
+            start_ms: t_ms[i],
+            end_ms: t_ms[j - 1] + step,
+        });
         i = j;
     }
     out
@@ -141,18 +189,19 @@ pub fn recognition_result(
     recognition: &RecognitionConfig,
     t_ms: &[i64],
     rows: &[Vec<f64>],
-) -> Value {
-    let mut out = describe(parse, recognition);
+) -> StoredRecognition {
     let step = step_ms(t_ms);
-    let path = parse.path();
-    out["kind"] = json!(SCFG_KIND);
-    out["t_ms"] = json!(t_ms);
-    out["step_ms"] = json!(step);
-    out["terminals"] = json!(g.terminals());
-    out["detectors"] = json!(rows);
-    out["prefix"] = prefix_by_action(g, parse);
-    out["segments"] = json!(segments(&path, t_ms, step));
-    out
+    StoredRecognition {
+        parse: describe(parse, recognition),
+        kind: SCFG_KIND.into(),
+        t_ms: t_ms.to_vec(),
+        step_ms: step,
+        terminals: g.terminals().to_vec(),
+        detectors: rows.to_vec(),
+        prefix: prefix_by_action(g, parse),
+        segments: segments(&parse.path(), t_ms, step),
+        object_colour: None,
+    }
 }
 
 /// A demonstration's `detectors` stream as the grammar's terminal
@@ -186,7 +235,7 @@ pub async fn recognise(
     demonstration_id: &str,
     g: std::sync::Arc<EarleyGrammar>,
     recognition: RecognitionConfig,
-) -> Result<Option<Value>, ApiError> {
+) -> Result<Option<StoredRecognition>, ApiError> {
     let Some((t_ms, rows)) = detector_rows(store, demonstration_id, &g).await? else {
         return Ok(None);
     };
@@ -196,7 +245,7 @@ pub async fn recognise(
     })
     .await
     .map_err(|e| ApiError::internal(format!("parsing crashed: {e}")))?;
-    result["object_colour"] = json!(object_colour(store, demonstration_id).await?);
+    result.object_colour = object_colour(store, demonstration_id).await?;
     Ok(Some(result))
 }
 
@@ -231,6 +280,7 @@ pub struct Confusion {
     pub actions: Vec<String>,
     pub rows: Vec<ConfusionRow>,
     /// Share of labelled recognitions on the diagonal (`null`: none).
+    #[schema(required)]
     pub accuracy: Option<f64>,
     /// Recognised demonstrations with no label in the truth tier.
     pub unlabelled: u64,

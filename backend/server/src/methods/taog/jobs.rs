@@ -27,7 +27,7 @@ use crate::methods::taog::studio::{
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use taskstudio_datasets::glove::FeatureSet;
 use taskstudio_learn::taog::induce::{InductionConfig, induce};
 use taskstudio_learn::taog::infer::AnnealConfig;
@@ -35,6 +35,7 @@ use taskstudio_learn::taog::pipeline::{
     EventConfig, event_name, frame_labels, label_strings, matched_accuracy, prepare, refine,
     segment_events,
 };
+use utoipa::ToSchema;
 
 fn failed(e: impl std::fmt::Display) -> JobError {
     JobError::Failed(e.to_string())
@@ -206,15 +207,28 @@ async fn blocking_with_progress<T: Send + 'static>(
     Ok(out)
 }
 
-#[derive(Debug, Deserialize)]
+/// The settings of `segment-glove`.
+#[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-struct SegmentConfig {
+pub(crate) struct SegmentConfig {
+    /// The features segmented (default `force_vectors`).
+    #[schema(pattern = "^(pose|force|force_vectors)$")]
     features: Option<String>,
+    /// How many kinds of event (default 5).
+    #[schema(minimum = 2, maximum = 12)]
     k: Option<usize>,
+    /// The longest segment, in frames (default 200).
+    #[schema(minimum = 2, maximum = 1000)]
     n_max: Option<usize>,
+    /// The frame rate the streams are resampled to (default 10 Hz).
+    #[schema(minimum = 0.5, maximum = 100)]
     rate_hz: Option<f64>,
+    /// Standardise each feature first (default false).
     z_score: Option<bool>,
+    /// The random seed (default 2018).
     seed: Option<u64>,
+    /// Only these demonstrations (default: all of the project's).
+    #[schema(max_items = 10000)]
     demonstration_ids: Option<Vec<String>>,
 }
 
@@ -272,8 +286,8 @@ pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         .await?
         .accuracy(&frame_labels(&events.segments, &lengths), k);
     let segments: usize = events.segments.iter().map(Vec::len).sum();
-    Ok(JobSuccess {
-        message: format!(
+    JobSuccess::new(
+        format!(
             "{segments} segments in {} demonstrations{}",
             inputs.len(),
             accuracy.map_or(String::new(), |a| format!(
@@ -281,29 +295,84 @@ pub async fn segment_glove(ctx: &JobContext) -> Result<JobSuccess, JobError> {
                 100.0 * a
             ))
         ),
-        result: serde_json::json!({
-            "demonstrations": inputs.len(),
-            "segments": segments,
-            "features": set.name(),
-            "k": k,
-            "sigma": events.sigma,
-            "accuracy": accuracy,
-            "demonstration_names": inputs.iter().map(|g| g.name.clone()).collect::<Vec<_>>(),
-        }),
-        model_id: None,
-    })
+        &SegmentResult {
+            demonstrations: inputs.len(),
+            segments,
+            features: set.name().into(),
+            k,
+            sigma: events.sigma,
+            accuracy,
+            demonstration_names: inputs.iter().map(|g| g.name.clone()).collect(),
+        },
+        None,
+    )
 }
 
-#[derive(Debug, Deserialize)]
+/// What `segment-glove` wrote (the `events` tier).
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct SegmentResult {
+    demonstrations: usize,
+    segments: usize,
+    features: String,
+    k: usize,
+    /// The kernel bandwidth the segmentation used.
+    sigma: f64,
+    /// The share of frames that agree with the `primitive` tier, where there is one.
+    #[schema(required)]
+    accuracy: Option<f64>,
+    demonstration_names: Vec<String>,
+}
+
+/// What `learn-taog` stored; the annealing's figures when it ran (`refine`).
+#[derive(Debug, Serialize, ToSchema)]
+pub(crate) struct LearnTaogResult {
+    model_id: String,
+    fragments: usize,
+    rules: usize,
+    /// The event strings it was induced from.
+    strings: usize,
+    /// Segments the annealing relabelled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    relabelled: Option<usize>,
+    /// Segments after annealing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    segments: Option<usize>,
+    /// Agreement with the `primitive` tier before and after (where there is one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    accuracy_before: Option<Option<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    accuracy_after: Option<Option<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    single_moves_without_parse: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    single_moves: Option<usize>,
+}
+
+/// The settings of `learn-taog`.
+#[derive(Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-struct LearnConfig {
+#[schema(as = LearnTaogConfig)]
+pub(crate) struct LearnConfig {
+    /// The features of the event tier (default `force_vectors`).
+    #[schema(pattern = "^(pose|force|force_vectors)$")]
     features: Option<String>,
+    /// The frame rate the streams are resampled to (default 10 Hz).
+    #[schema(minimum = 0.5, maximum = 100)]
     rate_hz: Option<f64>,
+    /// Standardise each feature first (default false).
     z_score: Option<bool>,
+    /// The random seed (default 2018).
     seed: Option<u64>,
+    /// The induction's prior weight α (default 0.5).
+    #[schema(minimum = 0.001, maximum = 100)]
     alpha: Option<f64>,
+    /// Induction restarts (default 1).
+    #[schema(minimum = 1, maximum = 50)]
     restarts: Option<usize>,
+    /// Anneal the event labels under the grammar (default true).
     refine: Option<bool>,
+    /// Only these demonstrations (default: all of the project's).
+    #[schema(max_items = 10000)]
     demonstration_ids: Option<Vec<String>>,
 }
 
@@ -412,10 +481,18 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     )
     .await
     .map_err(|e| failed(e.message()))?;
-    let mut result = serde_json::json!({
-        "model_id": model.id, "fragments": induced.fragments.len(), "rules": grammar.rules.len(),
-        "strings": strings.len(),
-    });
+    let mut result = LearnTaogResult {
+        model_id: model.id.clone(),
+        fragments: induced.fragments.len(),
+        rules: grammar.rules.len(),
+        strings: strings.len(),
+        relabelled: None,
+        segments: None,
+        accuracy_before: None,
+        accuracy_after: None,
+        single_moves_without_parse: None,
+        single_moves: None,
+    };
     if c.refine != Some(false) {
         ctx.progress(0.4, "annealing the labels under the grammar")
             .await;
@@ -447,25 +524,23 @@ pub async fn learn_taog(ctx: &JobContext) -> Result<JobSuccess, JobError> {
             .await?;
         }
         let after = truth.accuracy(&frame_labels(&refined.segments, &lengths), k);
-        result["relabelled"] = refined.changed.into();
-        result["segments"] = refined.segments.iter().map(Vec::len).sum::<usize>().into();
-        result["accuracy_before"] = serde_json::json!(before);
-        result["accuracy_after"] = serde_json::json!(after);
-        result["single_moves_without_parse"] = refined.single_moves.0.into();
-        result["single_moves"] = refined.single_moves.1.into();
+        result.relabelled = Some(refined.changed);
+        result.segments = Some(refined.segments.iter().map(Vec::len).sum());
+        result.accuracy_before = Some(before);
+        result.accuracy_after = Some(after);
+        result.single_moves_without_parse = Some(refined.single_moves.0);
+        result.single_moves = Some(refined.single_moves.1);
     }
-    Ok(JobSuccess {
-        message: format!(
+    JobSuccess::new(
+        format!(
             "a T-AOG of {} rules from {} demonstrations{}",
             grammar.rules.len(),
             strings.len(),
-            result["relabelled"]
-                .as_u64()
-                .map_or(String::new(), |n| format!(
-                    "; annealing relabelled {n} segments"
-                ))
+            result.relabelled.map_or(String::new(), |n| format!(
+                "; annealing relabelled {n} segments"
+            ))
         ),
-        result,
-        model_id: Some(model.id),
-    })
+        &result,
+        Some(model.id),
+    )
 }

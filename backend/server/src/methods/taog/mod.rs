@@ -16,7 +16,7 @@ pub mod model;
 pub(crate) mod routes;
 pub mod studio;
 
-use crate::jobs::kinds::{JobKind, RunsOn};
+use crate::jobs::kinds::{JobKind, RunsOn, schema};
 
 /// Its kinds of job, in the order the API document lists them.
 pub(crate) const JOB_KINDS: &[JobKind] = &[
@@ -26,6 +26,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::Project,
         check: jobs::check_segment,
         run: |ctx| Box::pin(jobs::segment_glove(ctx)),
+        config: schema::<jobs::SegmentConfig>,
+        result: schema::<jobs::SegmentResult>,
     },
     JobKind {
         name: "learn-taog",
@@ -33,6 +35,8 @@ pub(crate) const JOB_KINDS: &[JobKind] = &[
         runs_on: RunsOn::Project,
         check: jobs::check_learn,
         run: |ctx| Box::pin(jobs::learn_taog(ctx)),
+        config: schema::<jobs::LearnConfig>,
+        result: schema::<jobs::LearnTaogResult>,
     },
 ];
 

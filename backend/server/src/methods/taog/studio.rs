@@ -7,18 +7,21 @@
 use crate::http::error::ApiError;
 use crate::http::listing::all;
 use crate::routes::models::{GraphEdge, GraphNode, GraphView};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::collections::HashMap;
 use taskstudio_datasets::glove::forces::{FINGER_SENSORS, channel_names, finger_channel};
 use taskstudio_datasets::glove::hand::{JOINTS, apply, forward_kinematics, joint};
 use taskstudio_datasets::glove::{FORCE_CHANNELS, FORCE_STREAM, FeatureSet, POSE_STREAM};
+use taskstudio_learn::VerbFrame;
+use taskstudio_learn::aog::LabelCount;
 use taskstudio_learn::grammar::{Scfg, ScfgSymbol};
 use taskstudio_learn::parse::{CorpusScore, EarleyGrammar, ScfgTree, parse_tokens, score_corpus};
 use taskstudio_learn::taog::jaog::JaogGrammar;
 use taskstudio_storage::{
     Label, ModelSummary, NewLabel, NewModel, NotFoundAsNone, StorageError, Store,
 };
+use utoipa::ToSchema;
 
 /// The model kind of a temporal And-Or grammar.
 pub const TAOG_KIND: &str = "taog";
@@ -302,6 +305,17 @@ pub fn window_classes(
     Some(out)
 }
 
+/// The body of a `taog` model: the grammar as text and as rules, and the
+/// training strings it was induced from (absent in the oldest models).
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TaogBody {
+    pub text: String,
+    pub grammar: Scfg,
+    #[serde(default)]
+    pub corpus: Vec<Vec<String>>,
+}
+
 /// A T-AOG model's grammar (its body's `grammar`).
 pub fn taog_grammar(body: &Value) -> Result<Scfg, ApiError> {
     serde_json::from_value(body["grammar"].clone())
@@ -361,7 +375,13 @@ pub fn grammar_graph(g: &Scfg, corpus: &[Vec<String>]) -> GraphView {
             kind: kind.into(),
             start_state: None,
             end_state: None,
-            labels: json!([{"text": label, "count": support}]),
+            labels: vec![LabelCount {
+                frame: VerbFrame {
+                    verb: label.clone(),
+                    args: Vec::new(),
+                },
+                count: support,
+            }],
             label: Some(label),
             support,
             root,
@@ -477,10 +497,15 @@ pub async fn save_taog(
                 kind: TAOG_KIND.into(),
                 parent_id: None,
                 config,
-                body: json!({"text": grammar.to_text(), "grammar": grammar, "corpus": corpus}),
+                body: serde_json::to_value(TaogBody {
+                    text: grammar.to_text(),
+                    grammar: grammar.clone(),
+                    corpus: corpus.to_vec(),
+                })
+                .map_err(ApiError::internal)?,
                 metrics: serde_json::to_value(&m).map_err(ApiError::internal)?,
                 training_data,
-                occurrences: json!({}),
+                occurrences: json!([]),
             },
         )
         .await?;
