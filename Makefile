@@ -100,8 +100,16 @@ e2e-deps: e2e/node_modules/.installed
 web: web-deps
 	cd web && npm run build
 
+# The server builds without the Rerun SDK; its recording writer (taskstudio-rrd,
+# most of the build) builds in the background once the server is up, and the
+# server uses it as soon as it is there (recordings answer 503 until then).
+RRD_WRITER_LOG := build/rrd-writer.log
+
 run: run-deps speech-venv rerun-viewer web
 	cargo build --release -p taskstudio
+	@mkdir -p build
+	@echo "building the Rerun recording writer in the background ($(RRD_WRITER_LOG)); recordings are ready when it ends"
+	@nohup nice cargo build --release -p taskstudio-rrd >$(RRD_WRITER_LOG) 2>&1 &
 	$(CARGO_TARGET_DIR)/release/taskstudio serve --addr $(ADDR) --data-dir $(DATA_DIR) --web-dir web/dist
 
 lint: web-deps
@@ -115,13 +123,13 @@ test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow $(API_VENV)/.installed rerun
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/test_check_lerobot.py
 	cd web && npm test
 	$(MAKE) web
-	cargo build -p taskstudio
+	cargo build -p taskstudio -p taskstudio-rrd
 	scripts/schemathesis.sh $(API_VENV)/bin/schemathesis $(CARGO_TARGET_DIR)/debug/taskstudio
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist npm test
 
 # The README's screenshots, from the real UI on the samples (e2e/screenshots.mjs).
 screenshots: test-deps rerun-viewer web e2e-deps
-	cargo build -p taskstudio
+	cargo build -p taskstudio -p taskstudio-rrd
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/debug/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist node screenshots.mjs
 
 # Fuzzing: every parser of uploaded text, FUZZ_SECONDS each, with cargo-fuzz
@@ -164,7 +172,7 @@ bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(SPEECH_VENV)/.pyarrow tes
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench parse_speed
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench scfg_speed
 	NUMPY_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench taog_speed
-	cargo build --release -p taskstudio
+	cargo build --release -p taskstudio -p taskstudio-rrd
 	mkdir -p $(CARGO_TARGET_DIR)/bench
 	$(CARGO_TARGET_DIR)/release/taskstudio bench aog --json $(CARGO_TARGET_DIR)/bench/aog.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench correct --json $(CARGO_TARGET_DIR)/bench/correct.json

@@ -70,6 +70,12 @@ async fn every_format_downloads_as_a_tar_with_what_it_should_hold() {
             let files = names.iter().filter(|n| n.ends_with(must_have)).count();
             assert_eq!(files, demos.len(), "{format}: one file per demonstration");
         }
+        if format == "rrd" {
+            // Written by the recording writer, a child process.
+            for (name, bytes) in entries.iter().filter(|(n, _)| n.ends_with(".rrd")) {
+                assert!(bytes.starts_with(b"RRF"), "{name}: no Rerun recording");
+            }
+        }
         if format == "lerobot" {
             let info = &entries
                 .iter()

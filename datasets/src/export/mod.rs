@@ -12,11 +12,11 @@ mod lerobot_episodes;
 pub mod rrd;
 pub mod tables;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use taskstudio_learn::Samples;
 
 /// A media file of a demonstration, on disk.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MediaFile {
     pub path: std::path::PathBuf,
     pub media_type: String,
@@ -26,7 +26,7 @@ pub struct MediaFile {
     pub height: Option<u32>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UtteranceRecord {
     pub id: String,
     pub start_ms: i64,
@@ -38,7 +38,7 @@ pub struct UtteranceRecord {
     pub verb_frame: Option<String>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AlignmentRecord {
     pub id: String,
     pub utterance_id: String,
@@ -50,7 +50,7 @@ pub struct AlignmentRecord {
 
 /// A label with its span in milliseconds (labels on state indices are
 /// converted through the states' sample times).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LabelRecord {
     pub id: String,
     pub tier: String,
@@ -64,7 +64,7 @@ pub struct LabelRecord {
     pub source: String,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StreamRecord {
     pub name: String,
     pub kind: String,
@@ -75,7 +75,7 @@ pub struct StreamRecord {
 
 /// A node of a parse tree, flattened: its depth (0 = the whole task), label
 /// and span.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParseNode {
     pub depth: usize,
     pub parent: Option<usize>,
@@ -86,7 +86,7 @@ pub struct ParseNode {
 }
 
 /// Everything an export needs of one demonstration.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct DemoRecord {
     pub id: String,
     pub name: String,
@@ -135,6 +135,25 @@ impl DemoRecord {
         let at = |i: i64| usize::try_from(i).ok().and_then(|i| t.get(i)).copied();
         Some((at(a.start_index)?, at(a.end_index).or(t.last().copied())?))
     }
+}
+
+/// A graph to draw in a recording: node ids with labels, and directed edges
+/// between ids.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct GraphSpec {
+    pub nodes: Vec<(String, String)>,
+    pub edges: Vec<(String, String)>,
+}
+
+/// What the recording writer (`taskstudio-rrd`, [`rrd::write`] with the
+/// `rrd` feature) is given: the demonstration, its video as MP4 if it has
+/// one, and the graph of the model behind its parse.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RecordingRequest {
+    pub demonstration: DemoRecord,
+    pub video_mp4: Option<std::path::PathBuf>,
+    pub fps: Option<f64>,
+    pub model: Option<GraphSpec>,
 }
 
 /// A file-name-safe form of `name` (lower case, `-` between words), never

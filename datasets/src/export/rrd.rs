@@ -10,7 +10,7 @@
 //!   as `GraphNodes`/`GraphEdges`, with positions from [`tree_layout`] (ours,
 //!   so the viewer does not run a force layout on a tree).
 
-use super::{DemoRecord, slug};
+use super::{DemoRecord, GraphSpec, slug};
 use rerun::{
     AssetVideo, GraphEdges, GraphNodes, RecordingStream, RecordingStreamBuilder, Scalars,
     SeriesLines, TextLog, VideoFrameReference, components::VideoTimestamp,
@@ -23,13 +23,6 @@ const TIMELINE: &str = "time";
 
 /// Errors of the recording writer, boxed (the SDK has several error types).
 pub type Error = Box<dyn std::error::Error + Send + Sync>;
-
-/// A graph to draw: node ids with labels, and directed edges between ids.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct GraphSpec {
-    pub nodes: Vec<(String, String)>,
-    pub edges: Vec<(String, String)>,
-}
 
 /// Positions for a forest given each node's parent: leaves one unit apart
 /// left to right in depth-first order, a parent centred over its children,

@@ -293,7 +293,7 @@ fn tree_layout_centres_parents_over_their_children() {
 fn a_recording_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("d.rrd");
-    let graph = rrd::GraphSpec {
+    let graph = super::GraphSpec {
         nodes: vec![
             ("0".into(), "root".into()),
             ("1".into(), "a".into()),

@@ -74,6 +74,12 @@ impl ApiError {
         Self::new(StatusCode::CONFLICT, "conflict", detail)
     }
 
+    /// A part of the studio that is not there yet (the recording writer
+    /// while it builds): try again later.
+    pub fn unavailable(detail: impl Into<String>) -> Self {
+        Self::new(StatusCode::SERVICE_UNAVAILABLE, "unavailable", detail)
+    }
+
     pub fn with_field(mut self, field: impl Into<String>) -> Self {
         self.problem.field = Some(field.into());
         self

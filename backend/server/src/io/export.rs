@@ -11,8 +11,8 @@ use anyhow::Context;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use taskstudio_datasets::export::{
-    AlignmentRecord, DemoRecord, LabelRecord, MediaFile, ParseNode, StreamRecord, UtteranceRecord,
-    documents, lerobot, rrd, tables, unique_names,
+    AlignmentRecord, DemoRecord, GraphSpec, LabelRecord, MediaFile, ParseNode, RecordingRequest,
+    StreamRecord, UtteranceRecord, documents, lerobot, tables, unique_names,
 };
 use taskstudio_datasets::transcripts::write::MediaDescriptor;
 use taskstudio_datasets::video;
@@ -280,7 +280,7 @@ pub async fn demo_record(store: &Store, demo: &Demonstration) -> anyhow::Result<
 }
 
 /// The graph of the model behind a demonstration's newest parse.
-async fn parse_model(store: &Store, demonstration_id: &str) -> Option<rrd::GraphSpec> {
+async fn parse_model(store: &Store, demonstration_id: &str) -> Option<GraphSpec> {
     let parse = store
         .parses(demonstration_id, "aog", 1)
         .await
@@ -290,7 +290,7 @@ async fn parse_model(store: &Store, demonstration_id: &str) -> Option<rrd::Graph
     let model = store.model(&parse.model_id).await.ok()?;
     let aog = crate::methods::aog::learning::aog_of(&model).ok()?;
     let view = crate::methods::aog::model::graph_view(&aog);
-    Some(rrd::GraphSpec {
+    Some(GraphSpec {
         nodes: view
             .nodes
             .iter()
@@ -477,8 +477,13 @@ async fn write_document(
                 let scratch = tempfile::tempdir()?;
                 let mp4 = video_mp4(&d, scratch.path(), &mut notes);
                 let fps = d.video.as_ref().and_then(|v| v.fps);
-                rrd::write(&d, mp4.as_deref(), fps, model.as_ref(), &out)
-                    .map_err(|e| anyhow::anyhow!("cannot write the recording: {e}"))?;
+                let request = RecordingRequest {
+                    demonstration: d,
+                    video_mp4: mp4,
+                    fps,
+                    model,
+                };
+                crate::io::recording::write(&request, &out)?;
                 return Ok(notes);
             }
             _ => unreachable!("not a per-demonstration format"),

@@ -129,12 +129,19 @@ mod tests {
                 config.insert(field.into(), v);
                 (kind.check)(&Value::Object(config))
             };
-            let properties = schema["properties"].as_object().cloned().unwrap_or_default();
+            let properties = schema["properties"]
+                .as_object()
+                .cloned()
+                .unwrap_or_default();
             for (field, property) in &properties {
                 let Some((lo, hi, integer)) = bounds(property) else {
                     continue;
                 };
-                let step = if integer { 1.0 } else { 1e-3 * hi.abs().max(1.0) };
+                let step = if integer {
+                    1.0
+                } else {
+                    1e-3 * hi.abs().max(1.0)
+                };
                 for inside in [lo, hi] {
                     let r = with(field, inside, integer);
                     assert!(

@@ -102,6 +102,10 @@ fn export_error(e: anyhow::Error) -> ApiError {
         Ok(refused) => return ApiError::bad_request(refused.0),
         Err(e) => e,
     };
+    let e = match e.downcast::<crate::io::recording::WriterMissing>() {
+        Ok(missing) => return ApiError::unavailable(missing.to_string()),
+        Err(e) => e,
+    };
     match e.downcast::<StorageError>() {
         Ok(storage) => storage.into(),
         Err(e) => ApiError::internal(e),
@@ -193,7 +197,8 @@ async fn export_project(
     responses((status = 200, description = "the file: EAF as XML, TextGrid as text, WebVTT, SRT, or a Rerun recording",
             content((Vec<u8> = "application/xml"), (Vec<u8> = "text/plain"), (Vec<u8> = "text/vtt"),
                 (Vec<u8> = "application/x-subrip"), (Vec<u8> = "application/octet-stream"))),
-        (status = 400, body = Problem), (status = 404, body = Problem)))]
+        (status = 400, body = Problem), (status = 404, body = Problem),
+        (status = 503, description = "An rrd export while the recording writer is not built yet", body = Problem)))]
 async fn export_demonstration(
     State(app): State<AppState>,
     Path(id): Path<String>,
@@ -215,7 +220,8 @@ async fn export_demonstration(
 #[utoipa::path(get, path = "/demonstrations/{id}/recording.rrd", tag = "export",
     params(("id" = String, Path)),
     responses((status = 200, description = "the recording (rerun 0.36.3)", content_type = "application/octet-stream"),
-        (status = 404, body = Problem)))]
+        (status = 404, body = Problem),
+        (status = 503, description = "The recording writer is not built yet", body = Problem)))]
 async fn recording(State(app): State<AppState>, Path(id): Path<String>) -> ApiResult<Response> {
     demonstration_file(&app, &id, Format::Rrd, &Options::default()).await
 }
