@@ -3,9 +3,9 @@
 
 use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::demonstrations::live_demonstration;
-use crate::error::check_revision;
 use crate::page::{Page, PageRequest, split_cursor};
 use crate::types::*;
+use crate::versioned::Versioned;
 use crate::{Result, StorageError, Store};
 use sqlx::SqliteConnection;
 use taskstudio_learn::VerbFrame;
@@ -66,7 +66,7 @@ pub(crate) fn check_span(start_field: &str, start: i64, end_field: &str, end: i6
     Ok(())
 }
 
-async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Result<Utterance> {
+pub(crate) async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Result<Utterance> {
     let row: Option<UtteranceRow> = sqlx::query_as(&format!(
         "SELECT x.id, x.demonstration_id, x.start_ms, x.end_ms, x.text, x.speaker, x.source, x.verb_frame,
                 x.proposed, x.revision, x.created_at, x.updated_at
@@ -79,7 +79,7 @@ async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Result<Uttera
         .ok_or_else(|| StorageError::not_found("utterance", id))
 }
 
-async fn fetch_alignment(conn: &mut SqliteConnection, id: &str) -> Result<Alignment> {
+pub(crate) async fn fetch_alignment(conn: &mut SqliteConnection, id: &str) -> Result<Alignment> {
     sqlx::query_as(&format!(
         "SELECT x.id, x.demonstration_id, x.utterance_id, x.stream, x.start_index, x.end_index, x.source,
                 x.revision, x.created_at, x.updated_at
@@ -91,7 +91,7 @@ async fn fetch_alignment(conn: &mut SqliteConnection, id: &str) -> Result<Alignm
     .ok_or_else(|| StorageError::not_found("alignment", id))
 }
 
-async fn fetch_label(conn: &mut SqliteConnection, id: &str) -> Result<Label> {
+pub(crate) async fn fetch_label(conn: &mut SqliteConnection, id: &str) -> Result<Label> {
     sqlx::query_as(&format!(
         "SELECT x.id, x.demonstration_id, x.tier, x.unit, x.start, x.end, x.value, x.source,
                 x.revision, x.created_at, x.updated_at
@@ -245,28 +245,16 @@ impl Store {
 }
 
 impl WriteTx {
-    /// Deletes one row of a demonstration's part table (`utterance`, `alignment`,
-    /// `label`); the event keeps the row as it was.
-    async fn delete_part<T: serde::Serialize>(
-        &mut self,
-        table: &'static str,
-        id: &str,
-        demonstration_id: &str,
-        before: &T,
-    ) -> Result<()> {
-        sqlx::query(&format!("DELETE FROM {table} WHERE id = ?"))
+    /// Deletes one row of a demonstration's part table (`utterance`,
+    /// `alignment`, `label`) if the caller saw its current revision; the
+    /// event keeps the row as it was.
+    async fn delete_part<T: Versioned>(&mut self, id: &str, expected_revision: i64) -> Result<()> {
+        let before: T = self.current(id, expected_revision).await?;
+        sqlx::query(&format!("DELETE FROM {} WHERE id = ?", T::ENTITY))
             .bind(id)
             .execute(&mut *self.tx)
             .await?;
-        self.record_child(
-            demonstration_id,
-            table,
-            id,
-            EventAction::Delete,
-            Some(before),
-            None,
-        )
-        .await
+        self.deleted(id, &before).await
     }
 
     pub async fn create_utterance(
@@ -316,8 +304,7 @@ impl WriteTx {
         expected_revision: i64,
         patch: UtterancePatch,
     ) -> Result<Utterance> {
-        let before = fetch_utterance(&mut self.tx, id).await?;
-        check_revision("utterance", id, expected_revision, before.revision)?;
+        let before: Utterance = self.current(id, expected_revision).await?;
         let start_ms = patch.start_ms.unwrap_or(before.start_ms);
         let end_ms = patch.end_ms.unwrap_or(before.end_ms);
         check_span("start_ms", start_ms, "end_ms", end_ms)?;
@@ -346,25 +333,12 @@ impl WriteTx {
         .bind(id)
         .execute(&mut *self.tx)
         .await?;
-        let after = fetch_utterance(&mut self.tx, id).await?;
-        self.record_child(
-            &after.demonstration_id,
-            "utterance",
-            id,
-            EventAction::Update,
-            Some(&before),
-            Some(&after),
-        )
-        .await?;
-        Ok(after)
+        self.updated(id, &before).await
     }
 
     /// Deletes an utterance and (by cascade) its alignments; the event keeps the row.
     pub async fn delete_utterance(&mut self, id: &str, expected_revision: i64) -> Result<()> {
-        let before = fetch_utterance(&mut self.tx, id).await?;
-        check_revision("utterance", id, expected_revision, before.revision)?;
-        self.delete_part("utterance", id, &before.demonstration_id, &before)
-            .await
+        self.delete_part::<Utterance>(id, expected_revision).await
     }
 
     /// Checks an alignment's indices against the stream's length, when the stream exists.
@@ -455,8 +429,7 @@ impl WriteTx {
         expected_revision: i64,
         patch: AlignmentPatch,
     ) -> Result<Alignment> {
-        let before = fetch_alignment(&mut self.tx, id).await?;
-        check_revision("alignment", id, expected_revision, before.revision)?;
+        let before: Alignment = self.current(id, expected_revision).await?;
         let start = patch.start_index.unwrap_or(before.start_index);
         let end = patch.end_index.unwrap_or(before.end_index);
         self.check_alignment(&before.demonstration_id, &before.stream, start, end)
@@ -470,24 +443,11 @@ impl WriteTx {
         .bind(id)
         .execute(&mut *self.tx)
         .await?;
-        let after = fetch_alignment(&mut self.tx, id).await?;
-        self.record_child(
-            &after.demonstration_id,
-            "alignment",
-            id,
-            EventAction::Update,
-            Some(&before),
-            Some(&after),
-        )
-        .await?;
-        Ok(after)
+        self.updated(id, &before).await
     }
 
     pub async fn delete_alignment(&mut self, id: &str, expected_revision: i64) -> Result<()> {
-        let before = fetch_alignment(&mut self.tx, id).await?;
-        check_revision("alignment", id, expected_revision, before.revision)?;
-        self.delete_part("alignment", id, &before.demonstration_id, &before)
-            .await
+        self.delete_part::<Alignment>(id, expected_revision).await
     }
 
     pub async fn create_label(&mut self, demonstration_id: &str, new: NewLabel) -> Result<Label> {
@@ -532,8 +492,7 @@ impl WriteTx {
         expected_revision: i64,
         patch: LabelPatch,
     ) -> Result<Label> {
-        let before = fetch_label(&mut self.tx, id).await?;
-        check_revision("label", id, expected_revision, before.revision)?;
+        let before: Label = self.current(id, expected_revision).await?;
         let tier = match &patch.tier {
             Some(t) => require_name("tier", t)?,
             None => before.tier.clone(),
@@ -554,24 +513,11 @@ impl WriteTx {
         .bind(id)
         .execute(&mut *self.tx)
         .await?;
-        let after = fetch_label(&mut self.tx, id).await?;
-        self.record_child(
-            &after.demonstration_id,
-            "label",
-            id,
-            EventAction::Update,
-            Some(&before),
-            Some(&after),
-        )
-        .await?;
-        Ok(after)
+        self.updated(id, &before).await
     }
 
     pub async fn delete_label(&mut self, id: &str, expected_revision: i64) -> Result<()> {
-        let before = fetch_label(&mut self.tx, id).await?;
-        check_revision("label", id, expected_revision, before.revision)?;
-        self.delete_part("label", id, &before.demonstration_id, &before)
-            .await
+        self.delete_part::<Label>(id, expected_revision).await
     }
 }
 

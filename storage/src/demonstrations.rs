@@ -262,8 +262,7 @@ impl WriteTx {
         expected_revision: i64,
         patch: DemonstrationPatch,
     ) -> Result<Demonstration> {
-        let before = fetch_demonstration(&mut self.tx, id).await?;
-        check_revision("demonstration", id, expected_revision, before.revision)?;
+        let before: Demonstration = self.current(id, expected_revision).await?;
         let name = match &patch.name {
             Some(n) => require_name("name", n)?,
             None => before.name.clone(),
@@ -285,23 +284,12 @@ impl WriteTx {
         .bind(id)
         .execute(&mut *self.tx)
         .await?;
-        let after = fetch_demonstration(&mut self.tx, id).await?;
-        self.record(
-            scope(&after),
-            "demonstration",
-            id,
-            EventAction::Update,
-            Some(&before),
-            Some(&after),
-        )
-        .await?;
-        Ok(after)
+        self.updated(id, &before).await
     }
 
     /// Soft delete, like projects.
     pub async fn delete_demonstration(&mut self, id: &str, expected_revision: i64) -> Result<()> {
-        let before = fetch_demonstration(&mut self.tx, id).await?;
-        check_revision("demonstration", id, expected_revision, before.revision)?;
+        let before: Demonstration = self.current(id, expected_revision).await?;
         sqlx::query(
             "UPDATE demonstration SET deleted_at = ?, revision = revision + 1 WHERE id = ?",
         )
@@ -309,15 +297,7 @@ impl WriteTx {
         .bind(id)
         .execute(&mut *self.tx)
         .await?;
-        self.record(
-            scope(&before),
-            "demonstration",
-            id,
-            EventAction::Delete,
-            Some(&before),
-            None,
-        )
-        .await
+        self.deleted(id, &before).await
     }
 
     /// Points a media slot at a stored blob (recording the blob row if new) and
@@ -355,17 +335,7 @@ impl WriteTx {
             .bind(id)
             .execute(&mut *self.tx)
             .await?;
-        let after = fetch_demonstration(&mut self.tx, id).await?;
-        self.record(
-            scope(&after),
-            "demonstration",
-            id,
-            EventAction::Update,
-            Some(&before),
-            Some(&after),
-        )
-        .await?;
-        Ok(after)
+        self.updated(id, &before).await
     }
 
     /// Bumps a demonstration's revision after a change to one of its parts

@@ -36,6 +36,7 @@ mod projects;
 mod streams;
 mod types;
 mod undo;
+mod versioned;
 
 pub use accounts::{
     DEFAULT_TOKEN_DAYS, MAX_TOKEN_DAYS, Member, Owned, Role, TokenInfo, User, secret_hash,

@@ -1,7 +1,6 @@
 //! Projects: one task domain each.
 
 use crate::db::{WriteTx, limit_len, new_id, now, require_name};
-use crate::error::check_revision;
 use crate::events::Scope;
 use crate::page::{Page, PageRequest};
 use crate::types::{EventAction, NewProject, Project, ProjectPatch};
@@ -95,8 +94,7 @@ impl WriteTx {
         expected_revision: i64,
         patch: ProjectPatch,
     ) -> Result<Project> {
-        let before = fetch_project(&mut self.tx, id).await?;
-        check_revision("project", id, expected_revision, before.revision)?;
+        let before: Project = self.current(id, expected_revision).await?;
         let name = match &patch.name {
             Some(n) => require_name("name", n)?,
             None => before.name.clone(),
@@ -112,46 +110,19 @@ impl WriteTx {
             .bind(id)
             .execute(&mut *self.tx)
             .await?;
-        let after = fetch_project(&mut self.tx, id).await?;
-        let scope = Scope {
-            project_id: Some(id),
-            demonstration_id: None,
-        };
-        self.record(
-            scope,
-            "project",
-            id,
-            EventAction::Update,
-            Some(&before),
-            Some(&after),
-        )
-        .await?;
-        Ok(after)
+        self.updated(id, &before).await
     }
 
     /// Soft delete: the project and its demonstrations disappear from every
     /// read, but the rows stay, so the history keeps meaning something.
     pub async fn delete_project(&mut self, id: &str, expected_revision: i64) -> Result<()> {
-        let before = fetch_project(&mut self.tx, id).await?;
-        check_revision("project", id, expected_revision, before.revision)?;
+        let before: Project = self.current(id, expected_revision).await?;
         sqlx::query("UPDATE project SET deleted_at = ?, revision = revision + 1 WHERE id = ?")
             .bind(now())
             .bind(id)
             .execute(&mut *self.tx)
             .await?;
-        let scope = Scope {
-            project_id: Some(id),
-            demonstration_id: None,
-        };
-        self.record(
-            scope,
-            "project",
-            id,
-            EventAction::Delete,
-            Some(&before),
-            None,
-        )
-        .await
+        self.deleted(id, &before).await
     }
 }
 
