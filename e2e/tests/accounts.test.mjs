@@ -3,22 +3,20 @@
 // project's members are listed, and signing out returns to the sign-in form.
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { serverBin, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { serverBin } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
+const studio = useStudio();
 
 function addUser(name, password, admin = false) {
-  const args = ['user', 'add', name, '--password-stdin', '--data-dir', server.dataDir];
+  const args = ['user', 'add', name, '--password-stdin', '--data-dir', studio.server.dataDir];
   if (admin) args.push('--admin');
   execFileSync(serverBin, args, { input: `${password}\n`, stdio: ['pipe', 'pipe', 'pipe'] });
 }
 
 async function api(method, path, { cookie, body } = {}) {
-  const res = await fetch(server.baseUrl + path, {
+  const res = await fetch(studio.server.baseUrl + path, {
     method,
     headers: { 'Content-Type': 'application/json', ...(cookie ? { Cookie: cookie } : {}) },
     body: body === undefined ? undefined : JSON.stringify(body),
@@ -26,18 +24,8 @@ async function api(method, path, { cookie, body } = {}) {
   return res;
 }
 
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
-
 test('sign in, a viewer cannot edit, sign out', { timeout: 120_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     // Open mode first: the projects list answers without signing in.
     assert.equal((await api('GET', '/api/v1/projects')).status, 200);
     addUser('ada', 'ada-password', true);

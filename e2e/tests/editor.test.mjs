@@ -4,28 +4,17 @@
 // then undo and redo, also
 // after a reload; the help overlay and the thumbnail strip.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { videoDuration, withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { videoDuration } from '../lib/harness.mjs';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 test('keyboard segmentation, snapping, aligning, undo and redo', { timeout: 180_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const sample = projects.items.find((p) => /Sample/.test(p.name));
     const demos = await apiJson(server, 'GET', `/api/v1/projects/${encodeURIComponent(sample.id)}/demonstrations`);

@@ -1,26 +1,14 @@
 // Verb frames in the UI: the sample's utterances show their frames, and the
 // project's frame grammar is edited with live errors and tried on a sentence.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 test('frames on utterances, and the grammar editor', { timeout: 120_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const sample = projects.items.find((p) => /Sample/.test(p.name));
     const demos = await apiJson(server, 'GET', `/api/v1/projects/${encodeURIComponent(sample.id)}/demonstrations`);

@@ -6,34 +6,22 @@
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const openbottle = path.join(here, '..', '..', 'datasets', 'fixtures', 'openbottle');
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 async function labelValue(labelId, demoId) {
-  const labels = await apiJson(server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demoId)}/labels?limit=500`);
+  const labels = await apiJson(studio.server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demoId)}/labels?limit=500`);
   return labels.items.find((l) => l.id === labelId)?.value;
 }
 
 test('segment, learn a T-AOG, inspect it, correct a label, import jAOG', { timeout: 240_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const glove = projects.items.find((p) => /Glove/.test(p.name));
     assert.ok(glove, `no glove sample in ${JSON.stringify(projects.items.map((p) => p.name))}`);

@@ -5,26 +5,14 @@
 // see a demonstration's detectors, parsed path and action probabilities
 // drawn in its timeline, and the dialogue saying what was learned.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 test('edit a grammar, recognise, read the confusion matrix and the timeline', { timeout: 240_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const boxes = projects.items.find((p) => /Box handling/.test(p.name));
     assert.ok(boxes, `no box-handling sample in ${JSON.stringify(projects.items.map((p) => p.name))}`);

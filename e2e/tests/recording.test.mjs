@@ -4,29 +4,17 @@
 // web viewer (an iframe) and the status line says so once a recording is open.
 // The viewer must be installed (make rerun-viewer): without it this test fails.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
 // The viewer is 42 MB of wasm: 15–20 s in headless Chromium, more on a busy machine.
 const VIEWER_TIMEOUT_MS = 90_000;
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 test('export a demonstration and the project, open the recording in the Rerun viewer', { timeout: 240_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const viewer = await fetch(`${server.baseUrl}/rerun/index.html`);
     await viewer.arrayBuffer();
     assert.notEqual(

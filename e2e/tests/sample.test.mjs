@@ -1,25 +1,13 @@
 // A fresh data directory: the server loads its sample project on first start and the UI lists it.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 test('the project list shows the sample project', { timeout: 60_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const sample = projects.items.find((p) => /Sample/.test(p.name));
     assert.ok(sample, `no project named like "Sample" in ${JSON.stringify(projects.items.map((p) => p.name))}`);

@@ -2,28 +2,16 @@
 // each utterance spoken by espeak-ng: the recogniser proposes utterances with
 // the spoken words, and the teacher accepts one and rejects another.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 const words = (s) => s.toLowerCase().split(/[^a-z']+/).filter((w) => w.length >= 4);
 
 test('recognise the sample speech, then accept and reject proposals', { timeout: 240_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     assert.ok(process.env.TASKSTUDIO_SPEECH_PYTHON, 'make test sets TASKSTUDIO_SPEECH_PYTHON to the PocketSphinx virtualenv');
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const sample = projects.items.find((p) => /Sample/.test(p.name));

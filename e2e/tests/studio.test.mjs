@@ -2,31 +2,25 @@
 // play and seek the video, edit an utterance and find the edit after a reload; then two
 // tabs editing the same utterance get a conflict instead of a silent overwrite.
 import assert from 'node:assert/strict';
-import { after, before, describe, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
+import { describe, test } from 'node:test';
 import { makeFixtures, TRANSCRIPT } from '../lib/fixtures.mjs';
-import { seekVideo, videoDuration, withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { seekVideo, videoDuration } from '../lib/harness.mjs';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
 describe('the studio in a browser', () => {
-  let server;
-  let browser;
   let fixtures;
-
-  before(async () => {
-    fixtures = makeFixtures();
-    server = await startServer();
-    browser = await launchBrowser();
-  });
-
-  after(async () => {
-    await browser?.close();
-    await server?.stop();
-    fixtures?.cleanup();
+  const studio = useStudio({
+    setUp: () => {
+      fixtures = makeFixtures();
+    },
+    tearDown: () => {
+      fixtures?.cleanup();
+    },
   });
 
   test('upload a demonstration, play it, seek it, edit an utterance and keep the edit', { timeout: 180_000 }, () =>
-    withDiagnostics(server, browser, async () => {
+    studio.run(async ({ server, browser }) => {
       const page = await browser.ctx.newPage();
       const projectName = `Folding e2e ${Date.now()}`;
 
@@ -105,7 +99,7 @@ describe('the studio in a browser', () => {
     }));
 
   test('two tabs saving the same utterance: the second gets a conflict, nothing is overwritten', { timeout: 120_000 }, () =>
-    withDiagnostics(server, browser, async () => {
+    studio.run(async ({ server, browser }) => {
       const project = await apiJson(server, 'POST', '/api/v1/projects', { name: `Conflicts ${Date.now()}`, description: '' });
       const demo = await apiJson(server, 'POST', `/api/v1/projects/${encodeURIComponent(project.id)}/demonstrations`, { name: 'two tabs', teacher: 'ann' });
       const utterancesPath = `/api/v1/demonstrations/${encodeURIComponent(demo.id)}/utterances`;

@@ -4,26 +4,14 @@
 // the model); correct it in the dialogue with a relabel and a merge; reload
 // and find the corrections as labels with their provenance; undo one.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const studio = useStudio();
 
 test('learn, inspect, parse, correct in a dialogue, reload, undo', { timeout: 240_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const projects = await apiJson(server, 'GET', '/api/v1/projects');
     const sample = projects.items.find((p) => /Sample/.test(p.name));
     const pid = encodeURIComponent(sample.id);

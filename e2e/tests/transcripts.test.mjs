@@ -5,10 +5,9 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { after, before, test } from 'node:test';
-import { launchBrowser } from '../lib/browser.mjs';
-import { withDiagnostics } from '../lib/harness.mjs';
-import { apiJson, startServer } from '../lib/server.mjs';
+import { test } from 'node:test';
+import { apiJson } from '../lib/server.mjs';
+import { useStudio } from '../lib/studio.mjs';
 
 const VTT = 'WEBVTT\n\n00:01.000 --> 00:02.000\n<v Ann>fold the right sleeve\n\n00:03.000 --> 00:04.500\nnow the left one\n';
 const EAF = `<?xml version="1.0" encoding="UTF-8"?>
@@ -30,24 +29,18 @@ const EAF = `<?xml version="1.0" encoding="UTF-8"?>
 </ANNOTATION_DOCUMENT>
 `;
 
-let server;
-let browser;
 let dir;
-
-before(async () => {
-  dir = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-transcripts-'));
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-  if (dir) fs.rmSync(dir, { recursive: true, force: true });
+const studio = useStudio({
+  setUp: () => {
+    dir = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-transcripts-'));
+  },
+  tearDown: () => {
+    if (dir) fs.rmSync(dir, { recursive: true, force: true });
+  },
 });
 
 test('import a WebVTT and an ELAN file through the UI', { timeout: 120_000 }, () =>
-  withDiagnostics(server, browser, async () => {
+  studio.run(async ({ server, browser }) => {
     const project = await apiJson(server, 'POST', '/api/v1/projects', { name: `Transcripts ${Date.now()}`, description: '' });
     const demo = await apiJson(server, 'POST', `/api/v1/projects/${encodeURIComponent(project.id)}/demonstrations`, { name: 'imported', teacher: 'ann' });
     const files = { vtt: path.join(dir, 'speech.vtt'), eaf: path.join(dir, 'speech.eaf'), bad: path.join(dir, 'broken.srt') };

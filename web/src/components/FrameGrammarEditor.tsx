@@ -3,6 +3,7 @@
 // every utterance again with the saved grammar.
 import { useEffect, useId, useState } from 'react';
 import { api, type ApplyResult, type GrammarCheck } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 import { ErrorMessage } from './ErrorMessage';
 
 export function FrameGrammarEditor({ projectId }: { projectId: string }) {
@@ -16,22 +17,13 @@ export function FrameGrammarEditor({ projectId }: { projectId: string }) {
   const [busy, setBusy] = useState(false);
   const [error, setError] = useState<unknown>(null);
 
-  useEffect(() => {
-    let cancelled = false;
-    api.getFrameGrammar(projectId).then(
-      (g) => {
-        if (cancelled) return;
-        setSaved({ text: g.text, isDefault: g.is_default });
-        setText(g.text);
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId]);
+  useLoaded(() => api.getFrameGrammar(projectId), [projectId], {
+    onLoaded: (g) => {
+      setSaved({ text: g.text, isDefault: g.is_default });
+      setText(g.text);
+    },
+    onError: setError,
+  });
 
   // Check the draft and try the sentence a moment after typing stops.
   useEffect(() => {

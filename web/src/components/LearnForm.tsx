@@ -1,9 +1,10 @@
 // The "Learn" form of a project's models page: λ (tight/loose or a value),
 // threshold, min support, beam and optionally the model it refines; queues a
 // learn-aog job and follows it with a progress bar until the model is made.
-import { useEffect, useState, type SubmitEvent } from 'react';
+import { useState, type SubmitEvent } from 'react';
 import { api, type Job, type ModelSummary } from '../api/client';
 import { isFinished, useJob } from '../hooks/useJob';
+import { useLoaded } from '../hooks/useLoaded';
 import { ErrorMessage } from './ErrorMessage';
 import { JobProgress } from './JobProgress';
 import { checkLearnFields, DEFAULT_FIELDS, LAMBDA_PRESETS, presetOf, type LearnFields } from './learnConfig';
@@ -27,19 +28,12 @@ export function LearnForm({ projectId, models, onLearned }: Props) {
   const running = jobId !== null && !isFinished(job);
 
   // A learning job already under way (started before this page was opened) is followed too.
-  useEffect(() => {
-    let cancelled = false;
-    api.listJobs({ project_id: projectId, limit: 20 }).then(
-      (list) => {
-        const busy = list.items.find((j) => j.kind === 'learn-aog' && !isFinished(j));
-        if (!cancelled && busy) setJobId((current) => current ?? busy.id);
-      },
-      () => undefined,
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId]);
+  useLoaded(() => api.listJobs({ project_id: projectId, limit: 20 }), [projectId], {
+    onLoaded: (list) => {
+      const busy = list.items.find((j) => j.kind === 'learn-aog' && !isFinished(j));
+      if (busy) setJobId((current) => current ?? busy.id);
+    },
+  });
 
   const set = (field: keyof LearnFields, value: string) => {
     setFields((f) => ({ ...f, [field]: value }));

@@ -2,11 +2,12 @@
 // step at a time and the teacher answers in words ("no, that was fold the left
 // sleeve", "that was two steps", "undo"); each answer may become corrections.
 // Past dialogues can be reopened, and a model learned again from the corrections.
-import { useEffect, useState, type KeyboardEvent } from 'react';
+import { useState, type KeyboardEvent } from 'react';
 import type { Job } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
 import { isFinished, useJob } from '../hooks/useJob';
+import { useLoaded } from '../hooks/useLoaded';
 import type { DialogueView, Granularity } from '../api/client';
 import { Steps, Turns, type SpanToMs } from './DialogueParts';
 import { attachEdits, spanText } from './dialogueText';
@@ -53,25 +54,14 @@ export function DialoguePanel(p: Props) {
   };
 
   // The newest dialogue opens again after a reload.
-  useEffect(() => {
-    let cancelled = false;
-    loopApi.listDialogues(demonstrationId).then(
-      (items) => {
-        if (cancelled) return;
-        setList(items);
-        const newest = items[0];
-        if (newest) onDialogue(newest);
-      },
-      (e: unknown) => {
-        if (cancelled) return;
-        setContext('Loading the dialogues');
-        setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [demonstrationId, onDialogue]);
+  useLoaded(() => loopApi.listDialogues(demonstrationId), [demonstrationId, onDialogue], {
+    onLoaded: (items) => {
+      setList(items);
+      const newest = items[0];
+      if (newest) onDialogue(newest);
+    },
+    onError: fail('Loading the dialogues'),
+  });
 
   const remember = (view: DialogueView) => {
     setList((items) => [view, ...items.filter((x) => x.id !== view.id)].sort((a, b) => b.created_at.localeCompare(a.created_at)));

@@ -12,6 +12,7 @@ import { HandScene } from './HandScene';
 import { HeatMap } from './HeatMap';
 import { LabelTier } from './LabelTier';
 import type { GloveData } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 
 interface Props {
   demonstrationId: string;
@@ -57,39 +58,21 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
   // Where playback is: the page's time when it starts, then advanced frame by frame.
   const position = useRef(currentMs);
 
-  useEffect(() => {
-    let cancelled = false;
-    api.getGlove(demonstrationId).then(
-      (d) => {
-        if (!cancelled) setData(d);
-      },
-      (e: unknown) => {
-        if (cancelled) return;
-        setData(null);
-        if (!(e instanceof ApiError && e.status === 404)) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [demonstrationId]);
+  useLoaded(() => api.getGlove(demonstrationId), [demonstrationId], {
+    onLoaded: setData,
+    onError: (e) => {
+      setData(null);
+      if (!(e instanceof ApiError && e.status === 404)) setError(e);
+    },
+  });
 
-  useEffect(() => {
-    let cancelled = false;
-    api.listAllLabels(demonstrationId).then(
-      (list) => {
-        if (cancelled) return;
-        setLabels(list);
-        setLabelsError(null);
-      },
-      (e: unknown) => {
-        if (!cancelled) setLabelsError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [demonstrationId, labelsVersion, reloads]);
+  useLoaded(() => api.listAllLabels(demonstrationId), [demonstrationId, labelsVersion, reloads], {
+    onLoaded: (list) => {
+      setLabels(list);
+      setLabelsError(null);
+    },
+    onError: setLabelsError,
+  });
 
   const reloadLabels = useCallback(() => {
     setReloads((n) => n + 1);

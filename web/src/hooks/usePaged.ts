@@ -1,4 +1,5 @@
-import { useCallback, useEffect, useState } from 'react';
+import { useCallback, useState } from 'react';
+import { useLoaded } from './useLoaded';
 
 export interface Page<T> {
   items: T[];
@@ -22,26 +23,19 @@ export function usePaged<T extends { id: string }>(fetchPage: (cursor: string | 
   const [loading, setLoading] = useState(true);
   const [error, setError] = useState<unknown>(null);
 
-  useEffect(() => {
-    let cancelled = false;
-    fetchPage(null).then(
-      (page) => {
-        if (cancelled) return;
-        setItems(page.items);
-        setNextCursor(page.next_cursor ?? null);
-        setError(null);
-        setLoading(false);
-      },
-      (e: unknown) => {
-        if (cancelled) return;
-        setError(e);
-        setLoading(false);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [fetchPage]);
+  // The first page, again whenever `fetchPage` is a new one.
+  useLoaded(() => fetchPage(null), [fetchPage], {
+    onLoaded: (page) => {
+      setItems(page.items);
+      setNextCursor(page.next_cursor ?? null);
+      setError(null);
+      setLoading(false);
+    },
+    onError: (e) => {
+      setError(e);
+      setLoading(false);
+    },
+  });
 
   const loadMore = useCallback(() => {
     if (!nextCursor) return;

@@ -1,25 +1,14 @@
 // Breadcrumbs (Projects › project › Models › vN) and the one-line facts of a
 // model (metrics, parent), shared by the inspector and the compare page.
-import { useEffect, useState, type ReactNode } from 'react';
+import type { ReactNode } from 'react';
 import { Link } from 'react-router-dom';
 import { api, type ModelSummary } from '../api/client';
 import { plural } from '../format';
+import { useLoaded } from '../hooks/useLoaded';
 import { readMetrics, trainingCount } from './model';
 
 export function ProjectCrumbs({ projectId, children }: { projectId: string; children: ReactNode }) {
-  const [name, setName] = useState<string | null>(null);
-  useEffect(() => {
-    let cancelled = false;
-    api.getProject(projectId).then(
-      (p) => {
-        if (!cancelled) setName(p.name);
-      },
-      () => undefined,
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId]);
+  const name = useLoaded(() => api.getProject(projectId), [projectId]).data?.name ?? null;
   const pid = encodeURIComponent(projectId);
   return (
     <nav className="breadcrumbs" aria-label="Breadcrumbs">

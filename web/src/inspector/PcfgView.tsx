@@ -1,29 +1,12 @@
 // The model as a probabilistic context-free grammar: the text of
 // GET /models/{id}/export?format=pcfg, shown as is.
-import { useEffect, useState } from 'react';
 import { ErrorMessage } from '../components/ErrorMessage';
+import { useLoaded } from '../hooks/useLoaded';
 import { modelApi } from './modelApi';
 
 export function PcfgView({ modelId }: { modelId: string }) {
-  const [text, setText] = useState<string | null>(null);
-  const [error, setError] = useState<unknown>(null);
   const exportText = modelApi.exportText;
-
-  useEffect(() => {
-    if (!exportText) return;
-    let cancelled = false;
-    exportText(modelId, 'pcfg').then(
-      (t) => {
-        if (!cancelled) setText(t);
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [modelId, exportText]);
+  const { data: text, error } = useLoaded(exportText ? () => exportText(modelId, 'pcfg') : null, [modelId, exportText]);
 
   if (!exportText) return <p className="muted">This server cannot export models as a PCFG yet.</p>;
   return (

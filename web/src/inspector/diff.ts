@@ -3,33 +3,15 @@
 // removed red, relabelled orange, changed branch probabilities on edges) and
 // into the textual list of differences. "before" is the other model's value,
 // "after" this model's.
+import type { GraphDiff } from '../api/client';
 import { edgeKey, formatProbability, type GraphMarks } from './graph';
 import { isObject, nodeSymbol, num, statesText, type AogGraph, type AogNode, type Loose } from './model';
 
-export interface Relabel {
-  node: number;
-  other_node: number;
-  before: string | null;
-  after: string | null;
-}
-
+/** How one model differs from another (GET /models/{id}/diff). */
+export type ModelDiff = GraphDiff;
+export type Relabel = ModelDiff['relabelled'][number];
 /** An Or-branch whose probability differs; a branch found in one graph only has null for the other's child and value. */
-export interface ProbabilityChange {
-  node: number;
-  other_node: number;
-  child: number | null;
-  other_child: number | null;
-  before: number | null;
-  after: number | null;
-}
-
-export interface ModelDiff {
-  added: number[];
-  removed: number[];
-  relabelled: Relabel[];
-  probability_changed: ProbabilityChange[];
-  matched: [number, number][];
-}
+export type ProbabilityChange = ModelDiff['probability_changed'][number];
 
 const text = (v: unknown): string | null => (typeof v === 'string' ? v : null);
 const ids = (v: unknown): number[] => (Array.isArray(v) ? v.map(num).filter((x): x is number => x !== null) : []);

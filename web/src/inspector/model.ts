@@ -1,8 +1,13 @@
-// The And-Or graph as the inspector works with it: typed nodes, edges and
-// occurrences read defensively from a ModelView (whose generated types leave
-// labels, metrics and the newer fields loose), plus the names the UI shows
+// The And-Or graph as the inspector works with it: its view of the model's
+// nodes (labels as text, the state change as start/end), edges and
+// occurrences, read defensively from a ModelView (a model stored by an older
+// server may lack fields; metrics are free-form), plus the names the UI shows
 // for a node (its symbol T12/A3/O0, its state change s3→s5, its caption).
+import type { components } from '../api/schema';
 import { formatFrame, type VerbFrame } from '../verbFrame';
+
+type Schemas = components['schemas'];
+type GraphEdge = Schemas['GraphEdge'];
 
 export type NodeKind = 'terminal' | 'and' | 'or';
 
@@ -23,22 +28,11 @@ export interface AogNode {
   root: boolean;
 }
 
-export interface AogEdge {
-  from: number;
-  to: number;
-  /** An And-node child's position (0-based). */
-  order: number | null;
-  /** An Or-node branch's probability. */
-  probability: number | null;
-}
+/** An edge: an And-node's child (with its place) or an Or-node's branch (with its probability). */
+export type AogEdge = GraphEdge;
 
-/** Where a node occurs in the training data. */
-export interface Occurrence {
-  node: number;
-  demonstration_id: string;
-  state_span: [number, number];
-  time_span_ms: [number, number];
-}
+/** Where a node occurs in the training data, where both ends have times. */
+export type Occurrence = Omit<Schemas['Occurrence'], 'time_span_ms'> & { time_span_ms: [number, number] };
 
 export interface AogGraph {
   nodes: AogNode[];

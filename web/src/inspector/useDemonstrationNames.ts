@@ -1,7 +1,7 @@
 // The names of the demonstrations a model's occurrences point into, fetched
 // once per id and shared across the inspector (ids shown until known).
-import { useEffect, useState } from 'react';
 import { api } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 
 const cache = new Map<string, Promise<string>>();
 
@@ -17,19 +17,14 @@ function nameOf(id: string): Promise<string> {
   return p;
 }
 
+const EMPTY: ReadonlyMap<string, string> = new Map();
+
 /** id → name for the given demonstration ids (missing while loading). */
 export function useDemonstrationNames(ids: readonly string[]): ReadonlyMap<string, string> {
-  const [names, setNames] = useState<ReadonlyMap<string, string>>(new Map());
   const key = [...new Set(ids)].sort().join('\n');
-  useEffect(() => {
-    let cancelled = false;
+  const { data } = useLoaded(async () => {
     const unique = key ? key.split('\n') : [];
-    void Promise.all(unique.map(async (id) => [id, await nameOf(id)] as const)).then((pairs) => {
-      if (!cancelled) setNames(new Map(pairs));
-    });
-    return () => {
-      cancelled = true;
-    };
+    return new Map(await Promise.all(unique.map(async (id) => [id, await nameOf(id)] as const)));
   }, [key]);
-  return names;
+  return data ?? EMPTY;
 }

@@ -1,6 +1,7 @@
 // Loads one model (with its graph view) by id.
-import { useEffect, useMemo, useState } from 'react';
+import { useMemo } from 'react';
 import { api, type ModelView } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 import { toAogGraph, type AogGraph } from './model';
 
 export interface LoadedModel {
@@ -10,22 +11,7 @@ export interface LoadedModel {
 }
 
 export function useModel(id: string): LoadedModel {
-  const [model, setModel] = useState<ModelView | null>(null);
-  const [error, setError] = useState<unknown>(null);
-  useEffect(() => {
-    let cancelled = false;
-    api.getModel(id).then(
-      (m) => {
-        if (!cancelled) setModel(m);
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [id]);
+  const { data: model, error } = useLoaded(() => api.getModel(id), [id]);
   const graph = useMemo(() => (model ? toAogGraph(model) : null), [model]);
   return { model, graph, error };
 }

@@ -6,6 +6,7 @@ import { useEffect, useState } from 'react';
 import { Link, useSearchParams } from 'react-router-dom';
 import { api, type ModelSummary, type Project } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
+import { useLoaded } from '../hooks/useLoaded';
 import { AssociationList } from '../scfg/AssociationList';
 import { ConfusionTable } from '../scfg/ConfusionTable';
 import type { Association, Confusion } from '../api/client';
@@ -24,24 +25,14 @@ export function ConfusionPage({ projectId }: { projectId: string }) {
     api.listModelsOfKind(projectId, 'scfg').then(setVersions, setError);
   }, [projectId]);
 
-  useEffect(() => {
-    if (!selected) return;
-    let cancelled = false;
-    Promise.all([api.getConfusion(projectId, selected), api.getAssociations(projectId, selected)]).then(
-      ([c, a]) => {
-        if (cancelled) return;
-        setError(null);
-        setConfusion({ ...c, accuracy: c.accuracy ?? null });
-        setAssociations(a);
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId, selected]);
+  useLoaded(selected ? () => Promise.all([api.getConfusion(projectId, selected), api.getAssociations(projectId, selected)]) : null, [projectId, selected], {
+    onLoaded: ([c, a]) => {
+      setError(null);
+      setConfusion(c);
+      setAssociations(a);
+    },
+    onError: setError,
+  });
 
   return (
     <div className="page confusion-page">

@@ -27,6 +27,7 @@ import { VideoPlayer, type PlayerHandle } from '../components/VideoPlayer';
 import { TimelineEditor } from '../timeline/TimelineEditor';
 import { useTimelineData } from '../timeline/useTimelineData';
 import { byStart } from '../utteranceDraft';
+import { useLoaded } from '../hooks/useLoaded';
 
 function undoText(direction: 'undo' | 'redo', r: UndoResult): string {
   if (!r.report) return direction === 'undo' ? 'Nothing to undo.' : 'Nothing to redo.';
@@ -87,22 +88,13 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
     return list;
   }, [demonstrationId]);
 
-  useEffect(() => {
-    let cancelled = false;
-    Promise.all([api.getDemonstration(demonstrationId), api.listAllUtterances(demonstrationId)]).then(
-      ([d, list]) => {
-        if (cancelled) return;
-        setDemo(d);
-        setUtterances(list.sort(byStart));
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [demonstrationId]);
+  useLoaded(() => Promise.all([api.getDemonstration(demonstrationId), api.listAllUtterances(demonstrationId)]), [demonstrationId], {
+    onLoaded: ([d, list]) => {
+      setDemo(d);
+      setUtterances(list.sort(byStart));
+    },
+    onError: setError,
+  });
 
   const changed = (countChanged: boolean) => {
     setVersion((v) => v + 1);

@@ -11,6 +11,7 @@ import { isFinished, useJob } from '../hooks/useJob';
 import { AssociationList } from '../scfg/AssociationList';
 import { GrammarTextArea } from '../scfg/GrammarTextArea';
 import type { Association } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 
 /** A starting point for a project that has no grammar yet: Table I's DROP. */
 export const TEMPLATE = `# One top-level action per alternative of the start symbol.
@@ -71,60 +72,32 @@ export function GrammarPage({ projectId }: { projectId: string }) {
     api.getProject(projectId).then(setProject, setError);
   }, [projectId]);
 
-  useEffect(() => {
-    let cancelled = false;
-    api.listModelsOfKind(projectId, 'scfg').then(
-      (list) => {
-        if (cancelled) return;
-        setVersions(list);
-        if (list.length === 0) {
-          setText(TEMPLATE);
-          setLoadedText(TEMPLATE);
-        }
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId, generation]);
+  useLoaded(() => api.listModelsOfKind(projectId, 'scfg'), [projectId, generation], {
+    onLoaded: (list) => {
+      setVersions(list);
+      if (list.length === 0) {
+        setText(TEMPLATE);
+        setLoadedText(TEMPLATE);
+      }
+    },
+    onError: setError,
+  });
 
   // The selected version's text goes into the editor (with no version: the template).
-  useEffect(() => {
-    if (versions === null || !selected) return;
-    let cancelled = false;
-    api.getModel(selected).then(
-      (m) => {
-        if (cancelled) return;
-        setText(grammarText(m));
-        setLoadedText(grammarText(m));
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [selected, versions]);
+  useLoaded(versions !== null && selected ? () => api.getModel(selected) : null, [selected, versions], {
+    onLoaded: (m) => {
+      setText(grammarText(m));
+      setLoadedText(grammarText(m));
+    },
+    onError: setError,
+  });
 
-  useEffect(() => {
-    if (!selected) return;
-    let cancelled = false;
-    api.getAssociations(projectId, selected).then(
-      (a) => {
-        if (!cancelled) setAssociations(a);
-      },
-      () => {
-        if (!cancelled) setAssociations(null);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId, selected, generation]);
+  useLoaded(selected ? () => api.getAssociations(projectId, selected) : null, [projectId, selected, generation], {
+    onLoaded: setAssociations,
+    onError: () => {
+      setAssociations(null);
+    },
+  });
 
   // Live errors a moment after typing stops.
   useEffect(() => {

@@ -3,9 +3,10 @@
 // added green, removed red, relabelled orange (before → after), changed
 // branch probabilities on the edges — and the differences as a list.
 // Loaded lazily, like the inspector.
-import { useEffect, useMemo, useRef, useState, type RefObject } from 'react';
+import { useMemo, useRef, type RefObject } from 'react';
 import { Link } from 'react-router-dom';
 import { ErrorMessage } from '../components/ErrorMessage';
+import { useLoaded } from '../hooks/useLoaded';
 import { AogGraph, type AogGraphHandle } from '../inspector/AogGraph';
 import { diffLines, marksForModel, marksForOther, toModelDiff, type ModelDiff } from '../inspector/diff';
 import type { GraphMarks } from '../inspector/graph';
@@ -55,29 +56,17 @@ function CompareSide({ title, graph, marks, state, handle, testId }: SideProps) 
 export function ModelComparePage({ modelId, otherId }: { modelId: string; otherId: string }) {
   const after = useModel(modelId);
   const before = useModel(otherId);
-  const [diff, setDiff] = useState<ModelDiff | null>(null);
-  const [diffError, setDiffError] = useState<unknown>(null);
+
   const afterState = useGraphState(after.graph);
   const beforeState = useGraphState(before.graph);
   const afterRef = useRef<AogGraphHandle>(null);
   const beforeRef = useRef<AogGraphHandle>(null);
   const loadDiff = modelApi.diff;
 
-  useEffect(() => {
-    if (!loadDiff) return;
-    let cancelled = false;
-    loadDiff(modelId, otherId).then(
-      (d) => {
-        if (!cancelled) setDiff(toModelDiff(d));
-      },
-      (e: unknown) => {
-        if (!cancelled) setDiffError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [modelId, otherId, loadDiff]);
+  const { data: diff, error: diffError } = useLoaded<ModelDiff>(
+    loadDiff ? async () => toModelDiff(await loadDiff(modelId, otherId)) : null,
+    [modelId, otherId, loadDiff],
+  );
 
   const afterMarks = useMemo(() => (diff ? marksForModel(diff) : null), [diff]);
   const beforeMarks = useMemo(() => (diff ? marksForOther(diff) : null), [diff]);

@@ -2,10 +2,11 @@
 // Learn form (a learn-aog job followed to the end, after which the list is
 // read again and the new model marked), soft delete, export links, and
 // picking two models to compare.
-import { useCallback, useEffect, useState } from 'react';
+import { useCallback, useState } from 'react';
 import { Link } from 'react-router-dom';
 import { api, type ModelSummary, type Project } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
+import { useLoaded } from '../hooks/useLoaded';
 import { LearnForm } from '../components/LearnForm';
 import { ModelTable } from '../components/ModelTable';
 import { modelApi } from '../inspector/modelApi';
@@ -24,46 +25,18 @@ export function ModelsPage({ projectId }: { projectId: string }) {
   const [actionError, setActionError] = useState<unknown>(null);
   const [newId, setNewId] = useState<string | null>(null);
   const [picked, setPicked] = useState<string[]>([]);
-  const [generation, setGeneration] = useState(0);
 
-  useEffect(() => {
-    let cancelled = false;
-    api.getProject(projectId).then(
-      (p) => {
-        if (!cancelled) setProject(p);
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId]);
+  useLoaded(() => api.getProject(projectId), [projectId], { onLoaded: setProject, onError: setError });
 
-  useEffect(() => {
-    let cancelled = false;
-    api.listAllModels(projectId).then(
-      (all) => {
-        if (cancelled) return;
-        // And-Or graphs; the project's action grammars are on its grammar page.
-        const list = all.filter((m) => m.kind === 'aog');
-        setModels(list);
-        setError(null);
-        setPicked((p) => p.filter((id) => list.some((m) => m.id === id)));
-      },
-      (e: unknown) => {
-        if (!cancelled) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId, generation]);
-
-  const reload = useCallback(() => {
-    setGeneration((g) => g + 1);
-  }, []);
+  // And-Or graphs; the project's action grammars are on its grammar page.
+  const { reload } = useLoaded(async () => (await api.listAllModels(projectId)).filter((m) => m.kind === 'aog'), [projectId], {
+    onLoaded: (list) => {
+      setModels(list);
+      setError(null);
+      setPicked((p) => p.filter((id) => list.some((m) => m.id === id)));
+    },
+    onError: setError,
+  });
 
   const onLearned = useCallback(
     (modelId: string | null) => {

@@ -1,9 +1,10 @@
-import { useCallback, useEffect, useState } from 'react';
+import { useCallback } from 'react';
 import { Link } from 'react-router-dom';
 import { MembersPanel } from '../account/MembersPanel';
 import { api, type Project } from '../api/client';
 import { DemonstrationList } from '../components/DemonstrationList';
 import { ErrorMessage } from '../components/ErrorMessage';
+import { useLoaded } from '../hooks/useLoaded';
 import { ExportMenu } from '../components/ExportMenu';
 import { FrameGrammarEditor } from '../components/FrameGrammarEditor';
 import { LoadMore } from '../components/LoadMore';
@@ -11,23 +12,7 @@ import { UploadForm } from '../components/UploadForm';
 import { usePaged } from '../hooks/usePaged';
 
 export function ProjectPage({ projectId }: { projectId: string }) {
-  const [project, setProject] = useState<Project | null>(null);
-  const [projectError, setProjectError] = useState<unknown>(null);
-
-  useEffect(() => {
-    let cancelled = false;
-    api.getProject(projectId).then(
-      (p) => {
-        if (!cancelled) setProject(p);
-      },
-      (e: unknown) => {
-        if (!cancelled) setProjectError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [projectId]);
+  const { data: project, error: projectError } = useLoaded<Project>(() => api.getProject(projectId), [projectId]);
 
   const fetchPage = useCallback((cursor: string | null) => api.listDemonstrations(projectId, { cursor }), [projectId]);
   const { items, nextCursor, loading, error, loadMore, prepend } = usePaged(fetchPage);

@@ -2,7 +2,7 @@
 // demonstration with it (a job, with its progress), and see the latest parse —
 // or, while a dialogue is open, the studio's current reading — as a tree of
 // brackets on the timeline's time axis, at the chosen granularity.
-import { useEffect, useState } from 'react';
+import { useState } from 'react';
 import type { Job } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
 import { JobProgress } from '../components/JobProgress';
@@ -11,6 +11,7 @@ import { isFinished, useJob } from '../hooks/useJob';
 import { GRANULARITIES } from './parseTree';
 import { ParseTree } from './ParseTree';
 import type { Granularity, AogParse as ParseBody, AogParseView as ParseView, QuestionView as Question } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 
 interface Props {
   demonstrationId: string;
@@ -43,46 +44,28 @@ export function ParsePanel(p: Props) {
   const [error, setError] = useState<unknown>(null);
   const [context, setContext] = useState('Loading the parse');
 
-  useEffect(() => {
-    let cancelled = false;
-    loopApi.listModels(p.projectId).then(
-      (list) => {
-        if (cancelled) return;
-        setModels(list);
-        if (list[0]) onModelsLoaded(list[0].id);
-      },
-      (e: unknown) => {
-        if (cancelled) return;
-        setContext('Loading the models');
-        setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-    // Only a new project or a newly learned model reloads the list.
-    // eslint-disable-next-line react-hooks/exhaustive-deps
-  }, [p.projectId, p.modelsVersion]);
+  const failed = (what: string) => (e: unknown) => {
+    setContext(what);
+    setError(e);
+  };
 
-  useEffect(() => {
-    let cancelled = false;
-    loopApi
-      .listParses(p.demonstrationId)
-      .then((list) => (list[0] ? loopApi.getParse(list[0].id) : null))
-      .then(
-        (parse) => {
-          if (!cancelled) setSaved(parse);
-        },
-        (e: unknown) => {
-          if (cancelled) return;
-          setContext('Loading the latest parse');
-          setError(e);
-        },
-      );
-    return () => {
-      cancelled = true;
-    };
-  }, [p.demonstrationId]);
+  // Only a new project or a newly learned model reloads the list.
+  useLoaded(() => loopApi.listModels(p.projectId), [p.projectId, p.modelsVersion], {
+    onLoaded: (list) => {
+      setModels(list);
+      if (list[0]) onModelsLoaded(list[0].id);
+    },
+    onError: failed('Loading the models'),
+  });
+
+  useLoaded(
+    async () => {
+      const list = await loopApi.listParses(p.demonstrationId);
+      return list[0] ? loopApi.getParse(list[0].id) : null;
+    },
+    [p.demonstrationId],
+    { onLoaded: setSaved, onError: failed('Loading the latest parse') },
+  );
 
   const finished = (job: Job) => {
     const id = job.status === 'succeeded' ? parseIdOf(job) : null;

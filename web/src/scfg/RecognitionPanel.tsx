@@ -3,7 +3,7 @@
 // detector heat map, the path and the actions' prefix probabilities on a
 // time axis of their own. Recognises the demonstration with the project's
 // newest grammar on request.
-import { useEffect, useRef, useState } from 'react';
+import { useRef, useState } from 'react';
 import { Link } from 'react-router-dom';
 import { api, ApiError } from '../api/client';
 import { ErrorMessage } from '../components/ErrorMessage';
@@ -13,6 +13,7 @@ import { isFinished, useJob } from '../hooks/useJob';
 import { ActionSummary } from './ActionSummary';
 import { RecognitionTiers } from './RecognitionTiers';
 import type { Recognition } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 
 interface Props {
   demonstrationId: string;
@@ -32,25 +33,17 @@ export function RecognitionPanel({ demonstrationId, projectId, inTimeline, onRec
     setGeneration((g) => g + 1);
   });
 
-  useEffect(() => {
-    let cancelled = false;
-    api.getRecognition(demonstrationId).then(
-      (r) => {
-        if (cancelled) return;
-        setRecognition(r);
-        onRecognition(r);
-      },
-      (e: unknown) => {
-        if (cancelled) return;
-        setRecognition(null);
-        onRecognition(null);
-        if (!(e instanceof ApiError && e.status === 404)) setError(e);
-      },
-    );
-    return () => {
-      cancelled = true;
-    };
-  }, [demonstrationId, generation, onRecognition]);
+  useLoaded(() => api.getRecognition(demonstrationId), [demonstrationId, generation, onRecognition], {
+    onLoaded: (r) => {
+      setRecognition(r);
+      onRecognition(r);
+    },
+    onError: (e) => {
+      setRecognition(null);
+      onRecognition(null);
+      if (!(e instanceof ApiError && e.status === 404)) setError(e);
+    },
+  });
 
   // The panel's own axis spans its width.
   const width = useElementWidth(axis, 640, [recognition]);

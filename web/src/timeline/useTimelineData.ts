@@ -1,7 +1,8 @@
 // What the timeline shows besides the utterances: the key-state times, the
 // alignments, the label tiers and the waveform peaks of a demonstration.
-import { useCallback, useEffect, useState } from 'react';
+import { useCallback, useState } from 'react';
 import { api, type Alignment, type Demonstration, type Label } from '../api/client';
+import { useLoaded } from '../hooks/useLoaded';
 
 export interface TimelineData {
   stateTimes: number[];
@@ -32,25 +33,21 @@ export function useTimelineData(demo: Demonstration | null): TimelineData {
     if (id) setLabels(await api.listAllLabels(id));
   }, [id]);
 
-  useEffect(() => {
-    if (!id) return;
-    let cancelled = false;
-    const guard =
-      <T>(set: (v: T) => void) =>
-      (v: T) => {
-        if (!cancelled) set(v);
-      };
-    const fail = (e: unknown) => {
-      if (!cancelled) setError(e);
-    };
-    if (hasStates) api.getStream(id, 'states').then((s) => { guard(setStateTimes)(s.t_ms); }, fail);
-    api.listAllAlignments(id).then(guard(setAlignments), fail);
-    api.listAllLabels(id).then(guard(setLabels), fail);
-    if (peaksFrom) api.getPeaks(id, peaksFrom).then((p) => { guard(setPeaks)(p.peaks); }, fail);
-    return () => {
-      cancelled = true;
-    };
-  }, [id, hasStates, peaksFrom]);
+  // Each part on its own, so a slow waveform does not hold up the tiers.
+  useLoaded(id && hasStates ? () => api.getStream(id, 'states') : null, [id, hasStates], {
+    onLoaded: (s) => {
+      setStateTimes(s.t_ms);
+    },
+    onError: setError,
+  });
+  useLoaded(id ? () => api.listAllAlignments(id) : null, [id], { onLoaded: setAlignments, onError: setError });
+  useLoaded(id ? () => api.listAllLabels(id) : null, [id], { onLoaded: setLabels, onError: setError });
+  useLoaded(id && peaksFrom ? () => api.getPeaks(id, peaksFrom) : null, [id, peaksFrom], {
+    onLoaded: (p) => {
+      setPeaks(p.peaks);
+    },
+    onError: setError,
+  });
 
   return { stateTimes, alignments, labels, peaks, reloadAlignments, reloadLabels, error };
 }

@@ -19,7 +19,9 @@ pub struct Relabelled {
     pub node: NodeId,
     pub other_node: NodeId,
     /// The other graph's label.
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub before: Option<String>,
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub after: Option<String>,
 }
 
@@ -30,9 +32,13 @@ pub struct ProbabilityChange {
     pub node: NodeId,
     pub other_node: NodeId,
     /// The branch's child in this graph (None: the branch is only in the other).
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub child: Option<NodeId>,
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub other_child: Option<NodeId>,
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub before: Option<f64>,
+    #[cfg_attr(feature = "openapi", schema(required))]
     pub after: Option<f64>,
 }
 

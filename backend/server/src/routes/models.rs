@@ -38,9 +38,12 @@ pub struct GraphNode {
     /// `terminal`, `and` or `or`.
     pub kind: String,
     /// The state change it covers, s_l → s_r.
+    #[schema(required)]
     pub start_state: Option<usize>,
+    #[schema(required)]
     pub end_state: Option<usize>,
     /// The most frequent linguistic label (a verb frame's text), if any.
+    #[schema(required)]
     pub label: Option<String>,
     /// Every label with its count (a T-AOG's: its symbol, as a frame without arguments).
     pub labels: Vec<LabelCount>,
@@ -55,7 +58,9 @@ pub struct GraphEdge {
     pub from: usize,
     pub to: usize,
     /// The child's place among an And-node's children (0-based).
+    #[schema(required)]
     pub order: Option<usize>,
+    #[schema(required)]
     pub probability: Option<f64>,
 }
 
