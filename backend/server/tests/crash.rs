@@ -5,6 +5,9 @@
 
 #[path = "common/media.rs"]
 mod media;
+#[path = "common/port.rs"]
+mod port;
+use port::free_port;
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -13,14 +16,6 @@ use std::time::{Duration, Instant};
 use taskstudio_storage::Store;
 
 const BIN: &str = env!("CARGO_BIN_EXE_taskstudio");
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
 
 struct Server {
     child: Child,

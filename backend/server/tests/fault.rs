@@ -8,6 +8,9 @@
 
 #[path = "common/media.rs"]
 mod media;
+#[path = "common/port.rs"]
+mod port;
+use port::free_port;
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -31,14 +34,6 @@ impl Rng {
     fn below(&mut self, n: u64) -> u64 {
         self.next() % n
     }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
 }
 
 async fn start(data: &Path) -> (Child, String) {

@@ -2,6 +2,10 @@
 //! a server that cannot find it still serves, and answers a recording with
 //! 503 and what to do, not a failure of its own.
 
+#[path = "common/port.rs"]
+mod port;
+use port::free_port;
+
 use std::process::{Child, Command, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_taskstudio");
@@ -13,14 +17,6 @@ impl Drop for Server {
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
 }
 
 #[tokio::test]
@@ -59,15 +55,28 @@ async fn without_the_writer_a_recording_is_unavailable_and_says_how_to_build_it(
         let base = base.clone();
         async move { client.get(format!("{base}{path}")).send().await.unwrap() }
     };
-    // The sample project, loaded on first start.
-    let projects: serde_json::Value = get("/api/v1/projects".into()).await.json().await.unwrap();
-    let project = projects["items"][0]["id"].as_str().unwrap().to_string();
-    let demos: serde_json::Value = get(format!("/api/v1/projects/{project}/demonstrations"))
-        .await
-        .json()
-        .await
-        .unwrap();
-    let demo = demos["items"][0]["id"].as_str().unwrap().to_string();
+    let post = |path: String, body: serde_json::Value| {
+        let client = client.clone();
+        let base = base.clone();
+        async move {
+            let r = client
+                .post(format!("{base}{path}"))
+                .json(&body)
+                .send()
+                .await
+                .unwrap();
+            assert_eq!(r.status(), 201);
+            r.json::<serde_json::Value>().await.unwrap()
+        }
+    };
+    let project = post("/api/v1/projects".into(), serde_json::json!({"name": "p"})).await;
+    let project = project["id"].as_str().unwrap();
+    let demo = post(
+        format!("/api/v1/projects/{project}/demonstrations"),
+        serde_json::json!({"name": "d"}),
+    )
+    .await;
+    let demo = demo["id"].as_str().unwrap().to_string();
 
     let r = get(format!("/api/v1/demonstrations/{demo}/recording.rrd")).await;
     assert_eq!(r.status(), 503);
