@@ -23,10 +23,13 @@ impl Drop for Server {
 async fn without_the_writer_a_recording_is_unavailable_and_says_how_to_build_it() {
     let dir = tempfile::tempdir().unwrap();
     let port = free_port();
-    let _server = Server(
+    let mut server = Server(
         Command::new(BIN)
             .args([
                 "serve",
+                // The sample is not needed here, and loading it can take longer
+                // than the wait below on a busy machine.
+                "--no-sample",
                 "--addr",
                 &format!("127.0.0.1:{port}"),
                 "--data-dir",
@@ -42,7 +45,10 @@ async fn without_the_writer_a_recording_is_unavailable_and_says_how_to_build_it(
     let base = format!("http://127.0.0.1:{port}");
     let client = reqwest::Client::new();
     let mut up = false;
-    for _ in 0..200 {
+    for _ in 0..600 {
+        if let Some(status) = server.0.try_wait().unwrap() {
+            panic!("the server exited before it served: {status}");
+        }
         if client.get(format!("{base}/healthz")).send().await.is_ok() {
             up = true;
             break;
