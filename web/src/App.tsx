@@ -1,14 +1,14 @@
 import { lazy, Suspense, type ReactNode } from 'react';
 import { BrowserRouter, Link, Route, Routes, useParams } from 'react-router-dom';
-import { AccountGate } from './account/AccountGate';
-import { ConfusionPage } from './pages/ConfusionPage';
-import { DemonstrationPage } from './pages/DemonstrationPage';
-import { GrammarPage } from './pages/GrammarPage';
-import { ModelsPage } from './pages/ModelsPage';
-import { NotFoundPage } from './pages/NotFoundPage';
-import { ProjectPage } from './pages/ProjectPage';
-import { ProjectsPage } from './pages/ProjectsPage';
-import { TaogPage } from './pages/TaogPage';
+import { AccountGate } from './features/account/AccountGate';
+import { ConfusionPage } from './features/scfg/ConfusionPage';
+import { DemonstrationPage } from './features/demonstration/DemonstrationPage';
+import { GrammarPage } from './features/scfg/GrammarPage';
+import { ModelsPage } from './features/models/ModelsPage';
+import { NotFoundPage } from './shared/NotFoundPage';
+import { ProjectPage } from './features/projects/ProjectPage';
+import { ProjectsPage } from './features/projects/ProjectsPage';
+import { TaogPage } from './features/taog/TaogPage';
 
 // The pages take their id as a prop and are keyed by it, so moving between two
 // projects starts from a clean state.
@@ -18,8 +18,8 @@ function ProjectRoute() {
 }
 
 // The inspector and the compare page draw with Cytoscape: loaded on first use, in their own chunks.
-const ModelInspectorPage = lazy(() => import('./pages/ModelInspectorPage').then((m) => ({ default: m.ModelInspectorPage })));
-const ModelComparePage = lazy(() => import('./pages/ModelComparePage').then((m) => ({ default: m.ModelComparePage })));
+const ModelInspectorPage = lazy(() => import('./features/models/ModelInspectorPage').then((m) => ({ default: m.ModelInspectorPage })));
+const ModelComparePage = lazy(() => import('./features/models/ModelComparePage').then((m) => ({ default: m.ModelComparePage })));
 
 function Lazy({ children }: { children: ReactNode }) {
   return <Suspense fallback={<p className="muted">Loading the inspector…</p>}>{children}</Suspense>;
