@@ -1,7 +1,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
-import { ApiClient, ApiError, buildUrl, etagOf, routes } from './client';
+import { ApiClient, ApiError, buildUrl, etagOf, routes, type Route } from './client';
 
 interface OpenApiDoc {
   openapi: string;
@@ -11,18 +11,32 @@ interface OpenApiDoc {
 
 const doc = JSON.parse(fs.readFileSync(path.join(import.meta.dirname, 'openapi.json'), 'utf8')) as OpenApiDoc;
 
+// A feature's own calls: every `features/*/api.ts` exports its routes as `<feature>Routes`.
+const featureModules = import.meta.glob<Record<string, unknown>>('../features/*/api.ts', { eager: true });
+const featureRoutes = Object.entries(featureModules).flatMap(([file, mod]) =>
+  Object.entries(mod)
+    .filter(([name]) => name.endsWith('Routes'))
+    .flatMap(([, table]) => Object.entries(table as Record<string, Route>).map(([name, r]) => [`${file}: ${name}`, r] as const)),
+);
+const clientSources = [path.join(import.meta.dirname, 'client.ts'), ...Object.keys(featureModules).map((f) => path.join(import.meta.dirname, f))];
+
 describe('the client against openapi.json', () => {
   it('is an OpenAPI 3.1 document', () => {
     expect(doc.openapi).toMatch(/^3\.1/);
   });
 
-  it.each(Object.entries(routes))('%s: the (method, path) exists in the document', (_, r) => {
+  it('finds the features\' own routes', () => {
+    expect(Object.keys(featureModules).length).toBeGreaterThanOrEqual(4);
+    expect(featureRoutes.length).toBeGreaterThan(10);
+  });
+
+  it.each([...Object.entries(routes), ...featureRoutes])('%s: the (method, path) exists in the document', (_, r) => {
     expect(Object.keys(doc.paths)).toContain(r.path);
     expect(Object.keys(doc.paths[r.path] ?? {})).toContain(r.method);
   });
 
   it('has the schemas the client names', () => {
-    const source = fs.readFileSync(path.join(import.meta.dirname, 'client.ts'), 'utf8');
+    const source = clientSources.map((f) => fs.readFileSync(f, 'utf8')).join('\n');
     const named = [...source.matchAll(/Schemas\['(\w+)'\]/g)].map((m) => m[1]);
     expect(named.length).toBeGreaterThan(10);
     for (const name of named) expect(Object.keys(doc.components.schemas)).toContain(name);

@@ -1,14 +1,14 @@
-// The one typed client of the taskstudio HTTP API. Every request the UI makes
-// goes through here; the types come from `schema.d.ts`, which `npm run gen:api`
-// generates from `openapi.json` (the document the backend serves).
+// The one typed client of the taskstudio HTTP API: the transport (URLs, headers,
+// problem documents, paging) and the calls of the resources every feature shares
+// (projects, demonstrations, media, streams, utterances, alignments, labels,
+// jobs, models, accounts). A method's own calls live in its feature folder
+// (`features/<method>/api.ts`) and go through `api.request`. The types come from
+// `schema.d.ts`, which `npm run gen:api` generates from `openapi.json` (the
+// document the backend serves).
 import type { components, paths } from './schema';
 
-type Schemas = components['schemas'];
+export type Schemas = components['schemas'];
 export type Project = Schemas['Project'];
-/** GET /demonstrations/{id}/glove: a glove demonstration's channels and hand over time. */
-export type GloveData = Schemas['GloveView'];
-export type GloveChannels = Schemas['GloveChannels'];
-export type GloveHand = Schemas['GloveHand'];
 export type NewProject = Schemas['NewProject'];
 export type ProjectPatch = Schemas['ProjectPatch'];
 export type ProjectPage = Schemas['ProjectPage'];
@@ -48,10 +48,6 @@ export type Me = Schemas['Me'];
 export type Member = Schemas['Member'];
 export type MemberList = Schemas['MemberList'];
 export type Role = Schemas['Role'];
-export type GrammarView = Schemas['GrammarView'];
-export type GrammarCheck = Schemas['GrammarCheck'];
-export type TryResult = Schemas['TryResult'];
-export type ApplyResult = Schemas['ApplyResult'];
 export type TranscriptFormatName = 'auto' | 'vtt' | 'srt' | 'eaf' | 'textgrid';
 /** The bodies PUT /demonstrations/{id}/streams/{name} reads. */
 export type StreamContentType = 'text/csv' | 'application/json';
@@ -61,31 +57,6 @@ export type ModelPage = Schemas['ModelPage'];
 export type ModelView = Schemas['ModelView'];
 export type ModelExportFormat = 'json' | 'pcfg' | 'dot';
 export type GraphDiff = Schemas['GraphDiff'];
-// parses and dialogues
-export type ParseView = Schemas['ParseView'];
-export type ParseList = Schemas['ParseList'];
-export type DialogueView = Schemas['DialogueView'];
-export type DialogueList = Schemas['DialogueList'];
-export type NewDialogue = Schemas['NewDialogue'];
-export type TurnResult = Schemas['TurnResult'];
-export type DialogueTurn = Schemas['DialogueTurn'];
-export type TurnEdit = Schemas['TurnEdit'];
-export type StepView = Schemas['StepView'];
-export type QuestionView = Schemas['QuestionView'];
-export type Granularity = Schemas['Granularity'];
-/** An And-Or graph's parse without its ids (what a dialogue carries). */
-export type AogParse = Schemas['AogParse'];
-/** A stored And-Or graph parse (`GET /parses` of `kind=aog`). */
-export type AogParseView = Extract<ParseView, { trees: unknown }>;
-export type ParseNode = Schemas['ParseNode'];
-// stochastic action grammars
-export type ScfgCheck = Schemas['ScfgCheck'];
-export type Diagnostic = Schemas['Diagnostic'];
-export type Recognition = Schemas['Recognition'];
-export type ScfgTree = Schemas['ScfgTree'];
-export type PathSegment = Schemas['PathSegment'];
-export type Confusion = Schemas['Confusion'];
-export type Association = Schemas['Association'];
 
 type NullableKeys<T> = { [K in keyof T]-?: null extends T[K] ? K : never }[keyof T];
 /**
@@ -107,11 +78,11 @@ export interface Route<M extends HttpMethod = HttpMethod, P extends string = str
 }
 
 /** A route whose (method, path) must exist in the generated `paths` type. */
-function route<M extends HttpMethod, P extends PathsWith<M>>(method: M, path: P): Route<M, P> {
+export function route<M extends HttpMethod, P extends PathsWith<M>>(method: M, path: P): Route<M, P> {
   return { method, path };
 }
 
-/** Every (method, path) this client calls. A unit test checks them against openapi.json. */
+/** Every (method, path) this client calls; a feature's own are in its `api.ts`. A unit test checks them all against openapi.json. */
 export const routes = {
   listProjects: route('get', '/api/v1/projects'),
   createProject: route('post', '/api/v1/projects'),
@@ -136,11 +107,6 @@ export const routes = {
   listLabels: route('get', '/api/v1/demonstrations/{id}/labels'),
   updateLabel: route('patch', '/api/v1/labels/{id}'),
   undo: route('post', '/api/v1/demonstrations/{id}/undo'),
-  getFrameGrammar: route('get', '/api/v1/projects/{id}/frame-grammar'),
-  putFrameGrammar: route('put', '/api/v1/projects/{id}/frame-grammar'),
-  checkFrameGrammar: route('post', '/api/v1/frame-grammar/check'),
-  tryFrameGrammar: route('post', '/api/v1/projects/{id}/frame-grammar/try'),
-  applyFrameGrammar: route('post', '/api/v1/projects/{id}/frame-grammar/apply'),
   redo: route('post', '/api/v1/demonstrations/{id}/redo'),
   importTranscript: route('post', '/api/v1/demonstrations/{id}/transcripts'),
   createJob: route('post', '/api/v1/jobs'),
@@ -154,26 +120,11 @@ export const routes = {
   deleteModel: route('delete', '/api/v1/models/{id}'),
   exportModel: route('get', '/api/v1/models/{id}/export'),
   diffModels: route('get', '/api/v1/models/{id}/diff'),
-  // parses and dialogues
-  listParses: route('get', '/api/v1/parses'),
-  getParse: route('get', '/api/v1/parses/{id}'),
-  listDialogues: route('get', '/api/v1/dialogues'),
-  createDialogue: route('post', '/api/v1/dialogues'),
-  getDialogue: route('get', '/api/v1/dialogues/{id}'),
-  sendTurn: route('post', '/api/v1/dialogues/{id}/turns'),
-  // stochastic action grammars
-  checkScfg: route('post', '/api/v1/scfg/check'),
-  createGrammar: route('post', '/api/v1/projects/{id}/grammars'),
-  getRecognition: route('get', '/api/v1/demonstrations/{id}/recognition'),
-  getConfusion: route('get', '/api/v1/projects/{id}/confusion'),
-  getAssociations: route('get', '/api/v1/projects/{id}/associations'),
   // exports and imports
   exportProject: route('get', '/api/v1/projects/{id}/export'),
   exportDemonstration: route('get', '/api/v1/demonstrations/{id}/export'),
   getRecording: route('get', '/api/v1/demonstrations/{id}/recording.rrd'),
   importProject: route('post', '/api/v1/projects/import'),
-  getGlove: route('get', '/api/v1/demonstrations/{id}/glove'),
-  importJaog: route('post', '/api/v1/projects/{id}/taog/import'),
   login: route('post', '/api/v1/auth/login'),
   logout: route('post', '/api/v1/auth/logout'),
   me: route('get', '/api/v1/auth/me'),
@@ -250,7 +201,7 @@ function errorFromText(status: number, statusText: string, text: string): ApiErr
   return new ApiError(status, problem, fallback);
 }
 
-interface RequestOptions {
+export interface RequestOptions {
   params?: Record<string, string>;
   query?: Query;
   /** A JSON body (serialised here) or a raw body sent as is with `contentType`. */
@@ -310,7 +261,7 @@ export class ApiClient {
   }
 
   /** The answer's body as text; a non-2xx answer or a network failure rejects with an ApiError. */
-  private async requestText(r: Route, opts: RequestOptions = {}): Promise<string> {
+  async requestText(r: Route, opts: RequestOptions = {}): Promise<string> {
     let response: Response;
     try {
       response = await this.fetchFn(this.url(r, opts.params, opts.query), {
@@ -327,7 +278,8 @@ export class ApiClient {
     return text;
   }
 
-  private async request<T>(r: Route, opts: RequestOptions = {}): Promise<T> {
+  /** One call: what a feature's `api.ts` builds its calls on. */
+  async request<T>(r: Route, opts: RequestOptions = {}): Promise<T> {
     const text = await this.requestText(r, opts);
     // An empty body (204 No Content among them) is no value.
     if (text === '') return undefined as T;
@@ -538,36 +490,9 @@ export class ApiClient {
   updateLabel(label: Pick<Label, 'id' | 'revision'>, patch: Body<LabelPatch>): Promise<Label> {
     return this.request(routes.updateLabel, { params: { id: label.id }, json: patch, ifMatch: etagOf(label) });
   }
-  /** Imports jAOG's grammar and/or corpus (and id names) as the project's next `taog` model. */
-  importJaog(projectId: string, files: { grammar?: string; corpus?: string; names?: string }): Promise<ModelSummary> {
-    return this.request(routes.importJaog, { params: { id: projectId }, json: files });
-  }
-  /** A glove demonstration's pose and force channels and its hand skeleton per frame (404: no glove_pose stream). */
-  getGlove(demonstrationId: string): Promise<GloveData> {
-    return this.request(routes.getGlove, { params: { id: demonstrationId } });
-  }
-
   /** Undoes (or redoes) this client's actor's last edit on the demonstration's annotations. */
   undo(demonstrationId: string, direction: 'undo' | 'redo'): Promise<UndoResult> {
     return this.request(direction === 'undo' ? routes.undo : routes.redo, { params: { id: demonstrationId } });
-  }
-
-  // Frame grammars
-  getFrameGrammar(projectId: string): Promise<GrammarView> {
-    return this.request(routes.getFrameGrammar, { params: { id: projectId } });
-  }
-  /** Saves the grammar (`null`: back to the default); a bad one rejects with its line and column. */
-  putFrameGrammar(projectId: string, text: string | null): Promise<GrammarView> {
-    return this.request(routes.putFrameGrammar, { params: { id: projectId }, json: { text } });
-  }
-  checkFrameGrammar(text: string): Promise<GrammarCheck> {
-    return this.request(routes.checkFrameGrammar, { json: { text } });
-  }
-  tryFrameGrammar(projectId: string, sentence: string, grammar?: string): Promise<TryResult> {
-    return this.request(routes.tryFrameGrammar, { params: { id: projectId }, json: { sentence, grammar: grammar ?? null } });
-  }
-  applyFrameGrammar(projectId: string): Promise<ApplyResult> {
-    return this.request(routes.applyFrameGrammar, { params: { id: projectId } });
   }
 
   // Jobs
@@ -634,46 +559,6 @@ export class ApiClient {
     return this.request(routes.diffModels, { params: { id }, query: { against } });
   }
 
-  // parses and dialogues
-  /** A demonstration's parses, newest first, without their trees. */
-  listParses(demonstrationId: string, limit?: number): Promise<ParseList> {
-    return this.request(routes.listParses, { query: { demonstration_id: demonstrationId, limit } });
-  }
-  getParse(id: string): Promise<ParseView> {
-    return this.request(routes.getParse, { params: { id } });
-  }
-  /** Every error and warning of a draft action grammar, with line and column. */
-  checkScfg(text: string, normalise = false): Promise<ScfgCheck> {
-    return this.request<ScfgCheck>(routes.checkScfg, { json: { text, normalise } });
-  }
-  /** Saves a grammar as the project's next `scfg` model (400 with line and column on errors). */
-  createGrammar(projectId: string, text: string, parentId: string | null, normalise = false): Promise<ModelSummary> {
-    return this.request<ModelSummary>(routes.createGrammar, { params: { id: projectId }, json: { text, normalise, parent_id: parentId } });
-  }
-  /** The demonstration's newest recognition (by the model, when given); see `scfg/types.ts`. */
-  getRecognition(demonstrationId: string, modelId?: string): Promise<Recognition> {
-    return this.request<Recognition>(routes.getRecognition, { params: { id: demonstrationId }, query: { model_id: modelId } });
-  }
-  getConfusion(projectId: string, modelId: string, tier?: string): Promise<Confusion> {
-    return this.request<Confusion>(routes.getConfusion, { params: { id: projectId }, query: { model_id: modelId, tier } });
-  }
-  getAssociations(projectId: string, modelId: string): Promise<Association[]> {
-    return this.request<Schemas['AssociationList']>(routes.getAssociations, { params: { id: projectId }, query: { model_id: modelId } }).then((r) => r.items);
-  }
-  /** A demonstration's dialogues, newest first. */
-  listDialogues(demonstrationId: string, limit?: number): Promise<DialogueList> {
-    return this.request(routes.listDialogues, { query: { demonstration_id: demonstrationId, limit } });
-  }
-  createDialogue(body: Body<NewDialogue>): Promise<DialogueView> {
-    return this.request(routes.createDialogue, { json: body });
-  }
-  getDialogue(id: string): Promise<DialogueView> {
-    return this.request(routes.getDialogue, { params: { id } });
-  }
-  /** The teacher's answer; the studio's reply, the edits it made and the dialogue after them. */
-  sendTurn(dialogueId: string, text: string): Promise<TurnResult> {
-    return this.request(routes.sendTurn, { params: { id: dialogueId }, json: { text } });
-  }
 }
 
 /** The client the UI uses (same origin as the page). */

@@ -19,15 +19,15 @@ import { GloveView } from '../taog/GloveView';
 import { parseDeepLink } from '../aog/parse/deepLink';
 import { ParsePanel } from '../aog/parse/ParsePanel';
 import { RecognitionPanel } from '../scfg/RecognitionPanel';
-import type { Recognition } from '../../api/client';
 import { stateMs } from '../aog/parse/parseTree';
-import type { DialogueView, Granularity } from '../../api/client';
 import { UtteranceList } from './UtteranceList';
 import { VideoPlayer, type PlayerHandle } from './VideoPlayer';
 import { TimelineEditor } from '../timeline/TimelineEditor';
 import { useTimelineData } from '../timeline/useTimelineData';
 import { byStart } from './utteranceDraft';
 import { useLoaded } from '../../shared/hooks/useLoaded';
+import { type DialogueView, type Granularity } from '../aog/api';
+import { type Recognition, scfgApi } from '../scfg/api';
 
 function undoText(direction: 'undo' | 'redo', r: UndoResult): string {
   if (!r.report) return direction === 'undo' ? 'Nothing to undo.' : 'Nothing to redo.';
@@ -53,7 +53,7 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
     }
     const seen = r.action ? `This looks like ${r.action}.` : 'I cannot tell which action this is.';
     if (!projectId) return;
-    api.getAssociations(projectId, r.model_id).then(
+    scfgApi.getAssociations(projectId, r.model_id).then(
       (all) => {
         const mine = all.find((a) => a.colour === r.object_colour);
         setLearned(mine ? `${seen} What I have learned: ${mine.sentence} — ${mine.action} (${String(mine.count)} of ${String(mine.total)}).` : seen);

@@ -2,9 +2,9 @@
 // column, as you type), try a sentence against the draft, save, and parse
 // every utterance again with the saved grammar.
 import { useEffect, useId, useState } from 'react';
-import { api, type ApplyResult, type GrammarCheck } from '../../api/client';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { ErrorMessage } from '../../shared/ErrorMessage';
+import { type ApplyResult, type GrammarCheck, framesApi } from './api';
 
 export function FrameGrammarEditor({ projectId }: { projectId: string }) {
   const textId = useId();
@@ -17,7 +17,7 @@ export function FrameGrammarEditor({ projectId }: { projectId: string }) {
   const [busy, setBusy] = useState(false);
   const [error, setError] = useState<unknown>(null);
 
-  useLoaded(() => api.getFrameGrammar(projectId), [projectId], {
+  useLoaded(() => framesApi.getFrameGrammar(projectId), [projectId], {
     onLoaded: (g) => {
       setSaved({ text: g.text, isDefault: g.is_default });
       setText(g.text);
@@ -29,9 +29,9 @@ export function FrameGrammarEditor({ projectId }: { projectId: string }) {
   useEffect(() => {
     if (saved === null) return;
     const timer = setTimeout(() => {
-      api.checkFrameGrammar(text).then(setCheck, setError);
+      framesApi.checkFrameGrammar(text).then(setCheck, setError);
       if (sentence.trim()) {
-        api.tryFrameGrammar(projectId, sentence, text).then(
+        framesApi.tryFrameGrammar(projectId, sentence, text).then(
           (r) => {
             setTried(r.text ?? null);
           },
@@ -51,7 +51,7 @@ export function FrameGrammarEditor({ projectId }: { projectId: string }) {
     setError(null);
     setApplied(null);
     try {
-      const g = await api.putFrameGrammar(projectId, value);
+      const g = await framesApi.putFrameGrammar(projectId, value);
       setSaved({ text: g.text, isDefault: g.is_default });
       setText(g.text);
     } catch (e) {
@@ -65,7 +65,7 @@ export function FrameGrammarEditor({ projectId }: { projectId: string }) {
     setBusy(true);
     setError(null);
     try {
-      setApplied(await api.applyFrameGrammar(projectId));
+      setApplied(await framesApi.applyFrameGrammar(projectId));
     } catch (e) {
       setError(e);
     } finally {

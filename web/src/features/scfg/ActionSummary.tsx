@@ -3,7 +3,7 @@
 // the model's threshold, or nothing parsed at all), the terminal path as the
 // paper prints it under Table II, and each action's share of the probability.
 import { actionColour, softmax } from './tiers';
-import type { Recognition } from '../../api/client';
+import { type Recognition } from './api';
 
 function ln(v: number): string {
   return v.toFixed(2);

@@ -1,8 +1,8 @@
+import { type Association } from './api';
 // What recognition taught the studio about objects: each colour of object
 // with the action it was most often handled by, as a sentence ("the blue
 // object goes into the box gently — PLACE (4 of 5)"), the paper's goal
 // association (Fig. 1) made readable.
-import type { Association } from '../../api/client';
 
 export function AssociationList({ associations }: { associations: Association[] }) {
   if (associations.length === 0) {

@@ -9,7 +9,7 @@ import { ErrorMessage } from '../../shared/ErrorMessage';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { AssociationList } from './AssociationList';
 import { ConfusionTable } from './ConfusionTable';
-import type { Association, Confusion } from '../../api/client';
+import { type Association, type Confusion, scfgApi } from './api';
 
 export function ConfusionPage({ projectId }: { projectId: string }) {
   const [search, setSearch] = useSearchParams();
@@ -25,7 +25,7 @@ export function ConfusionPage({ projectId }: { projectId: string }) {
     api.listModelsOfKind(projectId, 'scfg').then(setVersions, setError);
   }, [projectId]);
 
-  useLoaded(selected ? () => Promise.all([api.getConfusion(projectId, selected), api.getAssociations(projectId, selected)]) : null, [projectId, selected], {
+  useLoaded(selected ? () => Promise.all([scfgApi.getConfusion(projectId, selected), scfgApi.getAssociations(projectId, selected)]) : null, [projectId, selected], {
     onLoaded: ([c, a]) => {
       setError(null);
       setConfusion(c);

@@ -2,7 +2,7 @@
 import { cleanup, fireEvent, render, screen } from '@testing-library/react';
 import { afterEach, describe, expect, it } from 'vitest';
 import { ConfusionTable } from './ConfusionTable';
-import type { Confusion } from '../../api/client';
+import { type Confusion } from './api';
 
 afterEach(cleanup);
 

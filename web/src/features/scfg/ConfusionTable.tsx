@@ -3,7 +3,7 @@
 // (fractions of each ground truth): rows are the ground truth, columns what
 // was observed, X the demonstrations no action explained.
 import { useId, useState } from 'react';
-import type { Confusion } from '../../api/client';
+import { type Confusion } from './api';
 
 type Mode = 'counts' | 'fractions';
 

@@ -4,14 +4,14 @@
 // the rule probabilities by EM, and see what the studio has learned.
 import { useCallback, useEffect, useState } from 'react';
 import { Link, useSearchParams } from 'react-router-dom';
-import { api, type Job, type ModelSummary, type Project, type ScfgCheck } from '../../api/client';
+import { api, type Job, type ModelSummary, type Project } from '../../api/client';
 import { ErrorMessage } from '../../shared/ErrorMessage';
 import { JobProgress } from '../../shared/JobProgress';
 import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { AssociationList } from './AssociationList';
 import { GrammarTextArea } from './GrammarTextArea';
-import type { Association } from '../../api/client';
 import { useLoaded } from '../../shared/hooks/useLoaded';
+import { type Association, type ScfgCheck, scfgApi } from './api';
 
 /** A starting point for a project that has no grammar yet: Table I's DROP. */
 export const TEMPLATE = `# One top-level action per alternative of the start symbol.
@@ -92,7 +92,7 @@ export function GrammarPage({ projectId }: { projectId: string }) {
     onError: setError,
   });
 
-  useLoaded(selected ? () => api.getAssociations(projectId, selected) : null, [projectId, selected, generation], {
+  useLoaded(selected ? () => scfgApi.getAssociations(projectId, selected) : null, [projectId, selected, generation], {
     onLoaded: setAssociations,
     onError: () => {
       setAssociations(null);
@@ -102,7 +102,7 @@ export function GrammarPage({ projectId }: { projectId: string }) {
   // Live errors a moment after typing stops.
   useEffect(() => {
     const timer = setTimeout(() => {
-      api.checkScfg(text).then(setCheck, setError);
+      scfgApi.checkScfg(text).then(setCheck, setError);
     }, 250);
     return () => {
       clearTimeout(timer);
@@ -113,7 +113,7 @@ export function GrammarPage({ projectId }: { projectId: string }) {
     setError(null);
     setSaved(null);
     try {
-      const m = await api.createGrammar(projectId, text, selected);
+      const m = await scfgApi.createGrammar(projectId, text, selected);
       setSaved(`Saved as version ${String(m.version)}.`);
       setGeneration((g) => g + 1);
       select(m.id);

@@ -3,7 +3,7 @@ import { cleanup, fireEvent, render, screen } from '@testing-library/react';
 import { useState } from 'react';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { GrammarTextArea } from './GrammarTextArea';
-import type { Diagnostic } from '../../api/client';
+import { type Diagnostic } from './api';
 
 afterEach(cleanup);
 

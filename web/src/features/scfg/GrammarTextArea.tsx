@@ -4,7 +4,7 @@
 // problem ranges underlined, and the list of problems to jump to.
 import { useId, useRef, type KeyboardEvent, type ReactNode } from 'react';
 import { tokenizeLine } from './highlight';
-import type { Diagnostic } from '../../api/client';
+import { type Diagnostic } from './api';
 
 interface Props {
   id?: string;

@@ -12,8 +12,8 @@ import { useElementWidth } from '../../shared/hooks/useElementWidth';
 import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { ActionSummary } from './ActionSummary';
 import { RecognitionTiers } from './RecognitionTiers';
-import type { Recognition } from '../../api/client';
 import { useLoaded } from '../../shared/hooks/useLoaded';
+import { type Recognition, scfgApi } from './api';
 
 interface Props {
   demonstrationId: string;
@@ -33,7 +33,7 @@ export function RecognitionPanel({ demonstrationId, projectId, inTimeline, onRec
     setGeneration((g) => g + 1);
   });
 
-  useLoaded(() => api.getRecognition(demonstrationId), [demonstrationId, generation, onRecognition], {
+  useLoaded(() => scfgApi.getRecognition(demonstrationId), [demonstrationId, generation, onRecognition], {
     onLoaded: (r) => {
       setRecognition(r);
       onRecognition(r);

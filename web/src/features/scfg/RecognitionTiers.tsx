@@ -5,7 +5,7 @@
 // the steps came in.
 import { useEffect, useRef } from 'react';
 import { actionColour, heatmapCells, prefixPosterior, seconds, terminalColour } from './tiers';
-import type { Recognition } from '../../api/client';
+import { type Recognition } from './api';
 
 interface Props {
   recognition: Recognition;

@@ -1,6 +1,6 @@
+import { type Recognition } from './api';
 // A recognition for the tests: the detector outputs of the paper's Table II
 // (12 steps of 250 ms, 7 terminals), recognised as DROP.
-import type { Recognition } from '../../api/client';
 
 const terminals = ['abox', 'lbox', 'aobj', 'lobj', 'contact', 'ogone', 'hgone'];
 const detectors = [

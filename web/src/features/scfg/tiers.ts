@@ -1,8 +1,8 @@
+import { type Recognition } from './api';
 // The pure part of the recognition tiers and summary: heat-map geometry, the
 // posterior of each action as the steps come in, log-sum-exp, and the fixed
 // colours of terminals and actions (kept here so that the tiers, the legend
 // and the summary agree, and because .tsx files may only export components).
-import type { Recognition } from '../../api/client';
 
 /** Ten distinguishable colours; a terminal's colour is its place in the grammar's list. */
 export const TERMINAL_PALETTE = ['#4e79a7', '#f28e2b', '#59a14f', '#e15759', '#76b7b2', '#edc948', '#b07aa1', '#ff9da7', '#9c755f', '#86bcb6'];

@@ -11,8 +11,8 @@ import { useElementWidth } from '../../shared/hooks/useElementWidth';
 import { HandScene } from './HandScene';
 import { HeatMap } from './HeatMap';
 import { LabelTier } from './LabelTier';
-import type { GloveData } from '../../api/client';
 import { useLoaded } from '../../shared/hooks/useLoaded';
+import { type GloveData, taogApi } from './api';
 
 interface Props {
   demonstrationId: string;
@@ -58,7 +58,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
   // Where playback is: the page's time when it starts, then advanced frame by frame.
   const position = useRef(currentMs);
 
-  useLoaded(() => api.getGlove(demonstrationId), [demonstrationId], {
+  useLoaded(() => taogApi.getGlove(demonstrationId), [demonstrationId], {
     onLoaded: setData,
     onError: (e) => {
       setData(null);

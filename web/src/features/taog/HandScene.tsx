@@ -5,7 +5,7 @@
 import { useEffect, useRef, useState } from 'react';
 import { boneColours, boneRgb, css, nearestFrame, palmForce } from './glove';
 import type { HandRenderer } from './handThree';
-import type { GloveChannels, GloveHand } from '../../api/client';
+import { type GloveChannels, type GloveHand } from './api';
 
 interface Props {
   hand: GloveHand;

@@ -5,7 +5,7 @@
 // dark red (1).
 import { useEffect, useMemo, useRef, useState, type MouseEvent as ReactMouseEvent } from 'react';
 import { cellColours, groupRuns, msOf, nearestFrame, seconds, xOf, Z_RANGE, type Axis } from './glove';
-import type { GloveChannels } from '../../api/client';
+import { type GloveChannels } from './api';
 
 interface Props {
   testId: string;

@@ -5,6 +5,7 @@ import { afterEach, describe, expect, it, vi } from 'vitest';
 import { api, type Demonstration, type Job, type JobOf, type JobState, type ModelSummary, type Project } from '../../api/client';
 import { TaogPage } from './TaogPage';
 import { jobSummary } from './taogSummary';
+import { taogApi } from './api';
 
 const state: JobState = {
   id: 'j1',
@@ -156,7 +157,7 @@ describe('TaogPage', () => {
   it('refuses an import with no file, saying what to choose', async () => {
     renderPage([]);
     await screen.findByText(/None yet/);
-    const imp = vi.spyOn(api, 'importJaog');
+    const imp = vi.spyOn(taogApi, 'importJaog');
     fireEvent.submit(screen.getByTestId('jaog-import'));
     await screen.findByText(/Choose a grammar file, a corpus file, or both/);
     expect(imp).not.toHaveBeenCalled();

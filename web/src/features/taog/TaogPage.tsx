@@ -10,6 +10,7 @@ import { ErrorMessage } from '../../shared/ErrorMessage';
 import { JobProgress } from '../../shared/JobProgress';
 import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { jobSummary } from './taogSummary';
+import { taogApi } from './api';
 
 type Features = 'force_vectors' | 'pose' | 'force';
 
@@ -101,7 +102,7 @@ export function TaogPage({ projectId }: { projectId: string }) {
         setError(new Error('Choose a grammar file, a corpus file, or both.'));
         return;
       }
-      const m = await api.importJaog(projectId, files);
+      const m = await taogApi.importJaog(projectId, files);
       setImported(`Imported as version ${String(m.version)}.`);
       setGeneration((g) => g + 1);
       form.reset();

@@ -1,6 +1,6 @@
 // Small glove data and labels for the glove view's tests.
 import type { Label } from '../../api/client';
-import type { GloveData } from '../../api/client';
+import { type GloveData } from './api';
 
 const T = 10;
 const times = Array.from({ length: T }, (_, t) => t * 100);

@@ -3,7 +3,7 @@
 // the label tiers' values and colours (kept out of the .tsx files, which may
 // only export components).
 import type { Label, UndoResult } from '../../api/client';
-import type { GloveChannels, GloveHand } from '../../api/client';
+import { type GloveChannels, type GloveHand } from './api';
 
 /** The tiers the view draws, in this order, when the demonstration has them. */
 export const GLOVE_TIERS = ['events_taog', 'events', 'primitive'] as const;

@@ -4,7 +4,7 @@
 // cylinders coloured by their sensor's force, joints small spheres.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { GloveHand } from '../../api/client';
+import { type GloveHand } from './api';
 
 export interface HandRenderer {
   /** Puts the hand in frame `points` (`[p] = [x, y, z]`), bones and the wrist in the given colours. */

@@ -12,7 +12,7 @@ import { editorAction } from './shortcuts';
 import { clampZoom, compensate, frameAt, msToX, seekMsOfFrame, statesCovering, timeAndFrame } from './time';
 import { Tracks } from './Tracks';
 import { Waveform } from './Waveform';
-import type { Recognition } from '../../api/client';
+import { type Recognition } from '../scfg/api';
 
 interface Props {
   demonstrationId: string;

@@ -5,8 +5,8 @@
 import { useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
 import type { Alignment, Label, Utterance } from '../../api/client';
 import { RecognitionTiers } from '../scfg/RecognitionTiers';
-import type { Recognition } from '../../api/client';
 import { msToX, snap, timeAndFrame, xToMs, type Scale } from './time';
+import { type Recognition } from '../scfg/api';
 
 const SNAP_PX = 8;
 const MIN_LENGTH_MS = 100;

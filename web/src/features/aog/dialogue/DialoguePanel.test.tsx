@@ -2,8 +2,8 @@
 import { cleanup, fireEvent, render, screen, waitFor } from '@testing-library/react';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { fullTree } from '../parse/fixtures';
-import type { DialogueView, DialogueTurn as Turn } from '../../../api/client';
 import { DialoguePanel } from './DialoguePanel';
+import { type DialogueTurn as Turn, type DialogueView } from '../api';
 
 const turn = (seq: number, speaker: Turn['speaker'], text: string): Turn => ({ seq, speaker, text, edits: [], created_at: '2026-01-01T00:00:00Z' });
 

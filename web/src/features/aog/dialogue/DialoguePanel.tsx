@@ -8,10 +8,10 @@ import { ErrorMessage } from '../../../shared/ErrorMessage';
 import { JobProgress } from '../../../shared/JobProgress';
 import { isFinished, useJob } from '../../../shared/hooks/useJob';
 import { useLoaded } from '../../../shared/hooks/useLoaded';
-import type { DialogueView, Granularity } from '../../../api/client';
 import { Steps, Turns, type SpanToMs } from './DialogueParts';
 import { attachEdits, spanText } from './dialogueText';
 import { loopApi, type ModelSummary } from './loopApi';
+import { type DialogueView, type Granularity } from '../api';
 
 interface Props {
   demonstrationId: string;

@@ -3,8 +3,8 @@
 // reads in the demonstration.
 import { useEffect, useRef } from 'react';
 import { percentText } from '../parse/parseTree';
-import type { StepView as Step, DialogueTurn as Turn } from '../../../api/client';
 import { describeEdit, spanText } from './dialogueText';
+import { type DialogueTurn as Turn, type StepView as Step } from '../api';
 
 export type SpanToMs = (stateSpan: [number, number]) => [number, number];
 

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import type { Label } from '../../../api/client';
-import type { TurnEdit as Edit, DialogueTurn as Turn } from '../../../api/client';
 import { attachEdits, correctionText, corrections, describeEdit, parseProvenance, provenanceText, shortClock, spanText } from './dialogueText';
+import { type DialogueTurn as Turn, type TurnEdit as Edit } from '../api';
 
 const edit = (act: Edit['act'], value: string, tier = 'action'): Edit => ({ act, label_id: 'l1', tier, value, state_span: [2, 3], event_seq: 7 });
 const toMs = (s: [number, number]): [number, number] => [s[0] * 6000, s[1] * 6000];

@@ -2,7 +2,7 @@
 // from (its provenance), what an edit did, in the teacher's terms, and short
 // clock times ("0:12") for spans.
 import type { Label } from '../../../api/client';
-import type { TurnEdit as Edit, DialogueTurn as Turn } from '../../../api/client';
+import { type DialogueTurn as Turn, type TurnEdit as Edit } from '../api';
 
 /** 12345 → "0:12"; 725000 → "12:05"; 3723000 → "1:02:03" */
 export function shortClock(ms: number): string {

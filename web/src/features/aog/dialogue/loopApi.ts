@@ -1,7 +1,8 @@
 // The calls of the learning loop on the demonstration page: models, parses,
 // dialogues and the jobs that make them, through the typed client.
-import { api, type AogParseView, type DialogueView, type Granularity, type Job, type ModelSummary, type ParseView, type TurnResult } from '../../../api/client';
+import { api, type Job, type ModelSummary } from '../../../api/client';
 import { readMetrics } from '../../models/inspector/model';
+import { type AogParseView, type DialogueView, type Granularity, type ParseView, type TurnResult, aogApi } from '../api';
 
 export type { ModelSummary };
 
@@ -21,11 +22,11 @@ export const loopApi = {
     return api.getModel(id);
   },
   async getParse(id: string): Promise<AogParseView> {
-    return aogParse(await api.getParse(id));
+    return aogParse(await aogApi.getParse(id));
   },
   async listParses(demonstrationId: string): Promise<AogParseView[]> {
     // The listing's default kind is `aog`.
-    return (await api.listParses(demonstrationId, 20)).items.map(aogParse);
+    return (await aogApi.listParses(demonstrationId, 20)).items.map(aogParse);
   },
   startParse(demonstrationId: string, modelId: string): Promise<Job> {
     return api.createJob({ kind: 'parse', demonstration_id: demonstrationId, config: { model_id: modelId } });
@@ -34,16 +35,16 @@ export const loopApi = {
     return api.createJob({ kind: 'learn-aog', project_id: projectId, config: { parent_model_id: parentModelId } });
   },
   createDialogue(demonstrationId: string, modelId: string, granularity: Granularity): Promise<DialogueView> {
-    return api.createDialogue({ demonstration_id: demonstrationId, model_id: modelId, granularity });
+    return aogApi.createDialogue({ demonstration_id: demonstrationId, model_id: modelId, granularity });
   },
   getDialogue(id: string): Promise<DialogueView> {
-    return api.getDialogue(id);
+    return aogApi.getDialogue(id);
   },
   async listDialogues(demonstrationId: string): Promise<DialogueView[]> {
-    return (await api.listDialogues(demonstrationId, 50)).items;
+    return (await aogApi.listDialogues(demonstrationId, 50)).items;
   },
   sendTurn(dialogueId: string, text: string): Promise<TurnResult> {
-    return api.sendTurn(dialogueId, text);
+    return aogApi.sendTurn(dialogueId, text);
   },
 };
 

@@ -10,8 +10,8 @@ import { loopApi, modelText, parseIdOf, type ModelSummary } from '../dialogue/lo
 import { isFinished, useJob } from '../../../shared/hooks/useJob';
 import { GRANULARITIES } from './parseTree';
 import { ParseTree } from './ParseTree';
-import type { Granularity, AogParse as ParseBody, AogParseView as ParseView, QuestionView as Question } from '../../../api/client';
 import { useLoaded } from '../../../shared/hooks/useLoaded';
+import { type AogParse as ParseBody, type AogParseView as ParseView, type Granularity, type QuestionView as Question } from '../api';
 
 interface Props {
   demonstrationId: string;

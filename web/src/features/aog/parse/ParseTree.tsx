@@ -14,7 +14,7 @@ import {
   sameSpan,
   type TimeContext,
 } from './parseTree';
-import type { Granularity, AogParse as ParseBody, QuestionView as Question } from '../../../api/client';
+import { type AogParse as ParseBody, type Granularity, type QuestionView as Question } from '../api';
 
 const ROW_PX = 30;
 

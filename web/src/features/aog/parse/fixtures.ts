@@ -1,6 +1,6 @@
+import { type ParseNode } from '../api';
 // Parse trees for the tests: a full parse of a four-state demonstration and a
 // partial one with an unexplained stretch.
-import type { ParseNode } from '../../../api/client';
 
 export function node(kind: ParseNode['kind'], span: [number, number], name: string | null, children: ParseNode[] = [], confidence = 0.9): ParseNode {
   return {

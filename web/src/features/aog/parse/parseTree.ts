@@ -1,7 +1,7 @@
+import { type Granularity, type ParseNode } from '../api';
 // Pure logic of the parse tree drawing: which nodes a granularity shows, the
 // time span of each node, the rows brackets go in (by depth, never
 // overlapping in a row), and the mapping from time to a horizontal position.
-import type { Granularity, ParseNode } from '../../../api/client';
 
 export const GRANULARITIES: { value: Granularity; label: string }[] = [
   { value: 'primitive', label: 'Primitive actions' },
