@@ -1,14 +1,13 @@
 import { lazy, Suspense, type ReactNode } from 'react';
 import { BrowserRouter, Link, Route, Routes, useParams } from 'react-router-dom';
 import { AccountGate } from './features/account/AccountGate';
-import { ConfusionPage } from './features/scfg/ConfusionPage';
 import { DemonstrationPage } from './features/demonstration/DemonstrationPage';
-import { GrammarPage } from './features/scfg/GrammarPage';
 import { ModelsPage } from './features/models/ModelsPage';
 import { NotFoundPage } from './shared/NotFoundPage';
 import { ProjectPage } from './features/projects/ProjectPage';
 import { ProjectsPage } from './features/projects/ProjectsPage';
-import { TaogPage } from './features/taog/TaogPage';
+import type { ProjectPageEntry } from './features/method';
+import { methods } from './features/methods';
 
 // The pages take their id as a prop and are keyed by it, so moving between two
 // projects starts from a clean state.
@@ -52,19 +51,10 @@ function CompareRoute() {
   );
 }
 
-function GrammarRoute() {
+// A method's page of a project (the registry lists them).
+function MethodProjectRoute({ Page }: { Page: ProjectPageEntry['Page'] }) {
   const { id } = useParams();
-  return id ? <GrammarPage key={id} projectId={id} /> : <NotFoundPage />;
-}
-
-function ConfusionRoute() {
-  const { id } = useParams();
-  return id ? <ConfusionPage key={id} projectId={id} /> : <NotFoundPage />;
-}
-
-function TaogRoute() {
-  const { id } = useParams();
-  return id ? <TaogPage key={id} projectId={id} /> : <NotFoundPage />;
+  return id ? <Page key={id} projectId={id} /> : <NotFoundPage />;
 }
 
 function DemonstrationRoute() {
@@ -89,9 +79,9 @@ export function App() {
           <Route path="/" element={<ProjectsPage />} />
           <Route path="/projects/:id" element={<ProjectRoute />} />
           <Route path="/projects/:id/models" element={<ModelsRoute />} />
-          <Route path="/projects/:id/grammar" element={<GrammarRoute />} />
-          <Route path="/projects/:id/confusion" element={<ConfusionRoute />} />
-          <Route path="/projects/:id/taog" element={<TaogRoute />} />
+          {methods.flatMap((m) => m.projectPages).map((p) => (
+            <Route key={p.path} path={`/projects/:id/${p.path}`} element={<MethodProjectRoute Page={p.Page} />} />
+          ))}
           <Route path="/models/:id" element={<ModelRoute />} />
           <Route path="/models/:id/compare/:other" element={<CompareRoute />} />
           <Route path="/demonstrations/:id" element={<DemonstrationRoute />} />

@@ -7,6 +7,7 @@ import { api } from '../../api/client';
 import { TeacherName } from '../../shared/TeacherName';
 import { describeError } from '../../shared/errors';
 import { useAccount } from './useAccount';
+import './account.css';
 
 function LoginForm({ onDone, notice }: { onDone: () => void; notice?: string }) {
   const [username, setUsername] = useState('');

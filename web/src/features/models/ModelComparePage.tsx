@@ -16,6 +16,7 @@ import { modelApi } from './inspector/modelApi';
 import { NodePanel } from './inspector/NodePanel';
 import { useGraphState, type GraphState } from './inspector/useGraphState';
 import { useModel } from './inspector/useModel';
+import './models.css';
 
 interface SideProps {
   title: string;

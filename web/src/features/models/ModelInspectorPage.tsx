@@ -8,6 +8,7 @@ import { GraphInspector } from './inspector/GraphInspector';
 import { ModelFacts, ProjectCrumbs } from './inspector/ModelHeader';
 import { PcfgView } from './inspector/PcfgView';
 import { useModel } from './inspector/useModel';
+import './models.css';
 
 type Tab = 'graph' | 'pcfg';
 

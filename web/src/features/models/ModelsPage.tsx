@@ -10,6 +10,7 @@ import { useLoaded } from '../../shared/hooks/useLoaded';
 import { LearnForm } from './LearnForm';
 import { ModelTable } from './ModelTable';
 import { modelApi } from './inspector/modelApi';
+import './models.css';
 
 /** The two picked models as [newer, older] (the diff's {id} and `against`). */
 function comparePair(models: ModelSummary[], picked: readonly string[]): [ModelSummary, ModelSummary] | null {

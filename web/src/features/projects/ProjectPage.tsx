@@ -1,4 +1,4 @@
-import { useCallback } from 'react';
+import { Fragment, useCallback } from 'react';
 import { Link } from 'react-router-dom';
 import { MembersPanel } from '../account/MembersPanel';
 import { api, type Project } from '../../api/client';
@@ -10,6 +10,8 @@ import { FrameGrammarEditor } from '../frames/FrameGrammarEditor';
 import { LoadMore } from '../../shared/LoadMore';
 import { UploadForm } from './UploadForm';
 import { usePaged } from '../../shared/hooks/usePaged';
+import { methods } from '../methods';
+import './projects.css';
 
 export function ProjectPage({ projectId }: { projectId: string }) {
   const { data: project, error: projectError } = useLoaded<Project>(() => api.getProject(projectId), [projectId]);
@@ -27,16 +29,17 @@ export function ProjectPage({ projectId }: { projectId: string }) {
       <p className="project-links">
         <Link to={`/projects/${encodeURIComponent(projectId)}/models`} data-testid="models-link">
           Models
-        </Link>{' '}
-        · <Link to={`/projects/${encodeURIComponent(projectId)}/grammar`} data-testid="grammar-link">
-          Action grammar
-        </Link>{' '}
-        · <Link to={`/projects/${encodeURIComponent(projectId)}/confusion`} data-testid="confusion-page-link">
-          Confusion matrix
-        </Link>{' '}
-        · <Link to={`/projects/${encodeURIComponent(projectId)}/taog`} data-testid="taog-link">
-          Temporal grammar (glove)
         </Link>
+        {methods
+          .flatMap((m) => m.projectPages)
+          .map((p) => (
+            <Fragment key={p.path}>
+              {' · '}
+              <Link to={`/projects/${encodeURIComponent(projectId)}/${p.path}`} data-testid={p.testId}>
+                {p.label}
+              </Link>
+            </Fragment>
+          ))}
       </p>
       <ErrorMessage error={projectError} context="Loading the project" />
       <section aria-labelledby="demonstrations-heading">

@@ -2,7 +2,7 @@
 // the video, zoom and scroll, and every edit by mouse or keyboard. Each edit
 // is saved at once with If-Match; one that lost a race with another tab or
 // teacher reloads the item and says so, so nothing is silently overwritten.
-import { useCallback, useEffect, useRef, useState, type RefObject } from 'react';
+import { useCallback, useEffect, useRef, useState, type ReactNode, type RefObject } from 'react';
 import { ApiError, api, etagOf, type Alignment, type Label, type Utterance } from '../../api/client';
 import { ErrorMessage } from '../../shared/ErrorMessage';
 import type { PlayerHandle } from '../demonstration/VideoPlayer';
@@ -12,7 +12,8 @@ import { editorAction } from './shortcuts';
 import { clampZoom, compensate, frameAt, msToX, seekMsOfFrame, statesCovering, timeAndFrame } from './time';
 import { Tracks } from './Tracks';
 import { Waveform } from './Waveform';
-import { type Recognition } from '../scfg/api';
+import type { TimelineAxis } from './axis';
+import './timeline.css';
 
 interface Props {
   demonstrationId: string;
@@ -32,8 +33,8 @@ interface Props {
   undo: (direction: 'undo' | 'redo') => Promise<string>;
   /** A span to show selected (a deep link, a parse node, the dialogue's question): zoomed and scrolled into view, and marked. */
   span?: [number, number] | null;
-  /** The demonstration's action recognition, drawn as tiers under the labels. */
-  recognition?: Recognition | null;
+  /** More tiers (the methods'), drawn under the labels on the same axis. */
+  tiers?: (axis: TimelineAxis) => ReactNode;
 }
 
 const DEFAULT_LAG_MS = 250;
@@ -322,7 +323,7 @@ export function TimelineEditor(p: Props) {
           thumbnail={(ms) => api.thumbnailUrl(p.demonstrationId, ms, 128)}
           segmentStartMs={segmentStart}
           span={p.span ?? null}
-          recognition={p.recognition ?? null}
+          tiers={p.tiers}
           onSeek={(ms) => p.player.current?.seekMs(ms)}
           onSelect={setSelectedId}
           onCreate={(a, b) => void create(a, b)}

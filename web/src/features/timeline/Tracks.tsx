@@ -2,11 +2,10 @@
 // the utterances (drag on empty space to create one, drag an edge to resize,
 // the body to move; edges snap to key states and to other boundaries unless
 // Alt is held), the alignment brackets, and every label tier.
-import { useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
+import { useRef, useState, type PointerEvent as ReactPointerEvent, type ReactNode } from 'react';
 import type { Alignment, Label, Utterance } from '../../api/client';
-import { RecognitionTiers } from '../scfg/RecognitionTiers';
 import { msToX, snap, timeAndFrame, xToMs, type Scale } from './time';
-import { type Recognition } from '../scfg/api';
+import type { TimelineAxis } from './axis';
 
 const SNAP_PX = 8;
 const MIN_LENGTH_MS = 100;
@@ -40,8 +39,8 @@ interface Props {
   segmentStartMs: number | null;
   /** A span marked as selected (deep link, parse node, question). */
   span?: [number, number] | null;
-  /** The demonstration's action recognition, drawn as three more tiers. */
-  recognition?: Recognition | null;
+  /** More tiers (a method's), drawn under the labels on the same axis. */
+  tiers?: (axis: TimelineAxis) => ReactNode;
   onSeek: (ms: number) => void;
   onSelect: (id: string | null) => void;
   onCreate: (startMs: number, endMs: number) => void;
@@ -338,7 +337,7 @@ export function Tracks(p: Props) {
             })}
         </div>
       ))}
-      {p.recognition ? <RecognitionTiers recognition={p.recognition} xOf={(ms) => msToX(ms, p.scale)} widthPx={width} /> : null}
+      {p.tiers?.({ xOf: (ms) => msToX(ms, p.scale), widthPx: width })}
       {p.span ? (
         <div
           className="span-highlight"
