@@ -4,6 +4,7 @@
 //! no slow hash), a password as the Argon2id hash the server computed.
 //! Like jobs, account changes are operational state and write no events.
 
+use crate::columns::Table;
 use crate::db::{new_id, now, require_name};
 use crate::{Result, StorageError, Store};
 use serde::{Deserialize, Serialize};
@@ -100,7 +101,10 @@ pub fn secret_hash(secret: &str) -> String {
     hex::encode(Sha256::digest(secret.as_bytes()))
 }
 
-const USER_COLUMNS: &str = "id, username, is_admin, created_at";
+const USER: Table = Table {
+    name: "user_account",
+    columns: &["id", "username", "is_admin", "created_at"],
+};
 
 impl Store {
     /// Whether any user exists: accounts are on.
@@ -126,7 +130,8 @@ impl Store {
         }
         let row = sqlx::query_as(&format!(
             "INSERT INTO user_account (id, username, password_hash, is_admin, created_at)
-             VALUES (?, ?, ?, ?, ?) RETURNING {USER_COLUMNS}"
+             VALUES (?1, ?2, ?3, ?4, ?5) RETURNING {}",
+            USER.columns()
         ))
         .bind(new_id())
         .bind(&name)
@@ -146,7 +151,8 @@ impl Store {
 
     pub async fn users(&self) -> Result<Vec<User>> {
         Ok(sqlx::query_as(&format!(
-            "SELECT {USER_COLUMNS} FROM user_account ORDER BY username"
+            "SELECT {} FROM user_account ORDER BY username",
+            USER.columns()
         ))
         .fetch_all(&self.read)
         .await?)
@@ -161,7 +167,8 @@ impl Store {
             password_hash: String,
         }
         let row: Option<Row> = sqlx::query_as(&format!(
-            "SELECT {USER_COLUMNS}, password_hash FROM user_account WHERE username = ?"
+            "SELECT {}, password_hash FROM user_account WHERE username = ?",
+            USER.columns()
         ))
         .bind(username)
         .fetch_optional(&self.read)
@@ -230,7 +237,7 @@ impl Store {
         Ok(sqlx::query_as(&format!(
             "SELECT {} FROM session s JOIN user_account u ON u.id = s.user_id
              WHERE s.token_hash = ? AND s.expires_at >= ?",
-            qualified("u")
+            USER.columns_of("u")
         ))
         .bind(secret_hash(secret))
         .bind(now().timestamp())
@@ -313,7 +320,7 @@ impl Store {
         Ok(sqlx::query_as(&format!(
             "SELECT {} FROM api_token t JOIN user_account u ON u.id = t.user_id
              WHERE t.token_hash = ? AND (t.expires_at IS NULL OR t.expires_at > ?)",
-            qualified("u")
+            USER.columns_of("u")
         ))
         .bind(secret_hash(secret))
         .bind(now().timestamp())
@@ -381,15 +388,6 @@ impl Store {
                 .await?;
         Ok(rows.into_iter().map(|(p,)| p).collect())
     }
-}
-
-/// [`USER_COLUMNS`] with a table alias.
-fn qualified(alias: &str) -> String {
-    USER_COLUMNS
-        .split(", ")
-        .map(|c| format!("{alias}.{c}"))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// What a path id names, for finding the project it belongs to.

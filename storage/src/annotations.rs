@@ -1,6 +1,7 @@
 //! What teachers and models say about a demonstration: utterances (with their
 //! verb frames), alignments of utterances to state spans, and label tiers.
 
+use crate::columns::{ALIGNMENT, LABEL, UTTERANCE};
 use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::demonstrations::live_demonstration;
 use crate::page::{Page, PageRequest, split_cursor};
@@ -68,9 +69,8 @@ pub(crate) fn check_span(start_field: &str, start: i64, end_field: &str, end: i6
 
 pub(crate) async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Result<Utterance> {
     let row: Option<UtteranceRow> = sqlx::query_as(&format!(
-        "SELECT x.id, x.demonstration_id, x.start_ms, x.end_ms, x.text, x.speaker, x.source, x.verb_frame,
-                x.proposed, x.revision, x.created_at, x.updated_at
-         FROM utterance x {LIVE_DEMONSTRATION} WHERE x.id = ?"
+        "SELECT {} FROM utterance x {LIVE_DEMONSTRATION} WHERE x.id = ?1",
+        UTTERANCE.columns_of("x")
     ))
     .bind(id)
     .fetch_optional(conn)
@@ -81,9 +81,8 @@ pub(crate) async fn fetch_utterance(conn: &mut SqliteConnection, id: &str) -> Re
 
 pub(crate) async fn fetch_alignment(conn: &mut SqliteConnection, id: &str) -> Result<Alignment> {
     sqlx::query_as(&format!(
-        "SELECT x.id, x.demonstration_id, x.utterance_id, x.stream, x.start_index, x.end_index, x.source,
-                x.revision, x.created_at, x.updated_at
-         FROM alignment x {LIVE_DEMONSTRATION} WHERE x.id = ?"
+        "SELECT {} FROM alignment x {LIVE_DEMONSTRATION} WHERE x.id = ?1",
+        ALIGNMENT.columns_of("x")
     ))
     .bind(id)
     .fetch_optional(conn)
@@ -93,9 +92,8 @@ pub(crate) async fn fetch_alignment(conn: &mut SqliteConnection, id: &str) -> Re
 
 pub(crate) async fn fetch_label(conn: &mut SqliteConnection, id: &str) -> Result<Label> {
     sqlx::query_as(&format!(
-        "SELECT x.id, x.demonstration_id, x.tier, x.unit, x.start, x.end, x.value, x.source,
-                x.revision, x.created_at, x.updated_at
-         FROM label x {LIVE_DEMONSTRATION} WHERE x.id = ?"
+        "SELECT {} FROM label x {LIVE_DEMONSTRATION} WHERE x.id = ?1",
+        LABEL.columns_of("x")
     ))
     .bind(id)
     .fetch_optional(conn)
@@ -129,23 +127,18 @@ impl Store {
             }
             None => (None, None),
         };
-        let rows: Vec<UtteranceRow> = sqlx::query_as(
-            "SELECT id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, revision, created_at, updated_at
-             FROM utterance WHERE demonstration_id = ?
-               AND (? IS NULL OR start_ms > ? OR (start_ms = ? AND id > ?))
-               AND (? IS NULL OR end_ms >= ?) AND (? IS NULL OR start_ms <= ?) AND (? IS NULL OR speaker = ?)
-             ORDER BY start_ms, id LIMIT ?",
-        )
+        let rows: Vec<UtteranceRow> = sqlx::query_as(&format!(
+            "SELECT {} FROM utterance WHERE demonstration_id = ?1
+               AND (?2 IS NULL OR start_ms > ?2 OR (start_ms = ?2 AND id > ?3))
+               AND (?4 IS NULL OR end_ms >= ?4) AND (?5 IS NULL OR start_ms <= ?5) AND (?6 IS NULL OR speaker = ?6)
+             ORDER BY start_ms, id LIMIT ?7",
+            UTTERANCE.columns()
+        ))
         .bind(demonstration_id)
-        .bind(after_ms)
-        .bind(after_ms)
         .bind(after_ms)
         .bind(&after_id)
         .bind(filter.from_ms)
-        .bind(filter.from_ms)
         .bind(filter.to_ms)
-        .bind(filter.to_ms)
-        .bind(&filter.speaker)
         .bind(&filter.speaker)
         .bind(size as i64 + 1)
         .fetch_all(&mut *conn)
@@ -176,15 +169,13 @@ impl Store {
             }
             None => (None, None),
         };
-        let rows: Vec<Alignment> = sqlx::query_as(
-            "SELECT id, demonstration_id, utterance_id, stream, start_index, end_index, source, revision, created_at, updated_at
-             FROM alignment WHERE demonstration_id = ?
-               AND (? IS NULL OR start_index > ? OR (start_index = ? AND id > ?))
-             ORDER BY start_index, id LIMIT ?",
-        )
+        let rows: Vec<Alignment> = sqlx::query_as(&format!(
+            "SELECT {} FROM alignment WHERE demonstration_id = ?1
+               AND (?2 IS NULL OR start_index > ?2 OR (start_index = ?2 AND id > ?3))
+             ORDER BY start_index, id LIMIT ?4",
+            ALIGNMENT.columns()
+        ))
         .bind(demonstration_id)
-        .bind(after)
-        .bind(after)
         .bind(after)
         .bind(&after_id)
         .bind(size as i64 + 1)
@@ -220,19 +211,15 @@ impl Store {
             }
             None => (None, None, None),
         };
-        let rows: Vec<Label> = sqlx::query_as(
-            "SELECT id, demonstration_id, tier, unit, start, end, value, source, revision, created_at, updated_at
-             FROM label WHERE demonstration_id = ? AND (? IS NULL OR tier = ?)
-               AND (? IS NULL OR tier > ? OR (tier = ? AND (start > ? OR (start = ? AND id > ?))))
-             ORDER BY tier, start, id LIMIT ?",
-        )
+        let rows: Vec<Label> = sqlx::query_as(&format!(
+            "SELECT {} FROM label WHERE demonstration_id = ?1 AND (?2 IS NULL OR tier = ?2)
+               AND (?3 IS NULL OR tier > ?3 OR (tier = ?3 AND (start > ?4 OR (start = ?4 AND id > ?5))))
+             ORDER BY tier, start, id LIMIT ?6",
+            LABEL.columns()
+        ))
         .bind(demonstration_id)
         .bind(tier)
-        .bind(tier)
         .bind(&after_tier)
-        .bind(&after_tier)
-        .bind(&after_tier)
-        .bind(after_start)
         .bind(after_start)
         .bind(&after_id)
         .bind(size as i64 + 1)
@@ -268,23 +255,19 @@ impl WriteTx {
         limit_len("speaker", &new.speaker, 500)?;
         let id = new_id();
         let t = now();
-        sqlx::query(
-            "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, created_at, updated_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(&demonstration_id)
-        .bind(new.start_ms)
-        .bind(new.end_ms)
-        .bind(&new.text)
-        .bind(new.speaker.trim())
-        .bind(new.source)
-        .bind(frame_json(&new.verb_frame))
-        .bind(new.proposed)
-        .bind(t)
-        .bind(t)
-        .execute(&mut *self.tx)
-        .await?;
+        sqlx::query(&UTTERANCE.insert_new())
+            .bind(&id)
+            .bind(&demonstration_id)
+            .bind(new.start_ms)
+            .bind(new.end_ms)
+            .bind(&new.text)
+            .bind(new.speaker.trim())
+            .bind(new.source)
+            .bind(frame_json(&new.verb_frame))
+            .bind(new.proposed)
+            .bind(t)
+            .execute(&mut *self.tx)
+            .await?;
         let u = fetch_utterance(&mut self.tx, &id).await?;
         self.record_child(
             &demonstration_id,
@@ -395,21 +378,17 @@ impl WriteTx {
             .await?;
         let id = new_id();
         let t = now();
-        sqlx::query(
-            "INSERT INTO alignment (id, demonstration_id, utterance_id, stream, start_index, end_index, source, created_at, updated_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(&demonstration_id)
-        .bind(&new.utterance_id)
-        .bind(&stream)
-        .bind(new.start_index)
-        .bind(new.end_index)
-        .bind(require_name("source", &new.source)?)
-        .bind(t)
-        .bind(t)
-        .execute(&mut *self.tx)
-        .await?;
+        sqlx::query(&ALIGNMENT.insert_new())
+            .bind(&id)
+            .bind(&demonstration_id)
+            .bind(&new.utterance_id)
+            .bind(&stream)
+            .bind(new.start_index)
+            .bind(new.end_index)
+            .bind(require_name("source", &new.source)?)
+            .bind(t)
+            .execute(&mut *self.tx)
+            .await?;
         let a = fetch_alignment(&mut self.tx, &id).await?;
         self.record_child(
             &demonstration_id,
@@ -457,22 +436,18 @@ impl WriteTx {
         limit_len("value", &new.value, MAX_TEXT)?;
         let id = new_id();
         let t = now();
-        sqlx::query(
-            "INSERT INTO label (id, demonstration_id, tier, unit, start, end, value, source, created_at, updated_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(&demonstration_id)
-        .bind(&tier)
-        .bind(new.unit)
-        .bind(new.start)
-        .bind(new.end)
-        .bind(&new.value)
-        .bind(require_name("source", &new.source)?)
-        .bind(t)
-        .bind(t)
-        .execute(&mut *self.tx)
-        .await?;
+        sqlx::query(&LABEL.insert_new())
+            .bind(&id)
+            .bind(&demonstration_id)
+            .bind(&tier)
+            .bind(new.unit)
+            .bind(new.start)
+            .bind(new.end)
+            .bind(&new.value)
+            .bind(require_name("source", &new.source)?)
+            .bind(t)
+            .execute(&mut *self.tx)
+            .await?;
         let l = fetch_label(&mut self.tx, &id).await?;
         self.record_child(
             &demonstration_id,
@@ -533,25 +508,22 @@ pub(crate) async fn restore_row(
     match entity {
         "utterance" => {
             let u: Utterance = serde_json::from_value(before).map_err(bad)?;
-            sqlx::query(
-                "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, revision, created_at, updated_at)
-                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-            )
-            .bind(&u.id)
-            .bind(&u.demonstration_id)
-            .bind(u.start_ms)
-            .bind(u.end_ms)
-            .bind(&u.text)
-            .bind(&u.speaker)
-            .bind(u.source)
-            .bind(frame_json(&u.verb_frame))
-            .bind(u.proposed)
-            .bind(u.revision + 1)
-            .bind(u.created_at)
-            .bind(now())
-            .execute(&mut *tx.tx)
-            .await
-            .map_err(|e| restore_failed("utterance", &u.id, e))?;
+            sqlx::query(&UTTERANCE.insert(&[]))
+                .bind(&u.id)
+                .bind(&u.demonstration_id)
+                .bind(u.start_ms)
+                .bind(u.end_ms)
+                .bind(&u.text)
+                .bind(&u.speaker)
+                .bind(u.source)
+                .bind(frame_json(&u.verb_frame))
+                .bind(u.proposed)
+                .bind(u.revision + 1)
+                .bind(u.created_at)
+                .bind(now())
+                .execute(&mut *tx.tx)
+                .await
+                .map_err(|e| restore_failed("utterance", &u.id, e))?;
             let after = fetch_utterance(&mut tx.tx, &u.id).await?;
             tx.record_child(
                 &u.demonstration_id,
@@ -565,23 +537,20 @@ pub(crate) async fn restore_row(
         }
         "alignment" => {
             let a: Alignment = serde_json::from_value(before).map_err(bad)?;
-            sqlx::query(
-                "INSERT INTO alignment (id, demonstration_id, utterance_id, stream, start_index, end_index, source, revision, created_at, updated_at)
-                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-            )
-            .bind(&a.id)
-            .bind(&a.demonstration_id)
-            .bind(&a.utterance_id)
-            .bind(&a.stream)
-            .bind(a.start_index)
-            .bind(a.end_index)
-            .bind(&a.source)
-            .bind(a.revision + 1)
-            .bind(a.created_at)
-            .bind(now())
-            .execute(&mut *tx.tx)
-            .await
-            .map_err(|e| restore_failed("alignment", &a.id, e))?;
+            sqlx::query(&ALIGNMENT.insert(&[]))
+                .bind(&a.id)
+                .bind(&a.demonstration_id)
+                .bind(&a.utterance_id)
+                .bind(&a.stream)
+                .bind(a.start_index)
+                .bind(a.end_index)
+                .bind(&a.source)
+                .bind(a.revision + 1)
+                .bind(a.created_at)
+                .bind(now())
+                .execute(&mut *tx.tx)
+                .await
+                .map_err(|e| restore_failed("alignment", &a.id, e))?;
             let after = fetch_alignment(&mut tx.tx, &a.id).await?;
             tx.record_child(
                 &a.demonstration_id,
@@ -595,24 +564,21 @@ pub(crate) async fn restore_row(
         }
         _ => {
             let l: Label = serde_json::from_value(before).map_err(bad)?;
-            sqlx::query(
-                "INSERT INTO label (id, demonstration_id, tier, unit, start, end, value, source, revision, created_at, updated_at)
-                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-            )
-            .bind(&l.id)
-            .bind(&l.demonstration_id)
-            .bind(&l.tier)
-            .bind(l.unit)
-            .bind(l.start)
-            .bind(l.end)
-            .bind(&l.value)
-            .bind(&l.source)
-            .bind(l.revision + 1)
-            .bind(l.created_at)
-            .bind(now())
-            .execute(&mut *tx.tx)
-            .await
-            .map_err(|e| restore_failed("label", &l.id, e))?;
+            sqlx::query(&LABEL.insert(&[]))
+                .bind(&l.id)
+                .bind(&l.demonstration_id)
+                .bind(&l.tier)
+                .bind(l.unit)
+                .bind(l.start)
+                .bind(l.end)
+                .bind(&l.value)
+                .bind(&l.source)
+                .bind(l.revision + 1)
+                .bind(l.created_at)
+                .bind(now())
+                .execute(&mut *tx.tx)
+                .await
+                .map_err(|e| restore_failed("label", &l.id, e))?;
             let after = fetch_label(&mut tx.tx, &l.id).await?;
             tx.record_child(
                 &l.demonstration_id,

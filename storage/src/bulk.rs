@@ -6,6 +6,7 @@
 //! moments, not minutes.
 
 use crate::annotations::{LIVE_DEMONSTRATION, UtteranceRow, check_span, frame_json};
+use crate::columns::{LABEL, UTTERANCE};
 use crate::db::{WriteTx, limit_len, new_id, now, require_name};
 use crate::demonstrations::live_demonstration;
 use crate::types::*;
@@ -64,9 +65,7 @@ impl WriteTx {
         let mut made = Vec::with_capacity(new.len());
         for chunk in new.chunks(ROWS_PER_STATEMENT) {
             let ids: Vec<String> = chunk.iter().map(|_| new_id()).collect();
-            let mut insert = QueryBuilder::<Sqlite>::new(
-                "INSERT INTO utterance (id, demonstration_id, start_ms, end_ms, text, speaker, source, verb_frame, proposed, created_at, updated_at) ",
-            );
+            let mut insert = QueryBuilder::<Sqlite>::new(UTTERANCE.insert_many(&["revision"]));
             insert.push_values(chunk.iter().zip(&ids), |mut row, (u, id)| {
                 row.push_bind(id)
                     .push_bind(&demonstration_id)
@@ -82,9 +81,8 @@ impl WriteTx {
             });
             insert.build().execute(&mut *self.tx).await?;
             let mut select = QueryBuilder::<Sqlite>::new(format!(
-                "SELECT x.id, x.demonstration_id, x.start_ms, x.end_ms, x.text, x.speaker, x.source, x.verb_frame,
-                        x.proposed, x.revision, x.created_at, x.updated_at
-                 FROM utterance x {LIVE_DEMONSTRATION} WHERE x.id IN "
+                "SELECT {} FROM utterance x {LIVE_DEMONSTRATION} WHERE x.id IN ",
+                UTTERANCE.columns_of("x")
             ));
             select.push_tuples(&ids, |mut b, id| {
                 b.push_bind(id);
@@ -120,9 +118,7 @@ impl WriteTx {
             .zip(checked.chunks(ROWS_PER_STATEMENT))
         {
             let ids: Vec<String> = chunk.iter().map(|_| new_id()).collect();
-            let mut insert = QueryBuilder::<Sqlite>::new(
-                "INSERT INTO label (id, demonstration_id, tier, unit, start, end, value, source, created_at, updated_at) ",
-            );
+            let mut insert = QueryBuilder::<Sqlite>::new(LABEL.insert_many(&["revision"]));
             insert.push_values(
                 chunk.iter().zip(names).zip(&ids),
                 |mut row, ((l, (tier, source)), id)| {
@@ -140,9 +136,8 @@ impl WriteTx {
             );
             insert.build().execute(&mut *self.tx).await?;
             let mut select = QueryBuilder::<Sqlite>::new(format!(
-                "SELECT x.id, x.demonstration_id, x.tier, x.unit, x.start, x.end, x.value, x.source,
-                        x.revision, x.created_at, x.updated_at
-                 FROM label x {LIVE_DEMONSTRATION} WHERE x.id IN "
+                "SELECT {} FROM label x {LIVE_DEMONSTRATION} WHERE x.id IN ",
+                LABEL.columns_of("x")
             ));
             select.push_tuples(&ids, |mut b, id| {
                 b.push_bind(id);

@@ -228,14 +228,13 @@ impl WriteTx {
         let t = now();
         sqlx::query(
             "INSERT INTO demonstration (id, project_id, name, teacher, notes, created_at, updated_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?)",
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?6)",
         )
         .bind(&id)
         .bind(project_id)
         .bind(&name)
         .bind(new.teacher.trim())
         .bind(&new.notes)
-        .bind(t)
         .bind(t)
         .execute(&mut *self.tx)
         .await?;

@@ -3,6 +3,7 @@
 //! event seqs are the provenance), and the dialogue's state (granularity,
 //! last question) as JSON the server owns.
 
+use crate::columns::PARSE;
 use crate::db::{WriteTx, new_id, now};
 use crate::events::Scope;
 use crate::types::EventAction;
@@ -74,8 +75,9 @@ fn json(s: &str) -> serde_json::Value {
     serde_json::from_str(s).unwrap_or(serde_json::Value::Null)
 }
 
-const PARSE_BY_ID: &str =
-    "SELECT id, demonstration_id, model_id, job_id, result, created_at FROM parse WHERE id = ?";
+fn parse_by_id() -> String {
+    format!("SELECT {} FROM parse WHERE id = ?1", PARSE.columns())
+}
 
 type ParseRow = (
     String,
@@ -144,7 +146,7 @@ async fn fetch_dialogue(conn: &mut SqliteConnection, id: &str) -> Result<Dialogu
 
 impl Store {
     pub async fn parse(&self, id: &str) -> Result<StoredParse> {
-        let row: Option<ParseRow> = sqlx::query_as(PARSE_BY_ID)
+        let row: Option<ParseRow> = sqlx::query_as(&parse_by_id())
             .bind(id)
             .fetch_optional(&self.read)
             .await?;
@@ -160,12 +162,12 @@ impl Store {
         model_kind: &str,
         limit: i64,
     ) -> Result<Vec<StoredParse>> {
-        let rows: Vec<ParseRow> = sqlx::query_as(
-            "SELECT p.id, p.demonstration_id, p.model_id, p.job_id, p.result, p.created_at
-             FROM parse p JOIN model m ON m.id = p.model_id
-             WHERE p.demonstration_id = ? AND m.kind = ?
-             ORDER BY p.created_at DESC, p.id DESC LIMIT ?",
-        )
+        let rows: Vec<ParseRow> = sqlx::query_as(&format!(
+            "SELECT {} FROM parse p JOIN model m ON m.id = p.model_id
+             WHERE p.demonstration_id = ?1 AND m.kind = ?2
+             ORDER BY p.created_at DESC, p.id DESC LIMIT ?3",
+            PARSE.columns_of("p")
+        ))
         .bind(demonstration_id)
         .bind(model_kind)
         .bind(limit)
@@ -181,15 +183,17 @@ impl Store {
         project_id: &str,
         model_id: &str,
     ) -> Result<Vec<StoredParse>> {
-        let rows: Vec<ParseRow> = sqlx::query_as(
-            "SELECT id, demonstration_id, model_id, job_id, result, created_at FROM (
-                 SELECT p.id, p.demonstration_id, p.model_id, p.job_id, p.result, p.created_at, d.name,
+        let rows: Vec<ParseRow> = sqlx::query_as(&format!(
+            "SELECT {} FROM (
+                 SELECT {}, d.name,
                         ROW_NUMBER() OVER (PARTITION BY p.demonstration_id
                                            ORDER BY p.created_at DESC, p.id DESC) AS newest
                  FROM parse p JOIN demonstration d ON d.id = p.demonstration_id
-                 WHERE d.project_id = ? AND d.deleted_at IS NULL AND p.model_id = ?)
+                 WHERE d.project_id = ?1 AND d.deleted_at IS NULL AND p.model_id = ?2)
              WHERE newest = 1 ORDER BY name, id",
-        )
+            PARSE.columns(),
+            PARSE.columns_of("p")
+        ))
         .bind(project_id)
         .bind(model_id)
         .fetch_all(&self.read)
@@ -229,19 +233,16 @@ impl WriteTx {
         result: &serde_json::Value,
     ) -> Result<StoredParse> {
         let id = new_id();
-        sqlx::query(
-            "INSERT INTO parse (id, demonstration_id, model_id, job_id, result, created_at)
-             VALUES (?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(demonstration_id)
-        .bind(model_id)
-        .bind(job_id)
-        .bind(result.to_string())
-        .bind(now())
-        .execute(&mut *self.tx)
-        .await?;
-        let row: ParseRow = sqlx::query_as(PARSE_BY_ID)
+        sqlx::query(&PARSE.insert(&[]))
+            .bind(&id)
+            .bind(demonstration_id)
+            .bind(model_id)
+            .bind(job_id)
+            .bind(result.to_string())
+            .bind(now())
+            .execute(&mut *self.tx)
+            .await?;
+        let row: ParseRow = sqlx::query_as(&parse_by_id())
             .bind(&id)
             .fetch_one(&mut *self.tx)
             .await?;
@@ -273,13 +274,12 @@ impl WriteTx {
         let at = now();
         sqlx::query(
             "INSERT INTO dialogue (id, demonstration_id, model_id, status, state, created_at, updated_at)
-             VALUES (?, ?, ?, 'open', ?, ?, ?)",
+             VALUES (?1, ?2, ?3, 'open', ?4, ?5, ?5)",
         )
         .bind(&id)
         .bind(demonstration_id)
         .bind(model_id)
         .bind(state.to_string())
-        .bind(at)
         .bind(at)
         .execute(&mut *self.tx)
         .await?;

@@ -105,14 +105,13 @@ impl Store {
         };
         let sql = if newest_first {
             "SELECT seq, at, actor, entity, entity_id, action, before, after FROM event
-             WHERE demonstration_id = ? AND (? IS NULL OR seq < ?) ORDER BY seq DESC LIMIT ?"
+             WHERE demonstration_id = ?1 AND (?2 IS NULL OR seq < ?2) ORDER BY seq DESC LIMIT ?3"
         } else {
             "SELECT seq, at, actor, entity, entity_id, action, before, after FROM event
-             WHERE demonstration_id = ? AND (? IS NULL OR seq > ?) ORDER BY seq ASC LIMIT ?"
+             WHERE demonstration_id = ?1 AND (?2 IS NULL OR seq > ?2) ORDER BY seq ASC LIMIT ?3"
         };
         let rows: Vec<EventRow> = sqlx::query_as(sql)
             .bind(demonstration_id)
-            .bind(after)
             .bind(after)
             .bind(size as i64 + 1)
             .fetch_all(&self.read)

@@ -4,6 +4,7 @@
 //! a job's row is its own timeline (created, started, finished). Each call
 //! here is one short autocommit statement on the writer connection.
 
+use crate::columns::Table;
 use crate::db::{new_id, now};
 use crate::{Result, StorageError, Store, Timestamp};
 use chrono::{DateTime, Utc};
@@ -136,7 +137,26 @@ impl From<JobRow> for Job {
     }
 }
 
-const COLUMNS: &str = "id, kind, status, project_id, demonstration_id, config, progress, message, log, error, result, model_id, created_at, started_at, finished_at";
+const JOB: Table = Table {
+    name: "job",
+    columns: &[
+        "id",
+        "kind",
+        "status",
+        "project_id",
+        "demonstration_id",
+        "config",
+        "progress",
+        "message",
+        "log",
+        "error",
+        "result",
+        "model_id",
+        "created_at",
+        "started_at",
+        "finished_at",
+    ],
+};
 
 /// Which jobs to list.
 #[derive(Debug, Clone, Default)]
@@ -186,7 +206,8 @@ impl Store {
         // a separate SELECT would run, and the caller must see it queued.
         let row: JobRow = sqlx::query_as(&format!(
             "INSERT INTO job (id, kind, status, project_id, demonstration_id, config, created_at, log)
-             VALUES (?, ?, 'queued', ?, ?, ?, ?, ?) RETURNING {COLUMNS}"
+             VALUES (?1, ?2, 'queued', ?3, ?4, ?5, ?6, ?7) RETURNING {}",
+            JOB.columns()
         ))
         .bind(new_id())
         .bind(kind)
@@ -202,7 +223,7 @@ impl Store {
 
     pub async fn job(&self, id: &str) -> Result<Job> {
         let row: Option<JobRow> =
-            sqlx::query_as(&format!("SELECT {COLUMNS} FROM job WHERE id = ?"))
+            sqlx::query_as(&format!("SELECT {} FROM job WHERE id = ?1", JOB.columns()))
                 .bind(id)
                 .fetch_optional(&self.write)
                 .await?;
@@ -213,10 +234,11 @@ impl Store {
     /// The newest `limit` jobs matching `filter`, newest first.
     pub async fn jobs(&self, filter: &JobFilter, limit: u32) -> Result<Vec<Job>> {
         let rows: Vec<JobRow> = sqlx::query_as(&format!(
-            "SELECT {COLUMNS} FROM job
+            "SELECT {} FROM job
              WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR project_id = ?2)
                AND (?3 IS NULL OR demonstration_id = ?3)
-             ORDER BY created_at DESC, id DESC LIMIT ?4"
+             ORDER BY created_at DESC, id DESC LIMIT ?4",
+            JOB.columns()
         ))
         .bind(filter.status)
         .bind(&filter.project_id)
@@ -234,7 +256,8 @@ impl Store {
             "UPDATE job SET status = 'running', started_at = ?1, message = 'started',
                     log = log || ?2
              WHERE id = (SELECT id FROM job WHERE status = 'queued' ORDER BY created_at, id LIMIT 1)
-             RETURNING {COLUMNS}"
+             RETURNING {}",
+            JOB.columns()
         ))
         .bind(now())
         .bind(log_line("started"))

@@ -24,6 +24,7 @@ mod accounts;
 mod annotations;
 mod blobs;
 mod bulk;
+mod columns;
 mod db;
 mod demonstrations;
 mod dialogues;

@@ -1,6 +1,7 @@
 //! Learned models: immutable, versioned rows (kind, config, body, metrics, the
 //! exact training data, parent). A new version is a new row; deleting is soft.
 
+use crate::columns::MODEL;
 use crate::db::{WriteTx, new_id, now, require_name};
 use crate::events::Scope;
 use crate::page::{Page, PageRequest};
@@ -49,10 +50,10 @@ impl From<ModelRow> for Model {
 }
 
 async fn fetch_model(conn: &mut SqliteConnection, id: &str) -> Result<Model> {
-    let row: Option<ModelRow> = sqlx::query_as(
-        "SELECT id, project_id, kind, version, parent_id, config, body, metrics, training_data, occurrences, created_at
-         FROM model WHERE id = ? AND deleted_at IS NULL",
-    )
+    let row: Option<ModelRow> = sqlx::query_as(&format!(
+        "SELECT {} FROM model WHERE id = ?1 AND deleted_at IS NULL",
+        MODEL.columns()
+    ))
     .bind(id)
     .fetch_optional(conn)
     .await?;
@@ -70,13 +71,13 @@ impl Store {
         let mut conn = self.read.acquire().await?;
         require_project(&mut conn, project_id).await?;
         let size = page.size();
-        let rows: Vec<ModelRow> = sqlx::query_as(
-            "SELECT id, project_id, kind, version, parent_id, config, '' AS body, metrics, training_data, '' AS occurrences, created_at
-             FROM model WHERE project_id = ? AND deleted_at IS NULL AND (? IS NULL OR id < ?)
-             ORDER BY id DESC LIMIT ?",
-        )
+        // Without the bodies, which can be large.
+        let rows: Vec<ModelRow> = sqlx::query_as(&format!(
+            "SELECT {} FROM model WHERE project_id = ?1 AND deleted_at IS NULL AND (?2 IS NULL OR id < ?2)
+             ORDER BY id DESC LIMIT ?3",
+            MODEL.columns_with(&[("body", "''"), ("occurrences", "''")])
+        ))
         .bind(project_id)
-        .bind(&page.cursor)
         .bind(&page.cursor)
         .bind(size as i64 + 1)
         .fetch_all(&mut *conn)
@@ -99,30 +100,27 @@ impl WriteTx {
                 .map_err(|_| StorageError::invalid("parent_id", "no such model"))?;
         }
         let (version,): (i64,) = sqlx::query_as(
-            "SELECT COALESCE(MAX(version), 0) + 1 FROM model WHERE project_id = ? AND kind = ?",
+            "SELECT COALESCE(MAX(version), 0) + 1 FROM model WHERE project_id = ?1 AND kind = ?2",
         )
         .bind(project_id)
         .bind(&kind)
         .fetch_one(&mut *self.tx)
         .await?;
         let id = new_id();
-        sqlx::query(
-            "INSERT INTO model (id, project_id, kind, version, parent_id, config, body, metrics, training_data, occurrences, created_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(project_id)
-        .bind(&kind)
-        .bind(version)
-        .bind(&new.parent_id)
-        .bind(new.config.to_string())
-        .bind(new.body.to_string())
-        .bind(new.metrics.to_string())
-        .bind(new.training_data.to_string())
-        .bind(new.occurrences.to_string())
-        .bind(now())
-        .execute(&mut *self.tx)
-        .await?;
+        sqlx::query(&MODEL.insert(&[]))
+            .bind(&id)
+            .bind(project_id)
+            .bind(&kind)
+            .bind(version)
+            .bind(&new.parent_id)
+            .bind(new.config.to_string())
+            .bind(new.body.to_string())
+            .bind(new.metrics.to_string())
+            .bind(new.training_data.to_string())
+            .bind(new.occurrences.to_string())
+            .bind(now())
+            .execute(&mut *self.tx)
+            .await?;
         let summary = fetch_model(&mut self.tx, &id).await?.summary;
         let scope = Scope {
             project_id: Some(project_id),

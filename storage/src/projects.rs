@@ -63,11 +63,10 @@ impl WriteTx {
         limit_len("description", &new.description, 10_000)?;
         let id = new_id();
         let t = now();
-        sqlx::query("INSERT INTO project (id, name, description, created_at, updated_at) VALUES (?, ?, ?, ?, ?)")
+        sqlx::query("INSERT INTO project (id, name, description, created_at, updated_at) VALUES (?1, ?2, ?3, ?4, ?4)")
             .bind(&id)
             .bind(&name)
             .bind(&new.description)
-            .bind(t)
             .bind(t)
             .execute(&mut *self.tx)
             .await?;
