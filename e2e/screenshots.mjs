@@ -1,7 +1,8 @@
 // The README's screenshots, taken from the real UI on the samples a fresh
 // data directory loads (make screenshots; not a test): the projects page,
 // a cloth demonstration in the editor, a learned And-Or graph, and a glove
-// demonstration. Writes PNGs to docs/screenshots/.
+// demonstration; and the editor and the graph at 1280×720 and 768×1024.
+// Writes PNGs to docs/screenshots/.
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -9,7 +10,7 @@ import { launchBrowser } from './lib/browser.mjs';
 import { apiJson, startServer } from './lib/server.mjs';
 
 const out = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../docs/screenshots');
-fs.mkdirSync(out, { recursive: true });
+fs.mkdirSync(path.join(out, 'sizes'), { recursive: true });
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 /** Polls `get` until `ready(value)` holds, for up to `ms`. */
@@ -64,6 +65,17 @@ try {
   await shoot('demonstration', `/demonstrations/${(await firstDemo(cloth)).id}`);
   await shoot('model', `/models/${done.model_id}`);
   await shoot('glove', `/demonstrations/${(await firstDemo(glove)).id}`);
+
+  // The editor and the inspector at a laptop's and a tablet's size, so a
+  // change of layout can be compared with these.
+  for (const [width, height] of [
+    [1280, 720],
+    [768, 1024],
+  ]) {
+    await page.setViewportSize({ width, height });
+    await shoot(`sizes/demonstration-${String(width)}x${String(height)}`, `/demonstrations/${(await firstDemo(cloth)).id}`);
+    await shoot(`sizes/model-${String(width)}x${String(height)}`, `/models/${done.model_id}`);
+  }
 } finally {
   await browser.close();
   await server.stop();

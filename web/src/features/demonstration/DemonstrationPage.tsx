@@ -17,7 +17,9 @@ import { EventHistory } from './EventHistory';
 import { RerunViewer } from './RerunViewer';
 import { SpeechJobs } from './SpeechJobs';
 import { StreamImport } from './StreamImport';
+import { StageResizer } from './StageResizer';
 import { StreamList } from './StreamList';
+import { initialDrawerOpen, initialVideoHeight, saveDrawerOpen } from './layoutPrefs';
 import { TranscriptImport } from './TranscriptImport';
 import { UtteranceList } from './UtteranceList';
 import { byStart } from './utteranceDraft';
@@ -49,6 +51,14 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
   const [deepLink] = useState(() => parseDeepLink(location.search));
   // The selected span: from the deep link, or one a method's panel chose.
   const [span, setSpan] = useState<[number, number] | null>(deepLink);
+  const projectId = demo?.project_id ?? null;
+  // The breadcrumb names the project (a failure leaves it as "Project").
+  const { data: project } = useLoaded(projectId ? () => api.getProject(projectId) : null, [projectId]);
+  const [videoHeight, setVideoHeight] = useState(initialVideoHeight);
+  const [drawerOpen, setDrawerOpen] = useState(initialDrawerOpen);
+  useEffect(() => {
+    saveDrawerOpen(drawerOpen);
+  }, [drawerOpen]);
   // What each method would say in a dialogue, by its kind.
   const [remarkOf, setRemarkOf] = useState<Record<string, string>>({});
 
@@ -145,39 +155,81 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
     page ? applying.map((m) => (m.Tiers ? <m.Tiers key={m.kind} page={page} axis={axis} /> : null)) : null;
 
   return (
-    <div className="page">
+    <div className="page demo-page">
       <nav className="breadcrumbs" aria-label="Breadcrumbs">
         <Link to="/">Projects</Link>
         {demo ? (
           <>
             {' › '}
-            <Link to={`/projects/${encodeURIComponent(demo.project_id)}`}>Project</Link>
+            <Link to={`/projects/${encodeURIComponent(demo.project_id)}`} data-testid="breadcrumb-project">
+              {project?.name ?? 'Project'}
+            </Link>
           </>
         ) : null}{' '}
         › <span>{demo?.name ?? demonstrationId}</span>
       </nav>
-      <h1 data-testid="demonstration-title">{demo?.name ?? 'Demonstration'}</h1>
-      {demo ? (
-        <p className="muted">
-          Teacher: {demo.teacher || '—'} · revision {demo.revision}
-        </p>
-      ) : null}
+      <div className="demo-head">
+        <h1 data-testid="demonstration-title">{demo?.name ?? 'Demonstration'}</h1>
+        {demo ? (
+          <p className="muted">
+            Teacher: {demo.teacher || '—'} · revision {demo.revision}
+          </p>
+        ) : null}
+        {demo ? (
+          <button
+            type="button"
+            className="drawer-toggle"
+            aria-expanded={drawerOpen}
+            aria-controls="demo-drawer"
+            data-testid="drawer-toggle"
+            onClick={() => {
+              setDrawerOpen(!drawerOpen);
+            }}
+          >
+            {drawerOpen ? 'Hide panels' : 'Show panels'}
+          </button>
+        ) : null}
+      </div>
       <ErrorMessage error={error} context="Loading the demonstration" />
       {demo && page ? (
         <MethodProviders page={page}>
-          <div className="demo-layout">
-            <div className="demo-main">
+          <div
+            className={`demo-layout${drawerOpen ? '' : ' drawer-closed'}`}
+            style={{ ['--video-height' as string]: `${String(videoHeight)}px` }}
+          >
+            <div className="demo-stage">
               {demo.video ? (
-                <VideoPlayer
-                  ref={player}
-                  src={api.mediaUrl(demo.id, 'video')}
-                  onTimeChange={setCurrentMs}
-                  onElement={setVideoElement}
-                />
+                <>
+                  <VideoPlayer
+                    ref={player}
+                    src={api.mediaUrl(demo.id, 'video')}
+                    onTimeChange={setCurrentMs}
+                    onElement={setVideoElement}
+                  />
+                  <StageResizer heightPx={videoHeight} onChange={setVideoHeight} />
+                </>
               ) : stages.length > 0 ? null : (
                 <p className="card muted">No video uploaded.</p>
               )}
               {stages.map((m) => (m.Stage ? <m.Stage key={m.kind} page={page} /> : null))}
+            </div>
+            <aside id="demo-drawer" className="demo-drawer" aria-label="Panels" hidden={!drawerOpen} data-testid="demo-drawer">
+              <div className="drawer-scroll">
+                {applying.map((m) => (m.Side ? <m.Side key={m.kind} page={page} /> : null))}
+                <StreamList streams={demo.streams} />
+                <SpeechJobs demonstrationId={demo.id} onFinished={utterancesChanged} />
+                <TranscriptImport demonstrationId={demo.id} onImported={utterancesChanged} />
+                <StreamImport
+                  demonstrationId={demo.id}
+                  onImported={() => {
+                    changed(true);
+                  }}
+                />
+                <ExportMenu scope="demonstration" id={demo.id} />
+                <EventHistory demonstrationId={demo.id} version={version} />
+              </div>
+            </aside>
+            <div className="demo-timeline">
               {utterances && demo.video ? (
                 <TimelineEditor
                   demonstrationId={demo.id}
@@ -201,6 +253,8 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
                 />
               ) : null}
               <ErrorMessage error={timeline.error} context="Loading the timeline" />
+            </div>
+            <div className="demo-main">
               {applying.map((m) => (m.Main ? <m.Main key={m.kind} page={page} /> : null))}
               {utterances ? (
                 <UtteranceList
@@ -225,22 +279,8 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
               ) : (
                 <p className="muted">Loading utterances…</p>
               )}
-              {/* In the wide column: the viewer lays out its own panels. */}
+              {/* Full width: the viewer lays out its own panels. */}
               <RerunViewer demonstrationId={demo.id} />
-            </div>
-            <div className="demo-side">
-              {applying.map((m) => (m.Side ? <m.Side key={m.kind} page={page} /> : null))}
-              <StreamList streams={demo.streams} />
-              <SpeechJobs demonstrationId={demo.id} onFinished={utterancesChanged} />
-              <TranscriptImport demonstrationId={demo.id} onImported={utterancesChanged} />
-              <StreamImport
-                demonstrationId={demo.id}
-                onImported={() => {
-                  changed(true);
-                }}
-              />
-              <ExportMenu scope="demonstration" id={demo.id} />
-              <EventHistory demonstrationId={demo.id} version={version} />
             </div>
           </div>
         </MethodProviders>

@@ -57,7 +57,7 @@ function Heatmap({ recognition, xOf, widthPx }: Props) {
         role="img"
         aria-label={`Detector probabilities of ${recognition.terminals.join(', ')} over ${String(recognition.t_ms.length)} steps`}
       />
-      <div className="scfg-row-names" aria-hidden="true">
+      <div className="scfg-row-names tier-gutter" aria-hidden="true">
         {recognition.terminals.map((t) => (
           <span key={t}>{t}</span>
         ))}
@@ -136,7 +136,7 @@ function PrefixTier({ recognition, xOf, widthPx }: Props) {
           )),
         )}
       </svg>
-      <ul className="scfg-legend" aria-label="Actions">
+      <ul className="scfg-legend tier-gutter" aria-label="Actions">
         {actions.map((action) => (
           <li key={action} data-action={action}>
             <span className="swatch" style={{ background: actionColour(actions, action) }} aria-hidden="true" />

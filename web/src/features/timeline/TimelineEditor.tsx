@@ -10,7 +10,7 @@ import { isTypingTarget } from '../../shared/keyboard';
 import { HelpOverlay } from './HelpOverlay';
 import { editorAction } from './shortcuts';
 import { clampZoom, compensate, frameAt, msToX, seekMsOfFrame, statesCovering, timeAndFrame } from './time';
-import { Tracks } from './Tracks';
+import { GUTTER_PX, Tracks } from './Tracks';
 import { Waveform } from './Waveform';
 import type { TimelineAxis } from './axis';
 import './timeline.css';
@@ -53,7 +53,7 @@ export function TimelineEditor(p: Props) {
   const scale = { pxPerSec: pxPerSec ?? 100 };
   const measure = useCallback(() => {
     const el = scroller.current;
-    if (el) setView([el.scrollLeft, el.clientWidth]);
+    if (el) setView([el.scrollLeft, el.clientWidth - GUTTER_PX]);
   }, []);
   useEffect(() => {
     measure();
@@ -67,15 +67,17 @@ export function TimelineEditor(p: Props) {
   useEffect(() => {
     if (pxPerSec !== null || p.durationMs <= 0) return;
     const width = scroller.current?.clientWidth ?? 800;
-    setPxPerSec(clampZoom((width - 20) / (p.durationMs / 1000)));
+    setPxPerSec(clampZoom((width - GUTTER_PX - 20) / (p.durationMs / 1000)));
   }, [p.durationMs, pxPerSec]);
 
   // Keep the playhead in view while playing.
   useEffect(() => {
     const el = scroller.current;
     if (!el) return;
+    // In px along the tiers, right of the names' gutter.
     const x = msToX(p.currentMs, scale);
-    if (x < el.scrollLeft || x > el.scrollLeft + el.clientWidth - 20) el.scrollLeft = Math.max(0, x - el.clientWidth * 0.2);
+    const lane = el.clientWidth - GUTTER_PX;
+    if (x < el.scrollLeft || x > el.scrollLeft + lane - 20) el.scrollLeft = Math.max(0, x - lane * 0.2);
   });
 
   // A new span: zoom so that it fills about 60% of the view when it is far too wide or narrow, then scroll to it.
@@ -86,7 +88,7 @@ export function TimelineEditor(p: Props) {
     if (!p.span || pxPerSec === null || shownSpan.current === key) return;
     shownSpan.current = key;
     const [a, b] = p.span;
-    const width = scroller.current?.clientWidth ?? 800;
+    const width = (scroller.current?.clientWidth ?? 800) - GUTTER_PX;
     const spanPx = msToX(b - a, { pxPerSec });
     const zoom = b > a && (spanPx > width * 0.8 || spanPx < 40) ? clampZoom((width * 0.6) / ((b - a) / 1000)) : pxPerSec;
     pendingScroll.current = { ms: a, pxPerSec: zoom };
@@ -97,7 +99,7 @@ export function TimelineEditor(p: Props) {
     const pending = pendingScroll.current;
     if (!el || pending?.pxPerSec !== scale.pxPerSec) return;
     pendingScroll.current = null;
-    el.scrollLeft = Math.max(0, msToX(pending.ms, scale) - el.clientWidth * 0.2);
+    el.scrollLeft = Math.max(0, msToX(pending.ms, scale) - (el.clientWidth - GUTTER_PX) * 0.2);
   });
 
   const run = useCallback(
@@ -282,17 +284,20 @@ export function TimelineEditor(p: Props) {
         <button type="button" data-testid="redo" onClick={() => { act('redo'); }}>Redo</button>
         <button type="button" aria-label="Keyboard shortcuts" onClick={() => { setHelp(true); }}>?</button>
       </div>
-      <Waveform
-        media={p.media}
-        peaks={p.peaks}
-        durationMs={p.durationMs}
-        pxPerSec={scale.pxPerSec}
-        scrollLeft={view[0]}
-        onScroll={(left) => {
-          const el = scroller.current;
-          if (el && Math.abs(el.scrollLeft - left) > 1) el.scrollLeft = left;
-        }}
-      />
+      {/* Time 0 under the tiers' time 0, right of their names. */}
+      <div style={{ marginLeft: GUTTER_PX }}>
+        <Waveform
+          media={p.media}
+          peaks={p.peaks}
+          durationMs={p.durationMs}
+          pxPerSec={scale.pxPerSec}
+          scrollLeft={view[0]}
+          onScroll={(left) => {
+            const el = scroller.current;
+            if (el && Math.abs(el.scrollLeft - left) > 1) el.scrollLeft = left;
+          }}
+        />
+      </div>
       <div
         className="timeline-scroll"
         ref={scroller}

@@ -8,6 +8,8 @@ import { msToX, snap, timeAndFrame, xToMs, type Scale } from './time';
 import type { TimelineAxis } from './axis';
 
 const SNAP_PX = 8;
+/** The gutter at the tiers' left that holds their names; time 0 is at its right edge. */
+export const GUTTER_PX = 88;
 const MIN_LENGTH_MS = 100;
 
 interface Drag {
@@ -81,7 +83,7 @@ export function Tracks(p: Props) {
 
   const msAt = (e: ReactPointerEvent) => {
     const rect = tier.current?.getBoundingClientRect();
-    return Math.min(p.durationMs, xToMs(e.clientX - (rect?.left ?? 0), p.scale));
+    return Math.min(p.durationMs, Math.max(0, xToMs(e.clientX - (rect?.left ?? 0) - GUTTER_PX, p.scale)));
   };
   const targets = (except: string | null) => [
     ...p.stateTimes,
@@ -141,7 +143,7 @@ export function Tracks(p: Props) {
   // Bracket ends move between states: the nearest state to the pointer.
   const nearestState = (e: ReactPointerEvent) => {
     const rect = bracketTier.current?.getBoundingClientRect();
-    const ms = xToMs(e.clientX - (rect?.left ?? 0), p.scale);
+    const ms = xToMs(e.clientX - (rect?.left ?? 0) - GUTTER_PX, p.scale);
     let best = 0;
     p.stateTimes.forEach((t, i) => {
       if (Math.abs(t - ms) < Math.abs((p.stateTimes[best] ?? 0) - ms)) best = i;
@@ -206,8 +208,9 @@ export function Tracks(p: Props) {
   }
 
   return (
-    <div className="tracks" style={{ width: `${String(width)}px` }} data-testid="tracks">
+    <div className="tracks" style={{ width: `${String(width + GUTTER_PX)}px`, ['--gutter' as string]: `${String(GUTTER_PX)}px` }} data-testid="tracks">
       <div className="tier ruler" aria-hidden="true">
+        <span className="tier-name">time</span>
         {ticks.map((t) => (
           <span key={t} className="tick" style={{ left: x(t) }}>
             {timeAndFrame(t, p.fps)}
@@ -215,6 +218,7 @@ export function Tracks(p: Props) {
         ))}
       </div>
       <div className="tier states" data-testid="tier-states" title="Key states">
+        <span className="tier-name">states</span>
         {shownStates.map((i) => {
           const t = p.stateTimes[i] ?? 0;
           return (
@@ -226,6 +230,7 @@ export function Tracks(p: Props) {
       </div>
       {p.thumbnail && shownStates.length > 0 && minGapPx(shownStates.map((i) => p.stateTimes[i] ?? 0), p.scale) >= THUMB_PX + 4 ? (
         <div className="tier thumbnails" data-testid="tier-thumbnails" aria-hidden="true">
+          <span className="tier-name">frames</span>
           {shownStates.map((i) => {
             const t = p.stateTimes[i] ?? 0;
             return (
@@ -254,6 +259,9 @@ export function Tracks(p: Props) {
         onPointerMove={move}
         onPointerUp={end}
       >
+        <span className="tier-name" onPointerDown={(e) => { e.stopPropagation(); }}>
+          speech
+        </span>
         {overview
           ? coverage.map(([a, b]) => (
               <div key={a} className="coverage" data-testid="utterance-coverage" style={{ left: x(a), width: w(a, b) }} title="Zoom in to edit these utterances" />
@@ -297,6 +305,7 @@ export function Tracks(p: Props) {
         onPointerMove={moveBracket}
         onPointerUp={endBracket}
       >
+        <span className="tier-name">alignment</span>
         {p.alignments.map((al) => {
           const dragged = bracketDrag?.id === al.id ? bracketDrag : null;
           const [si, ei] = dragged ? [dragged.startIndex, dragged.endIndex] : [al.start_index, al.end_index];
