@@ -3,15 +3,22 @@
 // their pages, the router mounts them, and the demonstration page mounts their
 // panels: none of those pages names a method or a stream.
 import type { ComponentType, ReactNode } from 'react';
-import type { Demonstration } from '../api/client';
+import type { Demonstration, ModelSummary } from '../api/client';
 import type { TimelineData } from './timeline/useTimelineData';
 import type { TimelineAxis } from './timeline/axis';
 
 export interface Method {
   /** The model kind the server gives this method's models. */
   kind: string;
+  /** Where one of its models is shown (the models page links there). */
+  modelHref?: (model: ModelSummary) => string;
   /** Pages of a project, at `/projects/:id/<path>`, linked from the project page. */
   projectPages: readonly ProjectPageEntry[];
+  /**
+   * Whether a project shows this method's pages: by default when it has one
+   * of its models or a demonstration it applies to.
+   */
+  appliesToProject?: (project: ProjectHoldings) => boolean;
   /** Whether the demonstration has what this method's panels read (its streams). */
   appliesTo: (demo: Demonstration) => boolean;
   /**
@@ -28,6 +35,18 @@ export interface Method {
   Side?: ComponentType<{ page: DemonstrationContext }>;
   /** More tiers of the timeline, on its time axis. */
   Tiers?: ComponentType<{ page: DemonstrationContext; axis: TimelineAxis }>;
+}
+
+/** What a project holds, as far as its page has loaded it. */
+export interface ProjectHoldings {
+  demonstrations: readonly Demonstration[];
+  models: readonly ModelSummary[];
+}
+
+/** Whether a project's page links to the method's pages. */
+export function methodAppliesToProject(m: Method, project: ProjectHoldings): boolean {
+  if (m.appliesToProject) return m.appliesToProject(project);
+  return project.models.some((x) => x.kind === m.kind) || project.demonstrations.some((d) => m.appliesTo(d));
 }
 
 export interface ProjectPageEntry {

@@ -7,6 +7,7 @@ import { Main, Provider, Side } from './panels';
 
 export const aogMethod: Method = {
   kind: 'aog',
+  modelHref: (m) => `/models/${encodeURIComponent(m.id)}`,
   // Its models have the models page, which every project links.
   projectPages: [],
   // Every demonstration can be parsed: the graph reads its labels and key states.

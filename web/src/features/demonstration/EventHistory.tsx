@@ -1,8 +1,11 @@
+// The demonstration's history: who did what, newest first, each event in
+// words with its before and after on request.
 import { useCallback, useState } from 'react';
 import { api, type Event } from '../../api/client';
 import { usePaged } from '../../shared/hooks/usePaged';
 import { ErrorMessage } from '../../shared/ErrorMessage';
 import { LoadMore } from '../../shared/LoadMore';
+import { describeEvent } from './eventText';
 
 type Row = Event & { id: string };
 
@@ -27,7 +30,7 @@ function EventList({ demonstrationId }: { demonstrationId: string }) {
           {items.map((e) => (
             <li key={e.seq} data-testid="event-item">
               <span className="event-seq">#{e.seq}</span> <time dateTime={e.at}>{new Date(e.at).toLocaleString()}</time>{' '}
-              <strong>{e.actor}</strong> {e.action} {e.entity} <code>{e.entity_id}</code>
+              <strong>{e.actor}</strong> <span data-testid="event-text">{describeEvent(e)}</span>
               {e.before != null || e.after != null ? (
                 <details className="event-diff">
                   <summary>Before / after</summary>

@@ -3,7 +3,7 @@
 // comparing two, and (soft) delete.
 import { Link } from 'react-router-dom';
 import type { ModelExportFormat, ModelSummary } from '../../api/client';
-import { isObject, num, readMetrics, trainingCount } from './inspector/model';
+import { lambdaOf, readMetrics, trainingCount } from './inspector/model';
 
 interface Props {
   models: ModelSummary[];
@@ -78,7 +78,7 @@ export function ModelTable({ models, newId, picked, onPick, onDelete, exportUrl 
                 {metrics.nonterminals !== null ? ` / ${metrics.nonterminals}` : ''}
               </td>
               <td data-testid="model-demonstrations">{dash(trainingCount(m.training_data, metrics))}</td>
-              <td>{dash(isObject(m.config) ? num(m.config.lambda) : null)}</td>
+              <td data-testid="model-lambda">{dash(lambdaOf(m.config))}</td>
               <td>
                 {m.parent_id ? (
                   <Link to={`/models/${encodeURIComponent(m.parent_id)}`}>{parentVersion !== undefined ? `v${parentVersion}` : 'parent'}</Link>

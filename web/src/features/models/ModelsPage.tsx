@@ -9,6 +9,7 @@ import { ErrorMessage } from '../../shared/ErrorMessage';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { LearnForm } from './LearnForm';
 import { ModelTable } from './ModelTable';
+import { OtherModels } from './OtherModels';
 import { modelApi } from './inspector/modelApi';
 import './models.css';
 
@@ -22,6 +23,7 @@ function comparePair(models: ModelSummary[], picked: readonly string[]): [ModelS
 export function ModelsPage({ projectId }: { projectId: string }) {
   const [project, setProject] = useState<Project | null>(null);
   const [models, setModels] = useState<ModelSummary[] | null>(null);
+  const [others, setOthers] = useState<ModelSummary[]>([]);
   const [error, setError] = useState<unknown>(null);
   const [actionError, setActionError] = useState<unknown>(null);
   const [newId, setNewId] = useState<string | null>(null);
@@ -29,10 +31,12 @@ export function ModelsPage({ projectId }: { projectId: string }) {
 
   useLoaded(() => api.getProject(projectId), [projectId], { onLoaded: setProject, onError: setError });
 
-  // And-Or graphs; the project's action grammars are on its grammar page.
-  const { reload } = useLoaded(async () => (await api.listAllModels(projectId)).filter((m) => m.kind === 'aog'), [projectId], {
-    onLoaded: (list) => {
+  // And-Or graphs in the table; the other methods' models listed under it.
+  const { reload } = useLoaded(() => api.listAllModels(projectId), [projectId], {
+    onLoaded: (all) => {
+      const list = all.filter((m) => m.kind === 'aog');
       setModels(list);
+      setOthers(all.filter((m) => m.kind !== 'aog').sort((a, b) => a.kind.localeCompare(b.kind) || b.version - a.version));
       setError(null);
       setPicked((p) => p.filter((id) => list.some((m) => m.id === id)));
     },
@@ -102,6 +106,7 @@ export function ModelsPage({ projectId }: { projectId: string }) {
           />
         )}
       </section>
+      <OtherModels models={others} />
     </div>
   );
 }

@@ -1,4 +1,4 @@
-import { Fragment, useCallback } from 'react';
+import { Fragment, useCallback, useState } from 'react';
 import { Link } from 'react-router-dom';
 import { MembersPanel } from '../account/MembersPanel';
 import { api, type Project } from '../../api/client';
@@ -10,14 +10,25 @@ import { FrameGrammarEditor } from '../frames/FrameGrammarEditor';
 import { LoadMore } from '../../shared/LoadMore';
 import { UploadForm } from './UploadForm';
 import { usePaged } from '../../shared/hooks/usePaged';
+import { SearchBox } from '../../shared/SearchBox';
+import { methodAppliesToProject } from '../method';
 import { methods } from '../methods';
 import './projects.css';
 
 export function ProjectPage({ projectId }: { projectId: string }) {
   const { data: project, error: projectError } = useLoaded<Project>(() => api.getProject(projectId), [projectId]);
 
-  const fetchPage = useCallback((cursor: string | null) => api.listDemonstrations(projectId, { cursor }), [projectId]);
+  const [q, setQ] = useState('');
+  const [teacher, setTeacher] = useState('');
+  const fetchPage = useCallback(
+    (cursor: string | null) => api.listDemonstrations(projectId, { cursor, q, teacher: teacher || undefined }),
+    [projectId, q, teacher],
+  );
   const { items, nextCursor, loading, error, loadMore, prepend } = usePaged(fetchPage);
+  // The methods' pages are linked where the project holds what they work on.
+  // (From the models and the first 200 demonstrations, whatever the list's search.)
+  const { data: models } = useLoaded(() => api.listAllModels(projectId), [projectId]);
+  const { data: held } = useLoaded(() => api.listDemonstrations(projectId, { limit: 200 }), [projectId]);
 
   return (
     <div className="page">
@@ -31,6 +42,7 @@ export function ProjectPage({ projectId }: { projectId: string }) {
           Models
         </Link>
         {methods
+          .filter((m) => methodAppliesToProject(m, { demonstrations: held?.items ?? [], models: models ?? [] }))
           .flatMap((m) => m.projectPages)
           .map((p) => (
             <Fragment key={p.path}>
@@ -44,8 +56,22 @@ export function ProjectPage({ projectId }: { projectId: string }) {
       <ErrorMessage error={projectError} context="Loading the project" />
       <section aria-labelledby="demonstrations-heading">
         <h2 id="demonstrations-heading">Demonstrations</h2>
+        <div className="list-filters">
+          <SearchBox label="Search" placeholder="a demonstration's name" onSearch={setQ} testId="demonstration-search" />
+          <SearchBox label="Teacher" placeholder="exactly as recorded" onSearch={setTeacher} testId="teacher-filter" />
+        </div>
         <ErrorMessage error={error} context="Loading the demonstrations" />
-        {items === null ? loading ? <p className="muted">Loading…</p> : null : <DemonstrationList demonstrations={items} />}
+        {items === null ? (
+          loading ? (
+            <p className="muted">Loading…</p>
+          ) : null
+        ) : items.length === 0 && (q || teacher) ? (
+          <p className="muted" data-testid="demonstration-none">
+            No demonstration matches.
+          </p>
+        ) : (
+          <DemonstrationList demonstrations={items} />
+        )}
         <LoadMore nextCursor={nextCursor} loading={loading} onLoadMore={loadMore} />
       </section>
       <UploadForm projectId={projectId} onUploaded={prepend} />

@@ -1,4 +1,5 @@
-import { useCallback } from 'react';
+// The projects, searchable by name; a new project; a bundle or dataset import.
+import { useCallback, useState } from 'react';
 import { api } from '../../api/client';
 import { BundleImport } from './BundleImport';
 import { ErrorMessage } from '../../shared/ErrorMessage';
@@ -6,15 +7,28 @@ import { LoadMore } from '../../shared/LoadMore';
 import { ProjectForm } from './ProjectForm';
 import { ProjectList } from './ProjectList';
 import { usePaged } from '../../shared/hooks/usePaged';
+import { SearchBox } from '../../shared/SearchBox';
 
 export function ProjectsPage() {
-  const fetchPage = useCallback((cursor: string | null) => api.listProjects({ cursor }), []);
+  const [q, setQ] = useState('');
+  const fetchPage = useCallback((cursor: string | null) => api.listProjects({ cursor, q }), [q]);
   const { items, nextCursor, loading, error, loadMore, prepend } = usePaged(fetchPage);
   return (
     <div className="page">
       <h1>Projects</h1>
+      <SearchBox label="Search" placeholder="a project's name" onSearch={setQ} testId="project-search" />
       <ErrorMessage error={error} context="Loading the projects" />
-      {items === null ? loading ? <p className="muted">Loading…</p> : null : <ProjectList projects={items} />}
+      {items === null ? (
+        loading ? (
+          <p className="muted">Loading…</p>
+        ) : null
+      ) : items.length === 0 && q ? (
+        <p className="muted" data-testid="project-none">
+          No project’s name contains “{q}”.
+        </p>
+      ) : (
+        <ProjectList projects={items} />
+      )}
       <LoadMore nextCursor={nextCursor} loading={loading} onLoadMore={loadMore} />
       <ProjectForm onCreated={prepend} />
       <BundleImport />

@@ -8,6 +8,7 @@ import { Main, Provider, Tiers } from './panels';
 
 export const scfgMethod: Method = {
   kind: 'scfg',
+  modelHref: (m) => `/projects/${encodeURIComponent(m.project_id)}/grammar?model=${encodeURIComponent(m.id)}`,
   projectPages: [
     { path: 'grammar', label: 'Action grammar', testId: 'grammar-link', Page: GrammarPage },
     { path: 'confusion', label: 'Confusion matrix', testId: 'confusion-page-link', Page: ConfusionPage },

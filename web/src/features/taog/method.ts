@@ -7,6 +7,7 @@ import { Stage } from './panels';
 
 export const taogMethod: Method = {
   kind: 'taog',
+  modelHref: (m) => `/projects/${encodeURIComponent(m.project_id)}/taog`,
   projectPages: [{ path: 'taog', label: 'Temporal grammar (glove)', testId: 'taog-link', Page: TaogPage }],
   // The glove's joint angles, the stream the grammar's events are read from.
   appliesTo: (demo) => demo.streams.some((s) => s.name === 'glove_pose'),

@@ -139,6 +139,17 @@ export function toAogGraph(view: { nodes?: unknown; edges?: unknown; occurrences
 }
 
 /** An AoG model's metrics; the ones it lacks are null. */
+/**
+ * The λ an And-Or graph was induced with: `learn-aog` stores it under
+ * `aog.induction`; a config written by hand may have it at the top.
+ */
+export function lambdaOf(config: unknown): number | null {
+  if (!isObject(config)) return null;
+  const aog = isObject(config.aog) ? config.aog : null;
+  const induction = aog && isObject(aog.induction) ? aog.induction : null;
+  return num(induction?.lambda) ?? num(config.lambda);
+}
+
 export function readMetrics(metrics: unknown): ModelMetrics {
   const m = isObject(metrics) ? metrics : {};
   return {
