@@ -39,6 +39,32 @@ test('edit a grammar, recognise, read the confusion matrix and the timeline', { 
     await problem.click();
     const caret = await editor.evaluate((el) => el.value.slice(0, el.selectionStart).split('\n').length);
     assert.equal(caret, lines.length + 1, 'the caret is on the line with the error');
+    // Why the buttons are off: the save waits for the errors, the jobs for a save.
+    assert.match(await page.getByTestId('grammar-save-why').textContent(), /Fix the errors/);
+    assert.match(await page.getByTestId('grammar-run-why').textContent(), /save it as a new version first/);
+    assert.equal(await page.getByTestId('recognise-start').isDisabled(), true);
+
+    // An error far down a long text: clicking it scrolls the editor to it.
+    const padding = Array.from({ length: 80 }, (_, i) => `# comment ${String(i)}`).join('\n');
+    await editor.fill(`${original.trimEnd()}\n${padding}\nOGONE -> ogone`);
+    await page.locator('[data-testid="grammar-diagnostic"][data-severity="error"]').filter({ hasText: `line ${String(lines.length + 81)},` }).click();
+    const scrolled = await editor.evaluate((el) => {
+      const lineHeight = Number.parseFloat(getComputedStyle(el).lineHeight);
+      const caretLine = el.value.slice(0, el.selectionStart).split('\n').length;
+      const top = (caretLine - 1) * lineHeight;
+      // What the teacher sees is the highlighted copy over the textarea: it must have followed.
+      const copy = el.parentElement.querySelector('.scfg-highlight');
+      const box = el.getBoundingClientRect();
+      return {
+        inView: top >= el.scrollTop && top < el.scrollTop + el.clientHeight,
+        scrollTop: el.scrollTop,
+        copyScrollTop: copy.scrollTop,
+        onScreen: box.top < window.innerHeight && box.bottom > 0,
+      };
+    });
+    assert.ok(scrolled.scrollTop > 0 && scrolled.inView, `the error's line is in view: ${JSON.stringify(scrolled)}`);
+    assert.equal(scrolled.copyScrollTop, scrolled.scrollTop, 'the highlighted copy shows the same lines');
+    assert.ok(scrolled.onScreen, 'the editor is on screen');
 
     // Fixed, and saved as version 2.
     await editor.fill(`# Edited in the browser test.\n${original}`);

@@ -134,6 +134,23 @@ export function GrammarPage({ projectId }: { projectId: string }) {
 
   const dirty = loadedText !== null && text !== loadedText;
   const version = versions?.find((v) => v.id === selected);
+  // Unsaved text is lost on a reload or when the tab closes: the browser asks first.
+  useEffect(() => {
+    if (!dirty) return;
+    const warn = (e: BeforeUnloadEvent) => {
+      e.preventDefault();
+    };
+    window.addEventListener('beforeunload', warn);
+    return () => {
+      window.removeEventListener('beforeunload', warn);
+    };
+  }, [dirty]);
+  const saveWhy = !check ? 'Checking the grammar…' : !check.ok ? 'Fix the errors first.' : !dirty ? 'No changes to save.' : null;
+  const runWhy = dirty
+    ? 'The text has unsaved changes: save it as a new version first (Ctrl+S) — recognition and EM use a saved version.'
+    : !selected
+      ? 'Save the grammar first.'
+      : null;
   return (
     <div className="page grammar-page">
       <nav className="breadcrumbs" aria-label="Breadcrumbs">
@@ -175,7 +192,7 @@ export function GrammarPage({ projectId }: { projectId: string }) {
       </div>
       <GrammarTextArea label="Grammar" value={text} onChange={setText} diagnostics={check?.diagnostics ?? []} onSave={() => void save()} />
       <div className="buttons">
-        <button type="button" data-testid="grammar-save" disabled={!check?.ok || !dirty} onClick={() => void save()} title="Ctrl+S">
+        <button type="button" data-testid="grammar-save" disabled={saveWhy !== null} onClick={() => void save()} title={saveWhy ?? 'Ctrl+S'}>
           Save as a new version
         </button>
         <button
@@ -194,6 +211,11 @@ export function GrammarPage({ projectId }: { projectId: string }) {
           </span>
         ) : null}
         {saved ? <span data-testid="grammar-saved">{saved}</span> : null}
+        {saveWhy && !saved ? (
+          <span className="muted" data-testid="grammar-save-why">
+            {saveWhy}
+          </span>
+        ) : null}
       </div>
       <ErrorMessage error={error} context="The grammar" />
       <section className="card" aria-labelledby="recognise-heading">
@@ -204,13 +226,18 @@ export function GrammarPage({ projectId }: { projectId: string }) {
           the Earley chart) over them and saves the result as the next version.
         </p>
         <div className="buttons">
-          <button type="button" data-testid="recognise-start" disabled={!selected || dirty || recognition.running} onClick={() => void start('recognise-actions', recognition.follow)}>
+          <button type="button" data-testid="recognise-start" disabled={runWhy !== null || recognition.running} title={runWhy ?? undefined} onClick={() => void start('recognise-actions', recognition.follow)}>
             Recognise all demonstrations
           </button>
-          <button type="button" data-testid="estimate-start" disabled={!selected || dirty || estimation.running} onClick={() => void start('estimate-scfg', estimation.follow)}>
+          <button type="button" data-testid="estimate-start" disabled={runWhy !== null || estimation.running} title={runWhy ?? undefined} onClick={() => void start('estimate-scfg', estimation.follow)}>
             Re-estimate probabilities (EM)
           </button>
         </div>
+        {runWhy ? (
+          <p className="notice" role="status" data-testid="grammar-run-why">
+            {runWhy}
+          </p>
+        ) : null}
         {recognition.job ? <JobProgress job={recognition.job} testId="recognise-status" label="Recognition progress" /> : null}
         {estimation.job ? <JobProgress job={estimation.job} testId="estimate-status" label="Re-estimation progress" /> : null}
       </section>

@@ -103,8 +103,13 @@ export function GrammarTextArea({ id, label, value, onChange, diagnostics, onSav
     if (!a) return;
     const before = lines.slice(0, Math.max(0, d.line - 1)).reduce((n, l) => n + l.length + 1, 0);
     const at = Math.min(value.length, before + offsetOf(lines[d.line - 1] ?? '', d.column));
-    a.focus();
+    a.focus({ preventScroll: true });
     a.setSelectionRange(at, at);
+    // The caret's line a third of the way down the box, and the box in view:
+    // a browser does not scroll to a caret set from code.
+    const lineHeight = Number.parseFloat(getComputedStyle(a).lineHeight) || 20;
+    a.scrollTop = Math.max(0, (d.line - 1) * lineHeight - a.clientHeight / 3);
+    a.scrollIntoView({ block: 'nearest' });
     syncScroll();
   };
 
