@@ -11,7 +11,10 @@ import type { AogGraph as Graph } from './model';
 import { GRAPH_STYLE } from './style';
 
 export interface AogGraphHandle {
+  /** The whole graph in view, unless its labels would be drawn smaller than 10 px: then the top of it at that size. */
   fit: () => void;
+  /** Zooms about the view's centre by `factor` (> 1: in). */
+  zoomBy: (factor: number) => void;
   /** Zooms to the given nodes (those drawn). */
   fitTo: (ids: readonly number[]) => void;
   png: () => Blob | null;
@@ -31,13 +34,34 @@ interface Props {
   label?: string;
 }
 
+/** The node labels' font size in the stylesheet, and the smallest it may be drawn at by Fit. */
+const LABEL_FONT_PX = 11;
+const MIN_LABEL_PX = 10;
+const READABLE_ZOOM = MIN_LABEL_PX / LABEL_FONT_PX;
+
+/**
+ * Fits the graph, or, where that would make labels unreadable, draws it at
+ * the smallest readable size with the root at the top centre (the teacher
+ * pans or zooms out from there).
+ */
+function readableFit(cy: Core): void {
+  cy.fit(undefined, 24);
+  if (cy.zoom() >= READABLE_ZOOM) return;
+  const root = cy.nodes('.root').first();
+  const anchor = root.nonempty() ? root : cy.nodes().first();
+  cy.zoom(READABLE_ZOOM);
+  if (anchor.empty()) return;
+  const p = anchor.position();
+  cy.pan({ x: cy.width() / 2 - p.x * READABLE_ZOOM, y: 24 + anchor.outerHeight() * READABLE_ZOOM - p.y * READABLE_ZOOM });
+}
+
 const LAYOUT = {
   name: 'dagre',
   rankDir: 'TB',
   nodeSep: 24,
   rankSep: 56,
   edgeSep: 8,
-  fit: true,
+  fit: false,
   padding: 24,
   animate: false,
 } as LayoutOptions;
@@ -77,6 +101,12 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
     cy.on('tap', (e) => {
       if (e.target === cy) handlers.current.onSelect(null);
     });
+    // The size labels are drawn at, for the teacher's zoom and for tests.
+    const showScale = () => {
+      el.dataset.zoom = cy.zoom().toFixed(3);
+      el.dataset.labelPx = (LABEL_FONT_PX * cy.zoom()).toFixed(1);
+    };
+    cy.on('zoom', showScale);
     const observer = typeof ResizeObserver === 'undefined' ? null : new ResizeObserver(() => cy.resize());
     observer?.observe(el);
     return () => {
@@ -105,8 +135,8 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
       cy.batch(() => {
         for (const [id, x] of moved) cy.getElementById(nodeElementId(id)).position('x', x);
       });
-      cy.fit(undefined, 24);
     }
+    readableFit(cy);
   }, [elements, graph, hidden]);
 
   useEffect(() => {
@@ -132,7 +162,14 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
   useImperativeHandle(
     ref,
     () => ({
-      fit: () => cyRef.current?.fit(undefined, 24),
+      fit: () => {
+        if (cyRef.current) readableFit(cyRef.current);
+      },
+      zoomBy: (factor) => {
+        const cy = cyRef.current;
+        if (!cy) return;
+        cy.zoom({ level: cy.zoom() * factor, renderedPosition: { x: cy.width() / 2, y: cy.height() / 2 } });
+      },
       fitTo: (ids) => {
         const cy = cyRef.current;
         if (!cy) return;

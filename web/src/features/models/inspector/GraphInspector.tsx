@@ -1,6 +1,7 @@
 // The inspector's graph tab: toolbar (search, fit, collapse/expand, PNG and
 // SVG export), the drawn graph, the selected node's panel and the node list.
-// Keys: "f" fits, "/" focuses the search, Escape clears the selection.
+// Keys: "f" fits, "+" and "-" zoom, "/" focuses the search, Escape clears
+// the selection.
 import { useEffect, useRef } from 'react';
 import { AogGraph, type AogGraphHandle } from './AogGraph';
 import { plural } from '../../../shared/format';
@@ -10,6 +11,9 @@ import type { AogGraph as Graph } from './model';
 import { NodeList } from './NodeList';
 import { NodePanel } from './NodePanel';
 import { useGraphState } from './useGraphState';
+
+/** One zoom step (a button or a key): a quarter larger or smaller. */
+const ZOOM_STEP = 1.25;
 
 interface Props {
   graph: Graph;
@@ -31,6 +35,8 @@ export function GraphInspector({ graph, fileStem }: Props) {
       if (!command) return;
       e.preventDefault();
       if (command === 'fit') graphRef.current?.fit();
+      else if (command === 'zoom-in') graphRef.current?.zoomBy(ZOOM_STEP);
+      else if (command === 'zoom-out') graphRef.current?.zoomBy(1 / ZOOM_STEP);
       else if (command === 'search') searchRef.current?.focus();
       else select(null);
     };
@@ -82,6 +88,12 @@ export function GraphInspector({ graph, fileStem }: Props) {
         </span>
         <button type="button" data-testid="fit" title="Fit the graph (f)" onClick={() => graphRef.current?.fit()}>
           Fit
+        </button>
+        <button type="button" data-testid="zoom-out" aria-label="Zoom out" title="Zoom out (-)" onClick={() => graphRef.current?.zoomBy(1 / ZOOM_STEP)}>
+          −
+        </button>
+        <button type="button" data-testid="zoom-in" aria-label="Zoom in" title="Zoom in (+)" onClick={() => graphRef.current?.zoomBy(ZOOM_STEP)}>
+          +
         </button>
         <button
           type="button"

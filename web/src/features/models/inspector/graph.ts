@@ -81,6 +81,41 @@ export function revealNode(graph: AogGraph, collapsed: ReadonlySet<number>, id: 
   return next;
 }
 
+/** A graph this small reads well whole: nothing is folded by default. */
+export const SMALL_GRAPH_NODES = 25;
+/** The most nodes the first view of a graph shows. */
+export const FIRST_VIEW_NODES = 60;
+
+/**
+ * What the inspector folds when it opens a graph: every node with children
+ * at depth 2 (the root at 0, shortest path), so the first view is the top of
+ * the task; shallower still if that shows more than `maxVisible` nodes. A
+ * graph of at most [`SMALL_GRAPH_NODES`] nodes opens whole.
+ */
+export function defaultCollapsed(graph: AogGraph, maxVisible = FIRST_VIEW_NODES): Set<number> {
+  if (graph.nodes.length <= SMALL_GRAPH_NODES) return new Set();
+  const children = childrenOf(graph);
+  const depth = new Map<number, number>();
+  let frontier = rootsOf(graph);
+  for (const r of frontier) depth.set(r, 0);
+  for (let d = 1; frontier.length; d++) {
+    const next: number[] = [];
+    for (const id of frontier)
+      for (const c of children.get(id) ?? []) {
+        if (depth.has(c)) continue;
+        depth.set(c, d);
+        next.push(c);
+      }
+    frontier = next;
+  }
+  let cut = new Set<number>();
+  for (let level = 2; level >= 0; level--) {
+    cut = new Set([...depth].filter(([id, d]) => d === level && (children.get(id)?.length ?? 0) > 0).map(([id]) => id));
+    if (graph.nodes.length - hiddenNodes(graph, cut).size <= maxVisible) return cut;
+  }
+  return cut;
+}
+
 /** Every node once, depth-first from the roots (children in order), with its depth: the node list's outline. */
 export function outline(graph: AogGraph): { id: number; depth: number }[] {
   const children = childrenOf(graph);

@@ -11,6 +11,13 @@ describe('inspector keys', () => {
     expect(inspectorCommand({ key: 'g', target: null })).toBeNull();
   });
 
+  it('maps + (and =) and - to zoom steps', () => {
+    expect(inspectorCommand({ key: '+', target: null })).toBe('zoom-in');
+    expect(inspectorCommand({ key: '=', target: null })).toBe('zoom-in');
+    expect(inspectorCommand({ key: '-', target: el('DIV') })).toBe('zoom-out');
+    expect(inspectorCommand({ key: '-', target: el('INPUT') })).toBeNull();
+  });
+
   it('ignores keys typed into fields and chords', () => {
     expect(isTextEntry(el('INPUT'))).toBe(true);
     expect(isTextEntry(el('DIV', true))).toBe(true);

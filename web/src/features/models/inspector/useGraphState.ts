@@ -1,8 +1,9 @@
 // The view state of one drawn graph: collapsed nodes, the selection and the
-// search, with what follows from them (hidden nodes, matches). Selecting a
-// node inside a collapsed subtree opens the subtree.
+// search, with what follows from them (hidden nodes, matches). A graph opens
+// folded below depth 2 (`defaultCollapsed`); selecting a node inside a
+// collapsed subtree opens the subtree.
 import { useCallback, useMemo, useState } from 'react';
-import { hiddenNodes, matchNodes, revealNode, toggleCollapsed } from './graph';
+import { defaultCollapsed, hiddenNodes, matchNodes, revealNode, toggleCollapsed } from './graph';
 import type { AogGraph } from './model';
 
 const EMPTY: AogGraph = { nodes: [], edges: [], occurrences: [] };
@@ -23,7 +24,13 @@ export interface GraphState {
 
 export function useGraphState(graph: AogGraph | null): GraphState {
   const g = graph ?? EMPTY;
-  const [collapsed, setCollapsed] = useState<ReadonlySet<number>>(() => new Set());
+  const [collapsed, setCollapsed] = useState<ReadonlySet<number>>(() => (graph ? defaultCollapsed(graph) : new Set()));
+  // A graph that arrives (or changes) opens folded as a new one does.
+  const [foldedFor, setFoldedFor] = useState(graph);
+  if (graph !== foldedFor) {
+    setFoldedFor(graph);
+    setCollapsed(graph ? defaultCollapsed(graph) : new Set());
+  }
   const [selected, setSelected] = useState<number | null>(null);
   const [query, setQuery] = useState('');
   const hidden = useMemo(() => hiddenNodes(g, collapsed), [g, collapsed]);
