@@ -293,3 +293,90 @@ async fn cross_validation_reports_per_fold() {
         .sum();
     assert_eq!(tested, 10);
 }
+
+/// Every node of a parse body's trees, depth first.
+fn parse_nodes(trees: &Value, out: &mut Vec<Value>) {
+    for t in trees.as_array().into_iter().flatten() {
+        out.push(t.clone());
+        parse_nodes(&t["children"], out);
+    }
+}
+
+#[tokio::test]
+async fn the_studio_asks_about_listed_steps_with_the_parse_s_own_confidence() {
+    let s = TestServer::start().await;
+    let pid = s.import_sample().await;
+    let demos = s
+        .get(&format!("/api/v1/projects/{pid}/demonstrations"))
+        .await
+        .json();
+    let ids: Vec<String> = demos["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["id"].as_str().unwrap().to_string())
+        .collect();
+    let learned = s
+        .finish_job(
+            s.post(
+                "/api/v1/jobs",
+                json!({"kind": "learn-aog", "project_id": pid}),
+            )
+            .await
+            .json(),
+        )
+        .await;
+    assert_eq!(learned["status"], "succeeded", "{learned}");
+    let model = learned["model_id"].as_str().unwrap();
+    let mut asked = 0;
+    for (demo, granularity) in ids
+        .iter()
+        .take(3)
+        .zip(["primitive", "intermediate", "task"])
+    {
+        let d = s
+            .post(
+                "/api/v1/dialogues",
+                json!({"demonstration_id": demo, "model_id": model, "granularity": granularity}),
+            )
+            .await;
+        assert_eq!(d.status, 201, "{}", d.text());
+        let mut d = d.json();
+        let id = d["id"].as_str().unwrap().to_string();
+        let states = d["parse"]["states"].as_array().unwrap().len();
+        let mut nodes = Vec::new();
+        parse_nodes(&d["parse"]["trees"], &mut nodes);
+        // One confidence: each step's is the parse's own for its span.
+        for step in d["steps"].as_array().unwrap() {
+            let c = step["confidence"].as_f64().unwrap();
+            assert!(
+                nodes.iter().any(|n| n["state_span"] == step["state_span"]
+                    && (n["confidence"].as_f64().unwrap() - c).abs() < 1e-9),
+                "step {step} has a confidence no parse node of its span has"
+            );
+            assert!(step["label_confidence"].as_f64().unwrap() <= c + 1e-9);
+        }
+        // Every question is about a step of the list shown (at the task
+        // granularity, of the intermediate steps), never the whole demonstration.
+        for _ in 0..12 {
+            let q = &d["question"];
+            if q.is_null() {
+                break;
+            }
+            asked += 1;
+            assert_ne!(
+                q["state_span"],
+                json!([0, states - 1]),
+                "{granularity}: asked about the whole demonstration"
+            );
+            if granularity != "task" {
+                assert!(
+                    q["step"].as_u64().is_some(),
+                    "{granularity}: {q} is not a listed step"
+                );
+            }
+            d = say(&s, &id, "skip").await["dialogue"].clone();
+        }
+    }
+    assert!(asked > 0, "the studio asked something");
+}

@@ -130,9 +130,11 @@ pub fn bias<'a>(
     }
 }
 
-/// One thing the reading says happened. Its `confidence` is the parse's
-/// per-step fit of the span times the label's share of the node's instances
-/// (so an unlabelled node is asked about first); 1 once the teacher confirmed it.
+/// One thing the reading says happened. Its `confidence` is how sure the
+/// studio is of what the step was: the parse's per-step fit of the span
+/// (`fit`, what the parse panel shows) times the label's share of the node's
+/// instances (so an unlabelled node is asked about first); 1 once the
+/// teacher confirmed it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Item {
     pub span: (usize, usize),
@@ -141,6 +143,10 @@ pub struct Item {
     pub node: Option<NodeId>,
     pub frame: Option<VerbFrame>,
     pub confidence: f64,
+    /// How well the parse fits the span, in (0, 1] (1 for a span only the
+    /// teacher named): the same figure the parse itself reports.
+    #[serde(default = "full")]
+    pub fit: f64,
     /// A primitive step: a terminal, an unexplained change, or a span the
     /// teacher said is one step.
     pub primitive: bool,
@@ -192,6 +198,10 @@ impl Granularity {
     }
 }
 
+fn full() -> f64 {
+    1.0
+}
+
 fn collect(g: &AndOrGraph, t: &ParseTree, root: bool, out: &mut Vec<Item>) {
     // An Or-node and the branch it chose over the same span read as one item.
     let mut inner = t;
@@ -220,11 +230,13 @@ fn collect(g: &AndOrGraph, t: &ParseTree, root: bool, out: &mut Vec<Item>) {
             .first()
             .map_or(0.0, |l| l.count as f64 / n.support.max(said).max(1) as f64)
     });
+    let fit = inner.confidence.min(t.confidence);
     out.push(Item {
         span: t.span,
         node,
         frame,
-        confidence: inner.confidence.min(t.confidence) * label_share,
+        confidence: fit * label_share,
+        fit,
         primitive: terminal,
         unknown: inner.node.is_none(),
         root,
@@ -281,6 +293,7 @@ impl Reading {
                         node: None,
                         frame: c.frame.clone(),
                         confidence: 1.0,
+                        fit: 1.0,
                         primitive: c.span.1 == c.span.0 + 1,
                         unknown: false,
                         root: false,
@@ -310,31 +323,57 @@ impl Reading {
                 }
             }
             CorrectionKind::OneStep => {
+                // The parts' labels, before they are hidden: the merged step
+                // is named from them.
+                let named = merged_name(self.visible(), c.span);
                 for it in self.items.iter_mut() {
                     let inside = it.span.0 >= c.span.0 && it.span.1 <= c.span.1;
                     if inside && it.span != c.span {
                         it.hidden = true;
                     }
                 }
-                match at.iter().copied().find(|&k| !self.items[k].root) {
+                let k = match at.iter().copied().find(|&k| !self.items[k].root) {
                     Some(k) => {
                         let it = &mut self.items[k];
                         it.primitive = true;
-                        it.corrected = true;
                         it.expanded = false;
+                        k
                     }
-                    None => self.items.push(Item {
-                        span: c.span,
-                        node: None,
-                        frame: None,
-                        confidence: 1.0,
-                        primitive: true,
-                        unknown: false,
-                        root: false,
-                        corrected: true,
-                        hidden: false,
-                        expanded: false,
-                    }),
+                    None => {
+                        self.items.push(Item {
+                            span: c.span,
+                            node: None,
+                            frame: None,
+                            confidence: 1.0,
+                            fit: 1.0,
+                            primitive: true,
+                            unknown: false,
+                            root: false,
+                            corrected: true,
+                            hidden: false,
+                            expanded: false,
+                        });
+                        self.items.len() - 1
+                    }
+                };
+                let it = &mut self.items[k];
+                match (&it.frame, named) {
+                    // Parts that were all one action: the step is that action.
+                    (_, MergedName::One(f)) => {
+                        it.frame = Some(f);
+                        it.corrected = true;
+                    }
+                    // Else the span's own label, if the parse gave it one.
+                    (Some(_), _) => it.corrected = true,
+                    // Parts that were different actions: the longest one's
+                    // name, to be asked about (the teacher said where the
+                    // step is, not what it was).
+                    (None, MergedName::Several(f)) => {
+                        it.frame = Some(f);
+                        it.corrected = false;
+                        it.confidence = 0.0;
+                    }
+                    (None, MergedName::None) => it.corrected = true,
                 }
             }
         }
@@ -389,6 +428,41 @@ impl Reading {
         }
     }
 
+    /// The studio's next question: the least confident of `steps` (the list
+    /// the teacher sees) not yet answered, skipping spans in `asked`, items at
+    /// or above `threshold`, and any step the parse reads over the whole
+    /// demonstration (the root's span: a question about a step never
+    /// relabels the task; one the teacher made a single step is asked).
+    pub fn next_step_question<'a>(
+        &self,
+        steps: &[&'a Item],
+        asked: &[(usize, usize)],
+        threshold: f64,
+    ) -> Option<&'a Item> {
+        let roots: Vec<(usize, usize)> = self
+            .items
+            .iter()
+            .filter(|i| i.root)
+            .map(|i| i.span)
+            .collect();
+        steps
+            .iter()
+            .copied()
+            .filter(|i| {
+                !i.root
+                    && !(roots.contains(&i.span) && !i.primitive)
+                    && !i.corrected
+                    && !i.expanded
+                    && i.confidence < threshold
+                    && !asked.contains(&i.span)
+            })
+            .min_by(|a, b| {
+                a.confidence
+                    .total_cmp(&b.confidence)
+                    .then(a.span.cmp(&b.span))
+            })
+    }
+
     /// The next question: the least confident item not yet answered (or, with
     /// `order`, the first of those in that order), skipping spans in `asked`
     /// and items at or above `threshold`.
@@ -413,6 +487,38 @@ impl Reading {
                     .then(a.span.cmp(&b.span))
             }),
         }
+    }
+}
+
+/// What the parts of a merged span were called.
+enum MergedName {
+    /// No part had a label.
+    None,
+    /// Every labelled part was this one action.
+    One(VerbFrame),
+    /// Several actions; the one over the most states.
+    Several(VerbFrame),
+}
+
+/// The name a span the teacher merged takes from the labelled items inside
+/// it (the span itself excluded).
+fn merged_name<'a>(items: impl Iterator<Item = &'a Item>, span: (usize, usize)) -> MergedName {
+    let mut parts: Vec<&Item> = items
+        .filter(|i| i.span.0 >= span.0 && i.span.1 <= span.1 && i.span != span && !i.root)
+        .filter(|i| i.frame.is_some())
+        .collect();
+    // The longest first; among equals, the earliest.
+    parts.sort_by_key(|i| (std::cmp::Reverse(i.span.1 - i.span.0), i.span.0));
+    let Some(first) = parts.first().and_then(|i| i.frame.clone()) else {
+        return MergedName::None;
+    };
+    if parts
+        .iter()
+        .all(|i| i.frame.as_ref().is_some_and(|f| same_action(f, &first)))
+    {
+        MergedName::One(first)
+    } else {
+        MergedName::Several(first)
     }
 }
 

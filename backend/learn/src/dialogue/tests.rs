@@ -345,3 +345,85 @@ fn past_tense_and_clock() {
     assert_eq!(narrate::clock(72_500), "1:12");
     assert_eq!(narrate::span_clock((0, 1), &[12_000, 18_000]), "0:12–0:18");
 }
+
+#[test]
+fn a_merge_keeps_a_label_from_its_parts() {
+    let g = two_way_graph();
+    let states = vec![vec![0.0], vec![10.0], vec![30.0]];
+    let (_, reading) = reparse(&g, &states, &config(), &[]);
+    let parts = reading.steps(Granularity::Primitive);
+    assert_eq!(parts.len(), 2);
+    let (a, b) = (
+        parts[0].frame.clone().unwrap(),
+        parts[1].frame.clone().unwrap(),
+    );
+    assert!(
+        !same_action(&a, &b),
+        "the fixture's two steps are different actions"
+    );
+    let merge = Correction::segment(CorrectionKind::OneStep, (0, 2));
+
+    // Two different actions: the merged step is named after one of them and
+    // asked about, not left as "?".
+    let (_, merged) = reparse(&g, &states, &config(), std::slice::from_ref(&merge));
+    let steps = merged.steps(Granularity::Primitive);
+    assert_eq!(steps.len(), 1, "{steps:?}");
+    let named = steps[0]
+        .frame
+        .clone()
+        .expect("the merged step keeps a label");
+    assert!(same_action(&named, &a) || same_action(&named, &b));
+    let q = merged
+        .next_step_question(&steps, &[], 1.1)
+        .expect("it asks which");
+    assert_eq!(q.span, (0, 2));
+
+    // Both parts called the same: the merged step is that, and settled.
+    let same = vec![
+        Correction::action(a.clone(), (0, 1)),
+        Correction::action(a.clone(), (1, 2)),
+        merge,
+    ];
+    let (_, merged) = reparse(&g, &states, &config(), &same);
+    let steps = merged.steps(Granularity::Primitive);
+    assert_eq!(steps.len(), 1);
+    assert_eq!(steps[0].frame.as_ref(), Some(&a));
+    assert!(steps[0].corrected);
+}
+
+#[test]
+fn the_studio_asks_about_listed_steps_never_the_whole_demonstration() {
+    let g = two_way_graph();
+    let states = vec![vec![0.0], vec![10.0], vec![30.0]];
+    let (_, reading) = reparse(&g, &states, &config(), &[]);
+    let whole = reading
+        .items
+        .iter()
+        .find(|i| i.root)
+        .expect("a full parse has a root")
+        .span;
+    for granularity in [
+        Granularity::Primitive,
+        Granularity::Intermediate,
+        Granularity::Task,
+    ] {
+        let steps = reading.steps(granularity);
+        let mut asked = Vec::new();
+        while let Some(q) = reading.next_step_question(&steps, &asked, 1.1) {
+            assert_ne!(
+                q.span, whole,
+                "{granularity:?} asked about the whole demonstration"
+            );
+            assert!(
+                steps.iter().any(|s| s.span == q.span),
+                "{granularity:?} asked about a step not listed"
+            );
+            asked.push(q.span);
+        }
+    }
+    // Each step's fit is the parse's own confidence, the figure the parse panel shows.
+    for s in reading.steps(Granularity::Primitive) {
+        assert!(s.fit > 0.0 && s.fit <= 1.0);
+        assert!(s.confidence <= s.fit);
+    }
+}

@@ -48,7 +48,13 @@ pub struct StepView {
     pub name: Option<String>,
     pub state_span: (usize, usize),
     pub time_span_ms: (i64, i64),
+    /// How well the parse fits the step, in (0, 1]: the confidence the parse
+    /// itself reports for the span (the parse panel shows the same figure).
     pub confidence: f64,
+    /// How sure the studio is of the step's label: `confidence` times the
+    /// label's share of the node's instances (0 without a label), 1 once the
+    /// teacher answered. The studio asks about the lowest first.
+    pub label_confidence: f64,
     pub corrected: bool,
 }
 
@@ -137,9 +143,16 @@ async fn reparse(
     .map_err(|e| ApiError::internal(format!("parsing crashed: {e}")))
 }
 
+/// The least sure of the steps the teacher sees (at the task granularity,
+/// whose one step is the whole demonstration: of the intermediate steps).
 fn next_question(reading: &Reading, state: &State) -> Option<Question> {
+    let granularity = match state.granularity {
+        Granularity::Task => Granularity::Intermediate,
+        g => g,
+    };
+    let steps = reading.steps(granularity);
     reading
-        .next_question(&state.skipped, state.threshold, None)
+        .next_step_question(&steps, &state.skipped, state.threshold)
         .map(Question::of)
 }
 
@@ -160,7 +173,8 @@ fn view(
             name: s.frame.as_ref().map(ToString::to_string),
             state_span: s.span,
             time_span_ms: narrate::span_ms(s.span, &ctx.t_ms),
-            confidence: s.confidence,
+            confidence: s.fit,
+            label_confidence: s.confidence,
             corrected: s.corrected,
         })
         .collect();

@@ -18,8 +18,8 @@ const dialogue: DialogueView = {
   turns: [turn(1, 'studio', 'Was 0:01–0:02 fold the left sleeve?')],
   parse: { partial: false, log_score: -3, states: [0, 1, 2, 3], trees: [fullTree], primitive: [], complex: [] },
   steps: [
-    { index: 1, node: 1, name: 'GRASP', state_span: [0, 1], time_span_ms: [0, 1000], confidence: 0.8, corrected: false },
-    { index: 2, node: null, name: null, state_span: [1, 2], time_span_ms: [1000, 2000], confidence: 0.5, corrected: true },
+    { index: 1, node: 1, name: 'GRASP', state_span: [0, 1], time_span_ms: [0, 1000], confidence: 0.8, label_confidence: 0.8, corrected: false },
+    { index: 2, node: null, name: null, state_span: [1, 2], time_span_ms: [1000, 2000], confidence: 0.5, label_confidence: 1, corrected: true },
   ],
   question: { state_span: [1, 2], time_span_ms: [1000, 2000], label: 'FOLD', step: 2 },
 };

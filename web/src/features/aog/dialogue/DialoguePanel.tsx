@@ -4,6 +4,7 @@
 // Past dialogues can be reopened, and a model learned again from the corrections.
 import { useState, type KeyboardEvent } from 'react';
 import type { Job } from '../../../api/client';
+import { plural } from '../../../shared/format';
 import { ErrorMessage } from '../../../shared/ErrorMessage';
 import { JobProgress } from '../../../shared/JobProgress';
 import { isFinished, useJob } from '../../../shared/hooks/useJob';
@@ -164,7 +165,7 @@ export function DialoguePanel(p: Props) {
               {d ? null : <option value="">choose…</option>}
               {list.map((x) => (
                 <option key={x.id} value={x.id}>
-                  {new Date(x.created_at).toLocaleString()} · {x.status} · {x.turns.length} turns
+                  {new Date(x.created_at).toLocaleString()} · {x.status} · {plural(x.turns.length, 'turn', 'turns')}
                 </option>
               ))}
             </select>

@@ -57,6 +57,9 @@ interface StepsProps {
   onSeek: (startMs: number, endMs: number) => void;
 }
 
+/** Below this, a step's label is marked as one the studio is unsure of. */
+const LABEL_UNSURE = 0.5;
+
 export function Steps({ steps, current, onSeek }: StepsProps) {
   if (steps.length === 0) return <p className="muted">No steps read yet.</p>;
   return (
@@ -79,9 +82,15 @@ export function Steps({ steps, current, onSeek }: StepsProps) {
           >
             {s.index}. {s.name ?? '?'}
           </button>{' '}
-          <span className="muted">
+          <span className="muted" title="How well the parse fits this step (as the parse panel says)">
             {spanText(s.time_span_ms)} · {percentText(s.confidence)}
           </span>
+          {!s.corrected && s.label_confidence < LABEL_UNSURE ? (
+            <span className="label-unsure" data-testid="step-label-unsure" title={`How sure the studio is of the label: ${percentText(s.label_confidence)}`}>
+              {' '}
+              {s.name ? 'label?' : 'unnamed'}
+            </span>
+          ) : null}
           {s.corrected ? (
             <span className="corrected" title="The teacher corrected or confirmed this step" aria-label="corrected">
               {' '}
