@@ -88,6 +88,12 @@ test('learn, inspect, parse, correct in a dialogue, reload, undo', { timeout: 24
       steps,
       { timeout: 20_000 },
     );
+    // The merged step keeps a label (not "?"), and no question is ever about the whole demonstration.
+    const merged = await page.getByTestId('step').first().locator('button').textContent();
+    assert.doesNotMatch(merged, /^1\. \?$/, merged);
+    const [open] = (await apiJson(server, 'GET', `/api/v1/dialogues?demonstration_id=${hid}`)).items;
+    if (open.question) assert.notDeepEqual(open.question.state_span, [0, open.parse.states.length - 1]);
+    assert.ok(open.turns.length >= 5);
 
     // Reload: both corrections are labels with their provenance.
     await page.reload();
