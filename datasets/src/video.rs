@@ -220,6 +220,49 @@ pub struct Probe {
     pub height: Option<u32>,
     pub has_video: bool,
     pub has_audio: bool,
+    /// ffprobe's name of the container (`mov,mp4,m4a,3gp,3g2,mj2`, `matroska,webm`, …).
+    pub container: Option<String>,
+    /// The first video and audio tracks' codecs (`h264`, `vp9`, `hevc`; `aac`, `opus`, …).
+    pub video_codec: Option<String>,
+    pub audio_codec: Option<String>,
+}
+
+/// Containers and codecs every current browser plays in a `<video>` element
+/// (Chromium, Firefox, Safari all take MP4/H.264/AAC; the others all but
+/// Safari's oldest): what the studio can show without converting.
+const BROWSER_CONTAINERS: &[&str] = &[
+    "mp4", "mov", "webm", "matroska", "ogg", "wav", "mp3", "flac",
+];
+const BROWSER_VIDEO: &[&str] = &["h264", "vp8", "vp9", "av1", "theora"];
+const BROWSER_AUDIO: &[&str] = &[
+    "aac",
+    "mp3",
+    "opus",
+    "vorbis",
+    "flac",
+    "pcm_s16le",
+    "pcm_s24le",
+    "pcm_f32le",
+    "pcm_u8",
+];
+
+impl Probe {
+    /// Whether a browser can play the file, as far as its container and
+    /// codecs say; `None` when ffprobe did not name them.
+    pub fn browser_playable(&self) -> Option<bool> {
+        let container = self.container.as_deref()?;
+        let in_list = |list: &[&str], name: &str| list.contains(&name);
+        let container_ok = container.split(',').any(|c| in_list(BROWSER_CONTAINERS, c));
+        let video_ok = self
+            .video_codec
+            .as_deref()
+            .is_none_or(|c| in_list(BROWSER_VIDEO, c));
+        let audio_ok = self
+            .audio_codec
+            .as_deref()
+            .is_none_or(|c| in_list(BROWSER_AUDIO, c));
+        Some(container_ok && video_ok && audio_ok)
+    }
 }
 
 /// `"30000/1001"` → 29.97.
@@ -268,6 +311,15 @@ pub fn probe(ffprobe: &Path, file: &Path) -> std::io::Result<Probe> {
         height: video.and_then(|s| s["height"].as_u64()).map(|h| h as u32),
         has_video: video.is_some(),
         has_audio: streams.iter().any(|s| s["codec_type"] == "audio"),
+        container: v["format"]["format_name"].as_str().map(str::to_string),
+        video_codec: video
+            .and_then(|s| s["codec_name"].as_str())
+            .map(str::to_string),
+        audio_codec: streams
+            .iter()
+            .find(|s| s["codec_type"] == "audio")
+            .and_then(|s| s["codec_name"].as_str())
+            .map(str::to_string),
     })
 }
 
@@ -367,6 +419,42 @@ mod tests {
         assert_eq!(rate("25/1"), Some(25.0));
         assert!((rate("30000/1001").unwrap() - 29.97).abs() < 0.01);
         assert_eq!(rate("0/0"), None);
+    }
+
+    #[test]
+    fn browsers_play_mp4_h264_and_webm_vp9_but_not_hevc_or_avi() {
+        let probe = |container: &str, video: Option<&str>, audio: Option<&str>| Probe {
+            container: Some(container.into()),
+            video_codec: video.map(str::to_string),
+            audio_codec: audio.map(str::to_string),
+            ..Probe::default()
+        };
+        let mp4 = "mov,mp4,m4a,3gp,3g2,mj2";
+        assert_eq!(
+            probe(mp4, Some("h264"), Some("aac")).browser_playable(),
+            Some(true)
+        );
+        assert_eq!(
+            probe("matroska,webm", Some("vp9"), Some("opus")).browser_playable(),
+            Some(true)
+        );
+        assert_eq!(
+            probe(mp4, Some("hevc"), Some("aac")).browser_playable(),
+            Some(false)
+        );
+        assert_eq!(
+            probe("avi", Some("mpeg4"), Some("mp3")).browser_playable(),
+            Some(false)
+        );
+        assert_eq!(
+            probe(mp4, Some("h264"), Some("ac3")).browser_playable(),
+            Some(false)
+        );
+        assert_eq!(
+            probe("wav", None, Some("pcm_s16le")).browser_playable(),
+            Some(true)
+        );
+        assert_eq!(Probe::default().browser_playable(), None);
     }
 
     #[test]

@@ -53,6 +53,15 @@ pub struct MediaProbe {
     pub height: Option<u32>,
     pub has_video: bool,
     pub has_audio: bool,
+    /// Whether a browser can play it, by its container and codecs (null:
+    /// probed before the studio recorded them, or ffprobe did not say).
+    #[serde(default)]
+    pub browser_playable: Option<bool>,
+    /// The first video and audio tracks' codecs, as ffprobe names them.
+    #[serde(default)]
+    pub video_codec: Option<String>,
+    #[serde(default)]
+    pub audio_codec: Option<String>,
 }
 
 /// A media file of a demonstration, stored once by content hash.

@@ -135,14 +135,7 @@ pub struct Report {
 
 fn media_file(store: &Store, media: &Option<Media>) -> anyhow::Result<Option<MediaFile>> {
     let Some(m) = media else { return Ok(None) };
-    let probe = m.probe.clone().unwrap_or(MediaProbe {
-        duration_ms: None,
-        fps: None,
-        width: None,
-        height: None,
-        has_video: false,
-        has_audio: false,
-    });
+    let probe = m.probe.clone().unwrap_or_default();
     Ok(Some(MediaFile {
         path: store.blobs().path(&m.sha256)?,
         media_type: m.media_type.clone(),

@@ -41,12 +41,15 @@ pub async fn store_probe(store: &Store, sha256: &str, probe: &MediaProbe) {
 
 fn stored_probe(p: video::Probe) -> MediaProbe {
     MediaProbe {
+        browser_playable: p.browser_playable(),
         duration_ms: p.duration_ms,
         fps: p.fps,
         width: p.width,
         height: p.height,
         has_video: p.has_video,
         has_audio: p.has_audio,
+        video_codec: p.video_codec,
+        audio_codec: p.audio_codec,
     }
 }
 

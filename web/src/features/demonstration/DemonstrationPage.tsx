@@ -198,6 +198,13 @@ export function DemonstrationPage({ demonstrationId }: { demonstrationId: string
             style={{ ['--video-height' as string]: `${String(videoHeight)}px` }}
           >
             <div className="demo-stage">
+              {demo.video?.probe?.browser_playable === false ? (
+                <p className="notice" role="status" data-testid="video-unplayable">
+                  Browsers cannot play this video ({[demo.video.probe.video_codec, demo.video.probe.audio_codec].filter(Boolean).join(', ')}). The
+                  studio keeps it, and exports and recordings use it; to watch it here, convert it (for example{' '}
+                  <code>ffmpeg -i in -c:v libx264 -c:a aac out.mp4</code>) and upload that.
+                </p>
+              ) : null}
               {demo.video ? (
                 <>
                   <VideoPlayer

@@ -94,7 +94,12 @@ export function VideoPlayer({ src, ref, onTimeChange, onElement }: Props) {
         onSeeked={report}
         onError={() => {
           const code = video.current?.error?.code;
-          setError(`the video could not be loaded${code ? ` (media error ${code})` : ''}`);
+          // 4: MEDIA_ERR_SRC_NOT_SUPPORTED, a format or codec this browser does not play.
+          setError(
+            code === 4
+              ? 'this browser cannot play the video (its format or codec); convert it to MP4 (H.264) or WebM (VP9) and upload that'
+              : `the video could not be loaded${code ? ` (media error ${code})` : ''}`,
+          );
         }}
       />
       <div className="player-bar">
