@@ -449,8 +449,11 @@ impl Reading {
             .iter()
             .copied()
             .filter(|i| {
+                // The parse's reading of the whole demonstration, not a step
+                // the teacher made of it.
+                let whole = roots.contains(&i.span) && !i.primitive;
                 !i.root
-                    && !(roots.contains(&i.span) && !i.primitive)
+                    && !whole
                     && !i.corrected
                     && !i.expanded
                     && i.confidence < threshold
