@@ -115,3 +115,25 @@ test('the models page lists every kind of model, with the λ each AoG was learne
     }
   }),
 );
+
+test('a change made without a name says it was saved as anonymous, until a name is typed', { timeout: 120_000 }, () =>
+  studio.run(async ({ server, browser }) => {
+    const page = await browser.ctx.newPage();
+    try {
+      await page.goto(server.baseUrl);
+      await page.getByTestId('project-item').first().waitFor();
+      assert.equal(await page.getByTestId('anonymous-note').count(), 0, 'nothing said before a change');
+      await page.locator('#project-name').fill('made anonymously');
+      await page.getByTestId('project-form').locator('button[type="submit"]').click();
+      await page.getByTestId('anonymous-note').waitFor();
+      await page.getByTestId('teacher-name').fill('Ada');
+      await page.getByTestId('anonymous-note').waitFor({ state: 'detached' });
+      await page.locator('#project-name').fill('made by Ada');
+      await page.getByTestId('project-form').locator('button[type="submit"]').click();
+      await page.getByTestId('project-item').filter({ hasText: 'made by Ada' }).waitFor();
+      assert.equal(await page.getByTestId('anonymous-note').count(), 0, 'a named change says nothing');
+    } finally {
+      await page.close();
+    }
+  }),
+);

@@ -240,6 +240,8 @@ export class ApiClient {
   actor: string | null;
   /** Told of every 401, so the app can ask the teacher to sign in again. */
   onUnauthorized: (() => void) | null = null;
+  /** Told when a change went through without a name (the history records "anonymous"). */
+  onAnonymousEdit: (() => void) | null = null;
 
   constructor(options: ClientOptions = {}) {
     this.baseUrl = options.baseUrl ?? '';
@@ -275,6 +277,7 @@ export class ApiClient {
     const text = await response.text();
     if (response.status === 401 && r !== routes.login && r !== routes.me) this.onUnauthorized?.();
     if (!response.ok) throw errorFromText(response.status, response.statusText, text);
+    if (r.method !== 'get' && !this.actor && r !== routes.login && r !== routes.logout) this.onAnonymousEdit?.();
     return text;
   }
 
