@@ -137,3 +137,24 @@ test('a change made without a name says it was saved as anonymous, until a name 
     }
   }),
 );
+
+test('a first visit gets a short tour of the sample, put away for good with "Got it"', { timeout: 60_000 }, () =>
+  studio.run(async ({ server, browser }) => {
+    const page = await browser.ctx.newPage();
+    try {
+      await page.goto(server.baseUrl);
+      const tour = page.getByTestId('tour');
+      await tour.waitFor();
+      assert.match(await tour.textContent(), /Sample: T-shirt folding/);
+      await tour.getByRole('link', { name: 'models page' }).click();
+      await page.getByTestId('models-title').waitFor();
+      await page.goto(server.baseUrl);
+      await page.getByTestId('tour-done').click();
+      await page.reload();
+      await page.getByTestId('project-item').first().waitFor();
+      assert.equal(await page.getByTestId('tour').count(), 0);
+    } finally {
+      await page.close();
+    }
+  }),
+);

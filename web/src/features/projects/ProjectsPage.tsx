@@ -6,6 +6,7 @@ import { ErrorMessage } from '../../shared/ErrorMessage';
 import { LoadMore } from '../../shared/LoadMore';
 import { ProjectForm } from './ProjectForm';
 import { ProjectList } from './ProjectList';
+import { Tour } from './Tour';
 import { usePaged } from '../../shared/hooks/usePaged';
 import { SearchBox } from '../../shared/SearchBox';
 
@@ -16,6 +17,7 @@ export function ProjectsPage() {
   return (
     <div className="page">
       <h1>Projects</h1>
+      {items && !q ? <Tour projects={items} /> : null}
       <SearchBox label="Search" placeholder="a project's name" onSearch={setQ} testId="project-search" />
       <ErrorMessage error={error} context="Loading the projects" />
       {items === null ? (
