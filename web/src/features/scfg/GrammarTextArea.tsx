@@ -109,7 +109,8 @@ export function GrammarTextArea({ id, label, value, onChange, diagnostics, onSav
     // a browser does not scroll to a caret set from code.
     const lineHeight = Number.parseFloat(getComputedStyle(a).lineHeight) || 20;
     a.scrollTop = Math.max(0, (d.line - 1) * lineHeight - a.clientHeight / 3);
-    a.scrollIntoView({ block: 'nearest' });
+    // (jsdom has no scrollIntoView.)
+    if ('scrollIntoView' in a) a.scrollIntoView({ block: 'nearest' });
     syncScroll();
   };
 
