@@ -121,7 +121,8 @@ async fn bad_export_requests_say_what_is_wrong() {
             "/api/v1/demonstrations/{did}/export?format=vtt&tier=nope"
         ))
         .await;
-    assert_eq!(r.status, 400, "{}", r.text());
+    // A tier the demonstration does not have is not there: 404.
+    assert_eq!(r.status, 404, "{}", r.text());
     assert!(
         r.json()["detail"]
             .as_str()

@@ -240,6 +240,26 @@ async fn demonstration_file(
         ))
         .with_field("format"));
     }
+    // A subtitle file of a tier the demonstration does not have names
+    // something that is not there: 404, as for an unknown id.
+    if let (Format::Vtt | Format::Srt, Some(tier)) = (format, &options.tier) {
+        let one = taskstudio_storage::PageRequest {
+            cursor: None,
+            limit: Some(1),
+        };
+        if app
+            .store
+            .labels(id, Some(tier.as_str()), &one)
+            .await?
+            .items
+            .is_empty()
+        {
+            return Err(ApiError::not_found(format!(
+                "demonstration {:?} has no label tier {tier:?}",
+                demo.name
+            )));
+        }
+    }
     let scratch = tempfile::tempdir().map_err(internal("no scratch folder"))?;
     let name = format!("{}.{}", slug(&demo.name), format.extension());
     let file = scratch.path().join(&name);
