@@ -33,8 +33,8 @@ export function Tour({ projects }: { projects: Project[] }) {
       <h2 id="tour-heading">A first look, with the sample</h2>
       <ol>
         <li>
-          Open <Link to={at}>{sample.name}</Link> and one of its demonstrations: the video, what the teacher said, and the
-          timeline that aligns them.
+          <Link to={at}>Open the sample</Link> (“{sample.name}”) and one of its demonstrations: the video, what the teacher
+          said, and the timeline that aligns them.
         </li>
         <li>
           On its <Link to={`${at}/models`}>models page</Link>, learn an And-Or graph from the demonstrations, then open it to
