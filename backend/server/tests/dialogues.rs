@@ -20,10 +20,8 @@ async fn say(s: &TestServer, dialogue: &str, text: &str) -> Value {
     r.json()
 }
 
-#[tokio::test]
-async fn learn_parse_correct_in_a_dialogue_and_undo() {
-    let s = TestServer::start().await;
-    let pid = s.import_sample().await;
+/// The project's demonstration ids, sorted.
+async fn demonstration_ids(s: &TestServer, pid: &str) -> Vec<String> {
     let demos = s
         .get(&format!("/api/v1/projects/{pid}/demonstrations"))
         .await
@@ -35,6 +33,14 @@ async fn learn_parse_correct_in_a_dialogue_and_undo() {
         .map(|d| d["id"].as_str().unwrap().to_string())
         .collect();
     ids.sort();
+    ids
+}
+
+#[tokio::test]
+async fn learn_parse_correct_in_a_dialogue_and_undo() {
+    let s = TestServer::start().await;
+    let pid = s.import_sample().await;
+    let ids = demonstration_ids(&s, &pid).await;
     let (train, held) = (ids[..8].to_vec(), ids[9].clone());
 
     let learned = s.finish_job(
@@ -306,16 +312,7 @@ fn parse_nodes(trees: &Value, out: &mut Vec<Value>) {
 async fn the_studio_asks_about_listed_steps_with_the_parse_s_own_confidence() {
     let s = TestServer::start().await;
     let pid = s.import_sample().await;
-    let demos = s
-        .get(&format!("/api/v1/projects/{pid}/demonstrations"))
-        .await
-        .json();
-    let ids: Vec<String> = demos["items"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|d| d["id"].as_str().unwrap().to_string())
-        .collect();
+    let ids = demonstration_ids(&s, &pid).await;
     let learned = s
         .finish_job(
             s.post(
