@@ -341,3 +341,53 @@ async fn a_grammar_model_reads_as_documented_and_has_no_diff() {
     assert_eq!(r.status, 409, "{}", r.text());
     assert!(r.text().contains("only And-Or graphs"), "{}", r.text());
 }
+
+#[tokio::test]
+async fn a_grammar_model_is_drawn_as_an_and_or_graph_and_exports_its_text() {
+    let s = TestServer::start().await;
+    let (project, _) = s.project_with_demonstration().await;
+    let model = save_grammar(&s, &project, GRAMMAR).await;
+    let id = model["id"].as_str().unwrap();
+    let v = s.get(&format!("/api/v1/models/{id}")).await.json();
+    let nodes = v["nodes"].as_array().expect("an action grammar has nodes");
+    let node = |label: &str| {
+        nodes
+            .iter()
+            .find(|n| n["label"] == label)
+            .unwrap_or_else(|| panic!("no node {label} in {v}"))
+    };
+    // BEGIN chooses between DROP and PLACE, each an ordered sequence.
+    let begin = node("BEGIN");
+    assert_eq!(
+        (begin["kind"].as_str(), begin["root"].as_bool()),
+        (Some("or"), Some(true))
+    );
+    assert_eq!(node("DROP")["kind"], "and");
+    assert_eq!(node("aobj")["kind"], "terminal");
+    let edges = v["edges"].as_array().unwrap();
+    let branches: Vec<f64> = edges
+        .iter()
+        .filter(|e| e["from"] == begin["id"])
+        .map(|e| e["probability"].as_f64().unwrap())
+        .collect();
+    assert_eq!(branches, [0.5, 0.5]);
+
+    let text = s
+        .get(&format!("/api/v1/models/{id}/export?format=scfg"))
+        .await;
+    assert_eq!(text.status, 200);
+    assert_eq!(text.text(), GRAMMAR);
+    let pcfg = s
+        .get(&format!("/api/v1/models/{id}/export?format=pcfg"))
+        .await;
+    assert_eq!(pcfg.status, 200);
+    assert!(
+        pcfg.text().contains("BEGIN -> DROP [0.5]"),
+        "{}",
+        pcfg.text()
+    );
+    let dot = s
+        .get(&format!("/api/v1/models/{id}/export?format=dot"))
+        .await;
+    assert_eq!(dot.status, 400, "{}", dot.text());
+}

@@ -13,6 +13,7 @@
 use utoipa::openapi::{RefOr, Schema};
 
 pub mod aog;
+pub mod grammar_graph;
 pub mod scfg;
 pub mod taog;
 
@@ -82,6 +83,10 @@ pub enum ParseBody {
 
 /// Every method's model kinds (see `routes::models`). A new method that
 /// stores models adds its line.
-pub(crate) fn model_kinds() -> [&'static crate::routes::models::ModelKind; 2] {
-    [&aog::model::MODEL_KIND, &taog::model::MODEL_KIND]
+pub(crate) fn model_kinds() -> [&'static crate::routes::models::ModelKind; 3] {
+    [
+        &aog::model::MODEL_KIND,
+        &scfg::model::MODEL_KIND,
+        &taog::model::MODEL_KIND,
+    ]
 }

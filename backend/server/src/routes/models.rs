@@ -70,7 +70,7 @@ pub struct GraphView {
     pub edges: Vec<GraphEdge>,
 }
 
-/// A model with its body, and for an AoG the graph view.
+/// A model with its body, and for a kind its method draws, the graph view.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct ModelView {
     #[serde(flatten)]
@@ -127,7 +127,7 @@ async fn list_models(
     ))
 }
 
-/// One model: its config, training data, metrics and body; an AoG or a T-AOG also as `nodes` and `edges`.
+/// One model: its config, training data, metrics and body; an AoG, an action grammar or a T-AOG also as `nodes` and `edges`.
 #[utoipa::path(get, path = "/models/{id}", tag = "models", params(("id" = String, Path)),
     responses((status = 200, body = ModelView), (status = 404, body = Problem)))]
 async fn get_model(
@@ -180,12 +180,12 @@ async fn delete_model(
 #[into_params(parameter_in = Query)]
 struct ExportQuery {
     /// `json` (the model's body), `pcfg` (NLTK's text format) or `dot`
-    /// (Graphviz); for a T-AOG `json`, `pcfg` or `scfg`.
+    /// (Graphviz); for an action grammar or a T-AOG `json`, `pcfg` or `scfg`.
     #[param(pattern = "^(json|pcfg|dot|scfg)$")]
     format: String,
 }
 
-/// A model exported as AoG JSON, PCFG text or DOT.
+/// A model exported as JSON, PCFG text, DOT (an AoG) or SCFG text (a grammar).
 #[utoipa::path(get, path = "/models/{id}/export", tag = "models",
     params(("id" = String, Path), ExportQuery),
     responses((status = 200, description = "The model in that format", content(
@@ -198,8 +198,8 @@ async fn export_model(
     ApiQuery(q): ApiQuery<ExportQuery>,
 ) -> ApiResult<Response> {
     let model = app.store.model(&id).await?;
-    // A kind without formats of its own (an action grammar) exports as an
-    // AoG does: `json` is its body, and `pcfg`/`dot` say it is no AoG.
+    // A kind no method registered exports as an AoG does: `json` is its
+    // body, and `pcfg`/`dot` say it is no AoG.
     let export = kind_of(&model).map_or(
         crate::methods::aog::model::export as fn(&Model, &str) -> ApiResult<ModelExport>,
         |k| k.export,

@@ -16,6 +16,7 @@ import { modelApi } from './inspector/modelApi';
 import { NodePanel } from './inspector/NodePanel';
 import { useGraphState, type GraphState } from './inspector/useGraphState';
 import { useModel } from './inspector/useModel';
+import { ViewButtons } from './inspector/ViewButtons';
 import './models.css';
 
 interface SideProps {
@@ -33,9 +34,9 @@ function CompareSide({ title, graph, marks, state, handle, testId }: SideProps) 
     <section className="compare-side" aria-label={title}>
       <div className="section-head">
         <h2>{title}</h2>
-        <button type="button" onClick={() => handle.current?.fit()}>
-          Fit
-        </button>
+        <div className="buttons">
+          <ViewButtons graph={handle} testIdPrefix={`${testId}-`} name={title} />
+        </div>
       </div>
       <AogGraph
         ref={handle}

@@ -189,6 +189,11 @@ export function GrammarPage({ projectId }: { projectId: string }) {
         <Link to={`/projects/${encodeURIComponent(projectId)}/confusion${selected ? `?model=${encodeURIComponent(selected)}` : ''}`} data-testid="confusion-link">
           Confusion matrix
         </Link>
+        {selected ? (
+          <Link to={`/models/${encodeURIComponent(selected)}`} data-testid="grammar-graph-link">
+            Draw as an And-Or graph
+          </Link>
+        ) : null}
       </div>
       <GrammarTextArea label="Grammar" value={text} onChange={setText} diagnostics={check?.diagnostics ?? []} onSave={() => void save()} />
       <div className="buttons">

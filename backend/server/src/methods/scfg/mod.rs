@@ -12,6 +12,7 @@
 
 pub mod grammar;
 pub(crate) mod jobs;
+pub mod model;
 pub(crate) mod routes;
 pub mod studio;
 

@@ -2,7 +2,8 @@
 //! an And-Or graph, and its text formats (JSON body, NLTK's PCFG, SCFG text).
 
 use crate::http::error::{ApiError, ApiResult};
-use crate::methods::taog::studio::{TAOG_KIND, grammar_graph, taog_corpus, taog_grammar};
+use crate::methods::grammar_graph::grammar_graph;
+use crate::methods::taog::studio::{TAOG_KIND, taog_corpus, taog_grammar};
 use crate::routes::models::{ModelExport, ModelKind};
 use taskstudio_storage::Model;
 

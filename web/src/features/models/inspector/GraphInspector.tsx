@@ -11,9 +11,7 @@ import type { AogGraph as Graph } from './model';
 import { NodeList } from './NodeList';
 import { NodePanel } from './NodePanel';
 import { useGraphState } from './useGraphState';
-
-/** One zoom step (a button or a key): a quarter larger or smaller. */
-const ZOOM_STEP = 1.25;
+import { ViewButtons, ZOOM_STEP } from './ViewButtons';
 
 interface Props {
   graph: Graph;
@@ -86,15 +84,7 @@ export function GraphInspector({ graph, fileStem }: Props) {
         <span className="muted" data-testid="search-count" aria-live="polite">
           {query.trim() ? plural(matches.length, 'match', 'matches') : ''}
         </span>
-        <button type="button" data-testid="fit" title="Fit the graph (f)" onClick={() => graphRef.current?.fit()}>
-          Fit
-        </button>
-        <button type="button" data-testid="zoom-out" aria-label="Zoom out" title="Zoom out (-)" onClick={() => graphRef.current?.zoomBy(1 / ZOOM_STEP)}>
-          −
-        </button>
-        <button type="button" data-testid="zoom-in" aria-label="Zoom in" title="Zoom in (+)" onClick={() => graphRef.current?.zoomBy(ZOOM_STEP)}>
-          +
-        </button>
+        <ViewButtons graph={graphRef} />
         <button
           type="button"
           data-testid="toggle-collapse"
