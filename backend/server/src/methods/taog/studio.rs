@@ -388,7 +388,6 @@ pub fn jaog_to_scfg(text: &str, names: &HashMap<String, String>) -> Result<Scfg,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use taskstudio_learn::grammar::{ScfgOptions, parse_scfg};
 
     #[test]
     fn the_hand_has_four_bones_per_finger_and_sensors_on_two() {
