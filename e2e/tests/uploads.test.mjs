@@ -13,28 +13,34 @@ import { useStudio } from '../lib/studio.mjs';
 
 const studio = useStudio();
 
-test('a text file named .webm is refused at upload, with a message', { timeout: 120_000 }, () =>
-  studio.run(async ({ server, browser }) => {
-    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'uploads-'));
-    const fake = path.join(dir, 'notes.webm');
-    fs.writeFileSync(fake, 'these are my notes, not a video\n'.repeat(50));
-    const project = await apiJson(server, 'POST', '/api/v1/projects', { name: 'uploads' });
-    const page = await browser.ctx.newPage();
-    try {
-      await page.goto(`${server.baseUrl}/projects/${encodeURIComponent(project.id)}`);
-      await page.locator('#demo-name').fill('not a video');
-      await page.locator('#demo-video').setInputFiles(fake);
-      await page.getByTestId('upload-submit').click();
-      const error = page.getByTestId('upload-error');
-      await error.waitFor();
-      assert.match(await error.textContent(), /ffprobe cannot read|no video stream|not/i);
-      const demos = await apiJson(server, 'GET', `/api/v1/projects/${encodeURIComponent(project.id)}/demonstrations`);
-      assert.ok(demos.items.every((d) => !d.video), 'nothing was stored as its video');
-    } finally {
-      await page.close();
-    }
-  }),
-);
+for (const size of [
+  { width: 1280, height: 720 },
+  { width: 768, height: 1024 },
+]) {
+  test(`at ${String(size.width)}×${String(size.height)} a text file named .webm is refused at upload, with a message`, { timeout: 120_000 }, () =>
+    studio.run(async ({ server, browser }) => {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'uploads-'));
+      const fake = path.join(dir, 'notes.webm');
+      fs.writeFileSync(fake, 'these are my notes, not a video\n'.repeat(50));
+      const project = await apiJson(server, 'POST', '/api/v1/projects', { name: `uploads at ${String(size.width)}` });
+      const page = await browser.ctx.newPage();
+      await page.setViewportSize(size);
+      try {
+        await page.goto(`${server.baseUrl}/projects/${encodeURIComponent(project.id)}`);
+        await page.locator('#demo-name').fill('not a video');
+        await page.locator('#demo-video').setInputFiles(fake);
+        await page.getByTestId('upload-submit').click();
+        const error = page.getByTestId('upload-error');
+        await error.waitFor();
+        assert.match(await error.textContent(), /ffprobe cannot read|no video stream|not/i);
+        const demos = await apiJson(server, 'GET', `/api/v1/projects/${encodeURIComponent(project.id)}/demonstrations`);
+        assert.ok(demos.items.every((d) => !d.video), 'nothing was stored as its video');
+      } finally {
+        await page.close();
+      }
+    }),
+  );
+}
 
 test('a video browsers cannot play is kept, and the page says so', { timeout: 120_000 }, () =>
   studio.run(async ({ server, browser }) => {
