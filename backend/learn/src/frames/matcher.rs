@@ -5,8 +5,8 @@
 
 use super::grammar::{Ref, error};
 use super::{
-    Element, Frame, FrameGrammar, FrameParse, GrammarError, MAX_MATCH_WORK, MAX_NET_DEPTH,
-    MAX_UTTERANCE_WORDS, Net, Sequence,
+    Element, FILLER_NET, Frame, FrameGrammar, FrameParse, GrammarError, MAX_MATCH_WORK,
+    MAX_NET_DEPTH, MAX_UTTERANCE_WORDS, Net, Sequence,
 };
 use crate::{FrameArg, VerbFrame};
 use std::collections::HashMap;
@@ -184,6 +184,41 @@ impl<'a> Matcher<'a> {
             .max_by_key(|(e, _)| *e)
     }
 
+    /// Whether a cover may stand: it has the frame's verb, or the frame has
+    /// no verb phrase, or every word it skips is in a phrase of the
+    /// grammar's `[Filler]` net (so "pick up the shirt" is no verbless FOLD,
+    /// while "and then the right sleeve to the middle" is).
+    fn verb_or_only_fillers(&mut self, frame: &'a Frame, pieces: &[Piece]) -> bool {
+        if frame.verbs.is_empty() || pieces.iter().any(|p| p.2.is_none()) {
+            return true;
+        }
+        let mut from = 0;
+        for &(start, end, _, _) in pieces {
+            if !self.only_fillers(from, start) {
+                return false;
+            }
+            from = end;
+        }
+        self.only_fillers(from, self.words.len())
+    }
+
+    /// Whether words `from..to` are a run of `[Filler]` phrases (an empty run is).
+    fn only_fillers(&mut self, from: usize, to: usize) -> bool {
+        let mut reached = vec![false; to - from + 1];
+        reached[0] = true;
+        for i in from..to {
+            if !reached[i - from] {
+                continue;
+            }
+            for (end, _) in self.net(FILLER_NET, i) {
+                if end <= to {
+                    reached[end - from] = true;
+                }
+            }
+        }
+        reached[to - from]
+    }
+
     /// The best cover of the words by this frame: `(covered, slot fills,
     /// pieces)`, pieces in utterance order; `None` when nothing matched.
     fn frame(&mut self, frame: &'a Frame) -> Option<(usize, usize, Vec<Piece>)> {
@@ -264,6 +299,7 @@ pub(super) fn parse_utterance(grammar: &FrameGrammar, text: &str) -> Option<Fram
     let mut best: Option<(usize, usize, &Frame, Vec<_>)> = None;
     for frame in grammar.frames() {
         if let Some((covered, fills, pieces)) = m.frame(frame)
+            && m.verb_or_only_fillers(frame, &pieces)
             && best
                 .as_ref()
                 .is_none_or(|b| better((covered, fills, ()), (b.0, b.1, ())))

@@ -66,6 +66,10 @@ use crate::VerbFrame;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+/// The net whose phrases a frame matched without its verb may skip (any
+/// other skipped word leaves such an utterance unparsed).
+pub const FILLER_NET: &str = "Filler";
+
 /// The most slots one frame may have (the matcher tracks used slots as bits).
 pub const MAX_SLOTS: usize = 12;
 
@@ -192,7 +196,8 @@ impl FrameGrammar {
     /// Robust parse of an utterance: the frame covering the most words (ties:
     /// fewer slot fills, then grammar order), each slot filled at most once by
     /// its longest match, fillers skipped. `None` when no verb phrase and no
-    /// slot matched anything, or the utterance has more than
+    /// slot matched anything, or only slots matched and a skipped word is no
+    /// `[Filler]` phrase, or the utterance has more than
     /// [`MAX_UTTERANCE_WORDS`] words, or matching it would take more than
     /// [`MAX_MATCH_WORK`] steps: the utterance is unparsed.
     pub fn parse_utterance(&self, text: &str) -> Option<FrameParse> {

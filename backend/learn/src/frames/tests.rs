@@ -412,3 +412,24 @@ fn matching_stops_when_its_work_is_spent() {
     // Within the budget the same grammar matches.
     assert!(g.parse_utterance("a a a").is_some());
 }
+
+#[test]
+fn a_frame_without_its_verb_skips_only_fillers() {
+    let g = default_cloth_grammar();
+    // "pick" is no filler: no verbless FOLD out of "up" and "the shirt".
+    assert_eq!(g.parse_utterance("pick up the shirt"), None);
+    assert_eq!(g.parse_utterance("grab the right sleeve"), None);
+    expect_frames(
+        &g,
+        "and then the right sleeve to the middle => FOLD [PART: right sleeve] [POSITION: middle]",
+    );
+    // With its verb, a frame still skips any word.
+    expect_frames(
+        &g,
+        "carefully fold the right sleeve => FOLD [PART: right sleeve]",
+    );
+    // A grammar without a [Filler] net takes a verbless frame only whole.
+    let small = small();
+    assert_eq!(small.parse_utterance("okay the right sleeve"), None);
+    expect_frames(&small, "the right sleeve => FOLD [PART: right sleeve]");
+}
