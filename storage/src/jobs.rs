@@ -57,6 +57,10 @@ pub struct Job {
     pub created_at: DateTime<Utc>,
     pub started_at: Option<DateTime<Utc>>,
     pub finished_at: Option<DateTime<Utc>>,
+    /// While queued: how many queued jobs run before it (0: it is next);
+    /// null once it has started.
+    #[schema(required, minimum = 0)]
+    pub queue_position: Option<u32>,
 }
 
 /// How many times a job that was running when the server stopped goes back
@@ -133,6 +137,7 @@ impl From<JobRow> for Job {
             created_at: r.created_at,
             started_at: r.started_at,
             finished_at: r.finished_at,
+            queue_position: None,
         }
     }
 }
@@ -218,7 +223,42 @@ impl Store {
         .bind(log_line("queued"))
         .fetch_one(&self.write)
         .await?;
-        Ok(Job::from(row))
+        self.placed(Job::from(row)).await
+    }
+
+    /// `job` with its place in the queue filled in, when it is queued.
+    async fn placed(&self, mut job: Job) -> Result<Job> {
+        if job.status == JobStatus::Queued {
+            // The order claim_next_job takes them in.
+            let (ahead,): (i64,) = sqlx::query_as(
+                "SELECT count(*) FROM job WHERE status = 'queued'
+                   AND (created_at < ?1 OR (created_at = ?1 AND id < ?2))",
+            )
+            .bind(job.created_at)
+            .bind(&job.id)
+            .fetch_one(&self.write)
+            .await?;
+            job.queue_position = Some(u32::try_from(ahead).unwrap_or(u32::MAX));
+        }
+        Ok(job)
+    }
+
+    /// The queued jobs, in the order they will run, each with its place.
+    pub async fn queue(&self) -> Result<Vec<Job>> {
+        let rows: Vec<JobRow> = sqlx::query_as(&format!(
+            "SELECT {} FROM job WHERE status = 'queued' ORDER BY created_at, id",
+            JOB.columns()
+        ))
+        .fetch_all(&self.write)
+        .await?;
+        Ok(rows
+            .into_iter()
+            .enumerate()
+            .map(|(i, r)| Job {
+                queue_position: Some(u32::try_from(i).unwrap_or(u32::MAX)),
+                ..Job::from(r)
+            })
+            .collect())
     }
 
     pub async fn job(&self, id: &str) -> Result<Job> {
@@ -227,8 +267,10 @@ impl Store {
                 .bind(id)
                 .fetch_optional(&self.write)
                 .await?;
-        row.map(Job::from)
-            .ok_or_else(|| StorageError::not_found("job", id))
+        let job = row
+            .map(Job::from)
+            .ok_or_else(|| StorageError::not_found("job", id))?;
+        self.placed(job).await
     }
 
     /// The newest `limit` jobs matching `filter`, newest first.
@@ -246,7 +288,11 @@ impl Store {
         .bind(limit.clamp(1, 500))
         .fetch_all(&self.read)
         .await?;
-        Ok(rows.into_iter().map(Job::from).collect())
+        let mut jobs = Vec::with_capacity(rows.len());
+        for row in rows {
+            jobs.push(self.placed(Job::from(row)).await?);
+        }
+        Ok(jobs)
     }
 
     /// Takes the oldest queued job and marks it running, atomically (two

@@ -296,6 +296,75 @@ async fn utterances_edit_with_revisions_and_leave_events() {
     );
 }
 
+/// Accept all and reject all: every proposal (or one source's) at once,
+/// the teacher's own utterances untouched.
+#[tokio::test]
+async fn proposals_are_accepted_or_rejected_all_at_once() {
+    let s = TestServer::start().await;
+    let (_, did) = s.project_with_demonstration().await;
+    let utterances = format!("/api/v1/demonstrations/{did}/utterances");
+    for (start, source, proposed) in [
+        (0, "typed", false),
+        (1000, "recogniser", true),
+        (2000, "recogniser", true),
+        (3000, "speech_detector", true),
+    ] {
+        let r = s
+            .post(
+                &utterances,
+                json!({"start_ms": start, "end_ms": start + 500, "text": "fold it", "source": source, "proposed": proposed}),
+            )
+            .await;
+        assert_eq!(r.status, 201, "{}", r.text());
+    }
+    let proposals = format!("/api/v1/demonstrations/{did}/proposals");
+    let r = s
+        .post(
+            &proposals,
+            json!({"decision": "accept", "source": "recogniser"}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert_eq!(
+        r.json()["utterance_ids"].as_array().unwrap().len(),
+        2,
+        "{}",
+        r.text()
+    );
+    let listed = s.get(&utterances).await.json();
+    let proposed: Vec<bool> = listed["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| u["proposed"].as_bool().unwrap())
+        .collect();
+    assert_eq!(proposed, [false, false, false, true], "{listed}");
+
+    let r = s.post(&proposals, json!({"decision": "reject"})).await;
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert_eq!(
+        r.json()["utterance_ids"].as_array().unwrap().len(),
+        1,
+        "{}",
+        r.text()
+    );
+    let listed = s.get(&utterances).await.json();
+    assert_eq!(listed["items"].as_array().unwrap().len(), 3, "{listed}");
+
+    // Nothing left to decide: an empty list, not an error.
+    let r = s.post(&proposals, json!({"decision": "reject"})).await;
+    assert_eq!(r.json()["utterance_ids"], json!([]), "{}", r.text());
+    let r = s.post(&proposals, json!({"decision": "keep"})).await;
+    assert_eq!(r.status, 400, "{}", r.text());
+    let r = s
+        .post(
+            "/api/v1/demonstrations/nope/proposals",
+            json!({"decision": "accept"}),
+        )
+        .await;
+    assert_eq!(r.status, 404, "{}", r.text());
+}
+
 #[tokio::test]
 async fn streams_reject_bad_rows_and_store_nothing() {
     let s = TestServer::start().await;

@@ -357,6 +357,57 @@ async fn a_job_over_its_budget_fails_with_the_reason() {
     }
 }
 
+/// A queued job says how many run before it, and the count falls as jobs
+/// ahead of it leave the queue; a started job has no place.
+#[tokio::test]
+async fn a_queued_job_knows_its_place_in_the_queue() {
+    let s = TestServer::start_without_workers().await;
+    let (pid, _) = s.project_with_demonstration().await;
+    let mut ids = Vec::new();
+    for _ in 0..3 {
+        let r = s
+            .post(
+                "/api/v1/jobs",
+                json!({"kind": "learn-aog", "project_id": pid}),
+            )
+            .await;
+        assert_eq!(r.status, 202, "{}", r.text());
+        ids.push(r.json()["id"].as_str().unwrap().to_string());
+    }
+    let place = |j: &Value| j["queue_position"].as_u64();
+    let third = s.get(&format!("/api/v1/jobs/{}", ids[2])).await.json();
+    assert_eq!(place(&third), Some(2), "{third}");
+    let listed = s
+        .get(&format!("/api/v1/jobs?project_id={pid}"))
+        .await
+        .json();
+    let places: Vec<Option<u64>> = listed["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(place)
+        .collect();
+    assert_eq!(
+        places,
+        [Some(2), Some(1), Some(0)],
+        "newest first: {listed}"
+    );
+
+    // The first leaves the queue (cancelled), the next starts (claimed).
+    let r = s
+        .post(&format!("/api/v1/jobs/{}/cancel", ids[0]), json!({}))
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert_eq!(r.json()["queue_position"], Value::Null, "{}", r.text());
+    let third = s.get(&format!("/api/v1/jobs/{}", ids[2])).await.json();
+    assert_eq!(place(&third), Some(1), "{third}");
+    let started = s.state.store.claim_next_job().await.unwrap().unwrap();
+    assert_eq!(started.id, ids[1]);
+    assert_eq!(started.queue_position, None);
+    let third = s.get(&format!("/api/v1/jobs/{}", ids[2])).await.json();
+    assert_eq!(place(&third), Some(0), "{third}");
+}
+
 /// The queue has a cap: past it `POST /jobs` answers 429 and queues nothing.
 #[tokio::test]
 async fn a_full_queue_refuses_more_jobs() {

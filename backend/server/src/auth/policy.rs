@@ -248,6 +248,12 @@ pub const RULES: &[Rule] = &[
         Teacher,
         Path(Demonstration),
     ),
+    rule(
+        "POST",
+        "/demonstrations/{id}/proposals",
+        Teacher,
+        Path(Demonstration),
+    ),
     rule("PATCH", "/utterances/{id}", Teacher, Path(Utterance)),
     rule("DELETE", "/utterances/{id}", Teacher, Path(Utterance)),
     rule("PATCH", "/alignments/{id}", Teacher, Path(Alignment)),

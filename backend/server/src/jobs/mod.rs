@@ -13,6 +13,7 @@
 
 pub mod document;
 pub mod kinds;
+pub mod recogniser;
 pub mod settings;
 mod speech;
 
@@ -280,6 +281,15 @@ impl JobRunner {
         let _ = self.inner.updates.send(job.clone());
     }
 
+    /// Broadcasts every queued job with its place in the queue, which moved
+    /// (a job left the queue).
+    pub async fn announce_queue(&self) {
+        match self.inner.store.queue().await {
+            Ok(queue) => queue.iter().for_each(|job| self.announce(job)),
+            Err(e) => tracing::warn!("cannot read the queue: {e}"),
+        }
+    }
+
     /// Asks a running job to stop; returns whether one was running here.
     pub fn cancel_running(&self, id: &str) -> bool {
         match self.inner.cancels.lock().expect("not poisoned").get(id) {
@@ -294,7 +304,10 @@ impl JobRunner {
     async fn work(&self, worker: usize) {
         loop {
             let job = match self.inner.store.claim_next_job().await {
-                Ok(Some(job)) => job,
+                Ok(Some(job)) => {
+                    self.announce_queue().await;
+                    job
+                }
                 Ok(None) => {
                     // Woken when a job is queued; the timeout is a safety net.
                     let _ =

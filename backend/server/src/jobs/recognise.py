@@ -2,7 +2,7 @@
 # PocketSphinx (its bundled en-us model), for taskstudio's recognise-speech job.
 # Arguments: WAV, regions JSON ([[start_ms, end_ms], ...]), vocabulary file
 # (one word per line; empty = PocketSphinx's general language model).
-# Prints one JSON object per line: {"progress": f} and, per region,
+# Prints one JSON object per line per region, in order, as it is done:
 # {"start_ms", "end_ms", "words": [{"word", "start_ms", "end_ms", "prob"}]}.
 import json
 import re
@@ -27,7 +27,7 @@ def main():
             g.write("#JSGF V1.0;\ngrammar words;\npublic <utterance> = ( %s )+ ;\n" % " | ".join(known))
         decoder = Decoder(samprate=rate, loglevel="FATAL", jsgf=grammar)
     frame_ms = 10  # PocketSphinx reports times in frames of 10 ms
-    for i, (start_ms, end_ms) in enumerate(regions):
+    for start_ms, end_ms in regions:
         lo, hi = int(start_ms * rate / 1000) * 2, int(end_ms * rate / 1000) * 2
         decoder.start_utt()
         decoder.process_raw(audio[lo:hi], full_utt=True)
@@ -44,7 +44,6 @@ def main():
                 "prob": seg.prob,
             })
         print(json.dumps({"start_ms": start_ms, "end_ms": end_ms, "words": found}), flush=True)
-        print(json.dumps({"progress": (i + 1) / max(len(regions), 1)}), flush=True)
 
 
 if __name__ == "__main__":

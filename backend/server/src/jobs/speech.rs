@@ -1,13 +1,13 @@
 //! The speech jobs: voice-activity detection and PocketSphinx recognition
 //! over a demonstration's audio, written back as proposed utterances.
 
+use super::recogniser::{Heard, RATE, Recogniser, words_of};
 use super::settings::{self, Settings, range};
 use super::{JobContext, JobError, JobSuccess};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use taskstudio_datasets::audio::{self, SpeechRegion, VadConfig};
 use taskstudio_storage::{NewUtterance, UtteranceSource};
-use tokio::io::{AsyncBufReadExt, BufReader};
 use utoipa::ToSchema;
 
 /// The settings of `detect-speech` and `recognise-speech`: each overrides
@@ -67,8 +67,6 @@ impl DetectConfig {
         }
     }
 }
-
-const RATE: u32 = 16_000;
 
 /// Decodes the demonstration's audio (its audio file, else its video's
 /// audio track) to 16 kHz mono WAV at `out` with ffmpeg.
@@ -244,27 +242,10 @@ async fn vocabulary(ctx: &JobContext, extra: &[String]) -> Result<Vec<String>, J
         extra.iter().map(|w| w.to_lowercase()).collect();
     if let Some(project) = &ctx.job.project_id {
         for u in crate::http::listing::project_utterances(&ctx.store, project).await? {
-            words.extend(
-                u.text
-                    .split(|c: char| !c.is_alphabetic() && c != '\'')
-                    .filter(|w| !w.is_empty())
-                    .map(str::to_lowercase),
-            );
+            words.extend(words_of(&u.text));
         }
     }
     Ok(words.into_iter().collect())
-}
-
-#[derive(Debug, Deserialize)]
-struct Recognised {
-    start_ms: i64,
-    end_ms: i64,
-    words: Vec<RecognisedWord>,
-}
-
-#[derive(Debug, Deserialize)]
-struct RecognisedWord {
-    word: String,
 }
 
 /// `recognise-speech`.
@@ -287,67 +268,27 @@ pub async fn recognise(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         words.len()
     ))
     .await;
-    let write = |name: &str, body: String| -> Result<PathBuf, JobError> {
-        let p = dir.path().join(name);
-        std::fs::write(&p, body).map_err(|e| JobError::Failed(e.to_string()))?;
-        Ok(p)
-    };
-    let script = write("recognise.py", include_str!("recognise.py").to_string())?;
-    let regions_json: Vec<[i64; 2]> = found.iter().map(|r| [r.start_ms, r.end_ms]).collect();
-    let regions_file = write(
-        "regions.json",
-        serde_json::to_string(&regions_json).unwrap_or_default(),
-    )?;
-    let vocabulary_file = write("vocabulary.txt", words.join("\n"))?;
-    let mut child = tokio::process::Command::new(&python)
-        .arg(&script)
-        .arg(&wav)
-        .arg(&regions_file)
-        .arg(&vocabulary_file)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .kill_on_drop(true)
-        .spawn()
-        .map_err(|e| JobError::Failed(format!("cannot run {}: {e}", python.display())))?;
-    let mut lines = BufReader::new(child.stdout.take().expect("piped")).lines();
+    let regions: Vec<[i64; 2]> = found.iter().map(|r| [r.start_ms, r.end_ms]).collect();
+    let total = regions.len();
+    ctx.progress(0.2, &format!("recognising {total} speech region(s)"))
+        .await;
+    let mut recogniser =
+        Recogniser::start(&python, &wav, &regions, &words).map_err(JobError::Failed)?;
     let mut proposals = Vec::new();
-    while let Some(line) = lines
-        .next_line()
-        .await
-        .map_err(|e| JobError::Failed(e.to_string()))?
-    {
+    while let Some(heard) = recogniser.next().await.map_err(JobError::Failed)? {
         ctx.check()?;
-        let value: serde_json::Value = serde_json::from_str(&line)
-            .map_err(|e| JobError::Failed(format!("the recogniser printed {line:?}: {e}")))?;
-        if let Some(f) = value.get("progress").and_then(|f| f.as_f64()) {
-            ctx.progress(0.2 + 0.75 * f, "recognising").await;
-        } else if let Ok(r) = serde_json::from_value::<Recognised>(value) {
-            let text: Vec<&str> = r.words.iter().map(|w| w.word.as_str()).collect();
-            if !text.is_empty() {
-                proposals.push((r.start_ms, r.end_ms, text.join(" ")));
-            }
+        let Heard { done, total, words } = heard;
+        ctx.progress(
+            0.2 + 0.75 * done as f64 / total.max(1) as f64,
+            &format!("recognised region {done} of {total}"),
+        )
+        .await;
+        let text = words.text();
+        if !text.is_empty() {
+            proposals.push((words.start_ms, words.end_ms, text));
         }
     }
-    let status = child
-        .wait()
-        .await
-        .map_err(|e| JobError::Failed(e.to_string()))?;
-    if !status.success() {
-        let mut err = String::new();
-        if let Some(mut e) = child.stderr.take() {
-            use tokio::io::AsyncReadExt;
-            let _ = e.read_to_string(&mut err).await;
-        }
-        let hint = if err.contains("No module named 'pocketsphinx'") {
-            " (pocketsphinx is not installed in that Python: pip install pocketsphinx==5.1.1)"
-        } else {
-            ""
-        };
-        return Err(JobError::Failed(format!(
-            "the recogniser failed{hint}: {}",
-            err.trim()
-        )));
-    }
+    recogniser.finish().await.map_err(JobError::Failed)?;
     let n = proposals.len();
     let ids = propose(ctx, UtteranceSource::Recogniser, proposals).await?;
     JobSuccess::new(

@@ -203,6 +203,7 @@ async fn cancel_job(State(app): State<AppState>, Path(id): Path<String>) -> ApiR
         app.jobs.cancel_running(&id);
     } else {
         app.jobs.announce(&job);
+        app.jobs.announce_queue().await;
     }
     Ok(Json(job))
 }

@@ -13,6 +13,7 @@ mod media;
 pub(crate) mod models;
 mod parses;
 mod projects;
+mod proposals;
 mod streams;
 mod transcripts;
 mod undo;
@@ -37,6 +38,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(demonstrations::router())
         .merge(streams::router())
         .merge(annotations::router())
+        .merge(proposals::router())
         .merge(events::router())
         .merge(transcripts::router())
         .merge(jobs::router())
