@@ -2,7 +2,7 @@
 #   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
 #   make test   install what is missing, run every test (cargo, fuzzing, web unit, browser end-to-end)
 #   make screenshots  the README's screenshots, from the running samples
-#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration
+#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration, speech recognition's speed and word accuracy
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
@@ -179,6 +179,7 @@ bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(SPEECH_VENV)/.pyarrow tes
 	$(CARGO_TARGET_DIR)/release/taskstudio bench boxes --json $(CARGO_TARGET_DIR)/bench/boxes.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench openbottle --json $(CARGO_TARGET_DIR)/bench/openbottle.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench glove --json $(CARGO_TARGET_DIR)/bench/glove.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench speech --python $(TASKSTUDIO_SPEECH_PYTHON) --json $(CARGO_TARGET_DIR)/bench/speech.json
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/bench_export.py --bin $(CARGO_TARGET_DIR)/release/taskstudio --sizes 100,1000 --json $(CARGO_TARGET_DIR)/bench/export.json
 	$(MAKE) web
 	cd e2e && TASKSTUDIO_BIN=$(CARGO_TARGET_DIR)/release/taskstudio TASKSTUDIO_WEB_DIR=$(CURDIR)/web/dist node bench/editor_load.mjs

@@ -14,7 +14,7 @@ pub mod vad;
 pub mod wav;
 
 pub use vad::{SpeechRegion, VadConfig, detect};
-pub use wav::{WavError, read_wav_mono, read_wav_mono_path};
+pub use wav::{WavError, read_wav_mono, read_wav_mono_path, write_wav_mono};
 
 #[cfg(test)]
 mod tests {

@@ -73,18 +73,7 @@ pub fn write_track(
         seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
         *t += ((seed >> 8) as f32 / (1u32 << 24) as f32 - 0.5) * 0.001;
     }
-    let spec = hound::WavSpec {
-        channels: 1,
-        sample_rate: rate,
-        bits_per_sample: 16,
-        sample_format: hound::SampleFormat::Int,
-    };
-    let mut w = hound::WavWriter::create(out, spec).map_err(std::io::Error::other)?;
-    for s in track {
-        w.write_sample((s.clamp(-1.0, 1.0) * 32767.0) as i16)
-            .map_err(std::io::Error::other)?;
-    }
-    w.finalize().map_err(std::io::Error::other)
+    super::write_wav_mono(out, &track, rate).map_err(std::io::Error::other)
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Reading WAV files (with `hound`) as mono `f32` samples in -1..1, the
 //! input [`super::vad::detect`] wants: channels are averaged, integer PCM of
-//! any width is scaled by its full range, 32-bit float is taken as is.
+//! any width is scaled by its full range, 32-bit float is taken as is; and
+//! writing mono samples as 16-bit PCM.
 
 use std::fs::File;
 use std::io::{BufReader, Read};
@@ -22,6 +23,25 @@ pub enum WavError {
     /// A sample format `hound` parses but this reader does not convert.
     #[error("unsupported WAV sample format: {bits}-bit {format}")]
     Unsupported { bits: u16, format: &'static str },
+}
+
+/// Writes mono samples (clamped to -1..1) as a 16-bit PCM WAV file.
+pub fn write_wav_mono(
+    path: impl AsRef<Path>,
+    samples: &[f32],
+    sample_rate: u32,
+) -> Result<(), WavError> {
+    let spec = hound::WavSpec {
+        channels: 1,
+        sample_rate,
+        bits_per_sample: 16,
+        sample_format: SampleFormat::Int,
+    };
+    let mut w = hound::WavWriter::create(path, spec)?;
+    for &s in samples {
+        w.write_sample((s.clamp(-1.0, 1.0) * 32767.0) as i16)?;
+    }
+    Ok(w.finalize()?)
 }
 
 /// Reads a whole WAV file held in memory; returns `(samples, sample_rate)`.

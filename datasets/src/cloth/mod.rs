@@ -287,6 +287,13 @@ fn main_demo(config: &ClothConfig, seed: u64, i: usize) -> (ClothDemonstration, 
     )
 }
 
+/// Demonstration `i` of the main set as the sample exports it, with how
+/// long its recording lasts (ms): what its speech track spans.
+pub fn main_demonstration(config: &ClothConfig, seed: u64, i: usize) -> (ClothDemonstration, i64) {
+    let (demo, recording) = main_demo(config, seed, i);
+    (demo, recording.end_ms)
+}
+
 /// Simulates the dataset. The same config and seed give the same dataset.
 pub fn simulate(config: &ClothConfig, seed: u64) -> ClothDataset {
     let demonstrations = (0..config.demonstrations)

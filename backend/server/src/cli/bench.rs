@@ -1,5 +1,7 @@
 //! `taskstudio bench aog | boxes | glove | openbottle | correct`: the
-//! papers' tables, computed by the `taskstudio-bench` crate.
+//! papers' tables, computed by the `taskstudio-bench` crate; and
+//! `taskstudio bench speech`, the recogniser's speed and word accuracy
+//! (`bench_speech`, here because the recogniser is the server's).
 
 use clap::Subcommand;
 use std::path::PathBuf;
@@ -69,6 +71,19 @@ pub(super) enum BenchCommand {
         #[arg(long, default_value_t = 2016)]
         seed: u64,
     },
+    /// Speech recognition's seconds per second of audio and word accuracy,
+    /// on the sample's espeak-ng speech and on a long recording made from it.
+    Speech {
+        /// The Python with PocketSphinx (`make speech-venv`).
+        #[arg(long, env = "TASKSTUDIO_SPEECH_PYTHON")]
+        python: PathBuf,
+        /// How long the long recording is, in minutes.
+        #[arg(long, default_value_t = 30.0)]
+        minutes: f64,
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
 }
 
 pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
@@ -131,5 +146,10 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             })
             .await?
         }
+        BenchCommand::Speech {
+            python,
+            minutes,
+            json,
+        } => super::bench_speech::run(python, minutes, json.as_deref()).await,
     }
 }

@@ -5,6 +5,7 @@
 //! `TASKSTUDIO_DATABASE_URL`, …).
 
 mod bench;
+mod bench_speech;
 mod export;
 pub mod grammar;
 mod import;
