@@ -1,6 +1,7 @@
 // Speech recognition through the UI on the sample project, whose videos carry
-// each utterance spoken by espeak-ng: the recogniser proposes utterances with
-// the spoken words, and the teacher accepts one and rejects another.
+// each utterance spoken by espeak-ng: the recogniser reports region by region
+// and proposes utterances with the spoken words, on a tier of their own; the
+// teacher accepts one and rejects another, then rejects all and accepts all.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { apiJson } from '../lib/server.mjs';
@@ -24,8 +25,23 @@ test('recognise the sample speech, then accept and reject proposals', { timeout:
     await page.goto(`${server.baseUrl}/demonstrations/${encodeURIComponent(demo.id)}`);
     await page.getByTestId('utterance-list').waitFor();
     await page.getByTestId('job-recognise-speech').click();
+    // What the job says as it runs, read from the API beside the page.
+    const messages = new Set();
+    const jobsOf = `/api/v1/jobs?demonstration_id=${encodeURIComponent(demo.id)}`;
+    for (let i = 0; i < 1800; i++) {
+      const [job] = (await apiJson(server, 'GET', jobsOf)).items.filter((j) => j.kind === 'recognise-speech');
+      if (job) messages.add(job.message);
+      if (job && ['succeeded', 'failed', 'cancelled'].includes(job.status)) break;
+      await new Promise((r) => setTimeout(r, 100));
+    }
     await page.locator('[data-testid="job-status"][data-status="succeeded"]').waitFor({ timeout: 180_000 });
+    assert.ok([...messages].some((m) => /^recognised region \d+ of \d+$/.test(m)), `progress by region: ${[...messages].join(' | ')}`);
     await page.getByTestId('utterance-proposed').first().waitFor();
+
+    // Proposals are drawn on their own tier, never over what the teacher said.
+    await page.getByTestId('tier-proposals').locator('[data-testid="utterance-block"]').first().waitFor();
+    assert.equal(await page.getByTestId('tier-utterances').locator('.block.proposed').count(), 0);
+    assert.equal(await page.getByTestId('tier-proposals').locator('.block:not(.proposed)').count(), 0);
 
     // Every spoken utterance has a proposal over its time with most of its words.
     const stored = (await apiJson(server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demo.id)}/utterances`)).items;
@@ -53,5 +69,25 @@ test('recognise the sample speech, then accept and reject proposals', { timeout:
     assert.equal(await page.locator(`${row(acceptedId)} [data-testid="utterance-proposed"]`).count(), 0);
     const after = (await apiJson(server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demo.id)}/utterances`)).items;
     assert.equal(after.find((x) => x.id === acceptedId)?.proposed, false);
+
+    // Reject all: every proposal goes, the teacher's utterances stay, and so does the proposals tier.
+    const utterancesOf = async () => (await apiJson(server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demo.id)}/utterances`)).items;
+    await page.getByTestId('reject-all-proposals').click();
+    await page.getByTestId('proposals-bar').waitFor({ state: 'detached' });
+    await page.getByTestId('tier-proposals').waitFor({ state: 'detached' });
+    const kept = await utterancesOf();
+    assert.ok(kept.every((x) => !x.proposed));
+    assert.equal(kept.length, after.filter((x) => !x.proposed).length);
+
+    // Detect speech proposes again; accept all keeps every proposal as an utterance.
+    await page.getByTestId('job-detect-speech').click();
+    await page.getByTestId('accept-all-proposals').waitFor({ timeout: 120_000 });
+    const detected = (await utterancesOf()).filter((x) => x.proposed).length;
+    assert.ok(detected > 0);
+    await page.getByTestId('accept-all-proposals').click();
+    await page.getByTestId('proposals-bar').waitFor({ state: 'detached' });
+    const all = await utterancesOf();
+    assert.ok(all.every((x) => !x.proposed));
+    assert.equal(all.length, kept.length + detected);
     await page.close();
   }));

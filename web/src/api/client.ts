@@ -24,6 +24,8 @@ export type NewUtterance = Schemas['NewUtterance'];
 export type UtterancePatch = Schemas['UtterancePatch'];
 export type UtterancePage = Schemas['UtterancePage'];
 export type UtteranceSource = Utterance['source'];
+export type ProposalDecision = Schemas['ProposalDecision'];
+export type ProposalsDecided = Schemas['ProposalsDecided'];
 export type Event = Schemas['Event'];
 export type EventPage = Schemas['EventPage'];
 export type Problem = Schemas['Problem'];
@@ -97,6 +99,7 @@ export const routes = {
   createUtterance: route('post', '/api/v1/demonstrations/{id}/utterances'),
   updateUtterance: route('patch', '/api/v1/utterances/{id}'),
   deleteUtterance: route('delete', '/api/v1/utterances/{id}'),
+  decideProposals: route('post', '/api/v1/demonstrations/{id}/proposals'),
   listEvents: route('get', '/api/v1/demonstrations/{id}/events'),
   getStream: route('get', '/api/v1/demonstrations/{id}/streams/{name}'),
   getPeaks: route('get', '/api/v1/demonstrations/{id}/media/{kind}/peaks'),
@@ -428,6 +431,10 @@ export class ApiClient {
   }
   deleteUtterance(id: string, ifMatch: string): Promise<void> {
     return this.request(routes.deleteUtterance, { params: { id }, ifMatch });
+  }
+  /** Accepts (keeps) or rejects (deletes) every proposed utterance of a demonstration at once. */
+  decideProposals(demonstrationId: string, decision: ProposalDecision): Promise<ProposalsDecided> {
+    return this.request(routes.decideProposals, { params: { id: demonstrationId }, json: { decision } });
   }
 
   /**

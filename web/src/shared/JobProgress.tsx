@@ -1,7 +1,9 @@
 // The progress of a followed job: a box carrying its status (data-status), a
-// bar (data-testid="job-progress") and what the job is doing or how it ended.
+// bar (data-testid="job-progress") and what the job is doing or how it ended
+// (`jobText`: a queued job says how many run before it).
 import type { ReactNode } from 'react';
 import type { Job } from '../api/client';
+import { jobText } from './jobText';
 
 interface Props {
   job: Job;
@@ -10,7 +12,7 @@ interface Props {
   /** The bar's accessible name. */
   label: string;
   messageTestId?: string;
-  /** The message; by default the job's error when it failed, else its message (or status). */
+  /** The message; by default `jobText`. */
   children?: ReactNode;
 }
 
@@ -18,9 +20,7 @@ export function JobProgress({ job, testId = 'job-status', label, messageTestId, 
   return (
     <div className="job" data-testid={testId} data-status={job.status}>
       <progress data-testid="job-progress" max={1} value={job.progress} aria-label={label} />
-      <span data-testid={messageTestId}>
-        {children ?? (job.status === 'failed' ? (job.error ?? 'failed') : job.message || job.status)}
-      </span>
+      <span data-testid={messageTestId}>{children ?? jobText(job)}</span>
     </div>
   );
 }

@@ -1,11 +1,13 @@
 // Speech jobs for one demonstration: find where someone speaks, or recognise
-// the words (PocketSphinx), each proposing utterances for the teacher to
-// accept, edit or reject. Shows the running job's progress and how it ended.
+// the words (PocketSphinx), each proposing utterances (on their own tier)
+// for the teacher to accept, edit or reject. Shows the job's place in the
+// queue, its progress region by region, and how it ended.
 import { useState } from 'react';
 import { api, type Job, type JobRequest } from '../../api/client';
 import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { ErrorMessage } from '../../shared/ErrorMessage';
 import { JobProgress } from '../../shared/JobProgress';
+import { jobText } from '../../shared/jobText';
 
 interface Props {
   demonstrationId: string;
@@ -58,7 +60,7 @@ export function SpeechJobs({ demonstrationId, onFinished }: Props) {
       </div>
       {job ? (
         <JobProgress job={job} label={`${job.kind} progress`}>
-          {job.kind}: {job.status === 'failed' ? (job.error ?? 'failed') : job.message}
+          {job.kind}: {jobText(job)}
         </JobProgress>
       ) : null}
       <ErrorMessage error={error} context="Starting the job" />

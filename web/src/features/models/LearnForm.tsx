@@ -7,6 +7,7 @@ import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { ErrorMessage } from '../../shared/ErrorMessage';
 import { JobProgress } from '../../shared/JobProgress';
+import { jobText } from '../../shared/jobText';
 import { checkLearnFields, DEFAULT_FIELDS, LAMBDA_PRESETS, presetOf, type LearnFields } from './learnConfig';
 
 interface Props {
@@ -141,7 +142,7 @@ export function LearnForm({ projectId, models, onLearned }: Props) {
       </form>
       {job ? (
         <JobProgress job={job} label="Learning progress" messageTestId="job-message">
-          {job.status === 'failed' ? `failed: ${job.error ?? job.message}` : job.status === 'cancelled' ? 'cancelled' : job.message}
+          {job.status === 'failed' ? `failed: ${job.error ?? job.message}` : jobText(job)}
         </JobProgress>
       ) : null}
       <ErrorMessage error={error} context="Starting the learning job" />

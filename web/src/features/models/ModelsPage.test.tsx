@@ -21,6 +21,7 @@ const state: JobState = {
   id: 'j1',
   status: 'queued',
   progress: 0,
+  queue_position: null,
   message: 'queued',
   log: '',
   created_at: '2026-12-13T10:00:00Z',

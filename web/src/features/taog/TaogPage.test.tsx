@@ -11,6 +11,7 @@ const state: JobState = {
   id: 'j1',
   status: 'succeeded',
   progress: 1,
+  queue_position: null,
   message: '',
   log: '',
   created_at: '2026-12-14T10:00:00Z',

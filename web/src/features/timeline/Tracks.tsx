@@ -194,18 +194,52 @@ export function Tracks(p: Props) {
   const every = Math.max(1, Math.ceil(visibleStates.length / Math.max(1, p.viewWidthPx / 8)));
   const shownStates = visibleStates.filter((_, k) => k % every === 0);
   const shownUtterances = p.utterances.filter((u) => inView(u.start_ms, u.end_ms) || drag?.id === u.id || u.id === p.selectedId);
+  // Proposals (from speech jobs) have their own tier, so they never cover
+  // what the teacher said.
+  const said = shownUtterances.filter((u) => !u.proposed);
+  const proposed = shownUtterances.filter((u) => u.proposed);
+  const hasProposals = p.utterances.some((u) => u.proposed);
   // Zoomed out over many utterances (more than one per 6 px), blocks would be
   // slivers: draw where speech is instead, as merged spans, until zoomed in.
   const overview = shownUtterances.length > p.viewWidthPx / 6;
-  const coverage: [number, number][] = [];
-  if (overview) {
+  const coverageOf = (list: Utterance[]) => {
+    const spans: [number, number][] = [];
     const gapMs = xToMs(3, p.scale);
-    for (const u of [...shownUtterances].sort((a, b) => a.start_ms - b.start_ms)) {
-      const last = coverage[coverage.length - 1];
+    for (const u of [...list].sort((a, b) => a.start_ms - b.start_ms)) {
+      const last = spans[spans.length - 1];
       if (last && u.start_ms - last[1] <= gapMs) last[1] = Math.max(last[1], u.end_ms);
-      else coverage.push([u.start_ms, u.end_ms]);
+      else spans.push([u.start_ms, u.end_ms]);
     }
-  }
+    return spans;
+  };
+  const utteranceBlocks = (list: Utterance[]) =>
+    overview
+      ? coverageOf(list).map(([a, b]) => (
+          <div key={a} className="coverage" data-testid="utterance-coverage" style={{ left: x(a), width: w(a, b) }} title="Zoom in to edit these utterances" />
+        ))
+      : list.map((u) => {
+          const [a, b] = shown(u);
+          const classes = ['block', u.id === p.selectedId ? 'selected' : '', u.proposed ? 'proposed' : ''].filter(Boolean).join(' ');
+          return (
+            <div
+              key={u.id}
+              className={classes}
+              data-testid="utterance-block"
+              data-utterance-id={u.id}
+              data-start-ms={a}
+              data-end-ms={b}
+              style={{ left: x(a), width: w(a, b) }}
+              title={`${u.proposed ? 'Proposed: ' : ''}${u.text || '(no text yet)'} — ${timeAndFrame(a, p.fps)} to ${timeAndFrame(b, p.fps)}`}
+              onPointerDown={(e) => {
+                begin(e, 'move', u);
+              }}
+            >
+              <span className="edge start" data-testid="edge-start" onPointerDown={(e) => { begin(e, 'start', u); }} />
+              {msToX(b - a, p.scale) >= 24 ? <span className="text">{u.text || '…'}</span> : null}
+              <span className="edge end" data-testid="edge-end" onPointerDown={(e) => { begin(e, 'end', u); }} />
+            </div>
+          );
+        });
 
   return (
     <div className="tracks" style={{ width: `${String(width + GUTTER_PX)}px`, ['--gutter' as string]: `${String(GUTTER_PX)}px` }} data-testid="tracks">
@@ -262,34 +296,7 @@ export function Tracks(p: Props) {
         <span className="tier-name" onPointerDown={(e) => { e.stopPropagation(); }}>
           speech
         </span>
-        {overview
-          ? coverage.map(([a, b]) => (
-              <div key={a} className="coverage" data-testid="utterance-coverage" style={{ left: x(a), width: w(a, b) }} title="Zoom in to edit these utterances" />
-            ))
-          : null}
-        {(overview ? [] : shownUtterances).map((u) => {
-          const [a, b] = shown(u);
-          const classes = ['block', u.id === p.selectedId ? 'selected' : '', u.proposed ? 'proposed' : ''].filter(Boolean).join(' ');
-          return (
-            <div
-              key={u.id}
-              className={classes}
-              data-testid="utterance-block"
-              data-utterance-id={u.id}
-              data-start-ms={a}
-              data-end-ms={b}
-              style={{ left: x(a), width: w(a, b) }}
-              title={`${u.text || '(no text yet)'} — ${timeAndFrame(a, p.fps)} to ${timeAndFrame(b, p.fps)}`}
-              onPointerDown={(e) => {
-                begin(e, 'move', u);
-              }}
-            >
-              <span className="edge start" data-testid="edge-start" onPointerDown={(e) => { begin(e, 'start', u); }} />
-              {msToX(b - a, p.scale) >= 24 ? <span className="text">{u.text || '…'}</span> : null}
-              <span className="edge end" data-testid="edge-end" onPointerDown={(e) => { begin(e, 'end', u); }} />
-            </div>
-          );
-        })}
+        {utteranceBlocks(said)}
         {drag?.kind === 'create' ? (
           <div className="block preview" style={{ left: x(Math.min(drag.startMs, drag.endMs)), width: w(Math.min(drag.startMs, drag.endMs), Math.max(drag.startMs, drag.endMs)) }} />
         ) : null}
@@ -297,6 +304,14 @@ export function Tracks(p: Props) {
           <div className="block preview recording" data-testid="segment-recording" style={{ left: x(p.segmentStartMs), width: w(p.segmentStartMs, Math.max(p.segmentStartMs, p.currentMs)) }} />
         ) : null}
       </div>
+      {hasProposals ? (
+        // Drags here capture the pointer on the speech tier (`begin`), which
+        // has the same left edge, so its move and up handlers serve both.
+        <div className="tier utterances proposals" data-testid="tier-proposals" title="Proposals from speech jobs: accept or reject them in the list below">
+          <span className="tier-name">proposed</span>
+          {utteranceBlocks(proposed)}
+        </div>
+      ) : null}
       <div
         ref={bracketTier}
         className="tier alignments"
