@@ -1,7 +1,8 @@
 // The README's screenshots, taken from the real UI on the samples a fresh
 // data directory loads (make screenshots; not a test): the projects page,
 // a cloth demonstration in the editor, a learned And-Or graph, and a glove
-// demonstration; and the editor and the graph at 1280×720 and 768×1024.
+// demonstration; and the editor, the graph and the correction dialogue at
+// 1280×720 and 768×1024.
 // Writes PNGs to docs/screenshots/.
 import fs from 'node:fs';
 import path from 'node:path';
@@ -61,6 +62,24 @@ try {
     await page.screenshot({ path: path.join(out, `${name}.png`) });
     console.log(`docs/screenshots/${name}.png  ${url}`);
   };
+  // The correction dialogue beside its steps: the demonstration parsed with
+  // the model (once), a dialogue started (or the open one), scrolled to.
+  const shootDialogue = async (name, demoId, modelId) => {
+    await page.goto(`${server.baseUrl}/demonstrations/${demoId}`);
+    await page.getByTestId('parse-panel').waitFor();
+    await page.getByTestId('parse-model').selectOption(modelId);
+    await page.getByTestId('parse-granularity').selectOption('primitive');
+    if ((await page.getByTestId('parse-node').count()) === 0) {
+      await page.getByTestId('parse-start').click();
+      await page.getByTestId('parse-node').first().waitFor({ timeout: 120_000 });
+    }
+    if ((await page.getByTestId('dialogue').count()) === 0) await page.getByTestId('dialogue-start').click();
+    await page.locator('[data-testid="turn"][data-speaker="studio"]').first().waitFor();
+    await page.getByTestId('dialogue-panel').scrollIntoViewIfNeeded();
+    await sleep(1000);
+    await page.screenshot({ path: path.join(out, `${name}.png`) });
+    console.log(`docs/screenshots/${name}.png  the dialogue on /demonstrations/${demoId}`);
+  };
   await shoot('projects', '/');
   await shoot('demonstration', `/demonstrations/${(await firstDemo(cloth)).id}`);
   await shoot('model', `/models/${done.model_id}`);
@@ -75,6 +94,7 @@ try {
     await page.setViewportSize({ width, height });
     await shoot(`sizes/demonstration-${String(width)}x${String(height)}`, `/demonstrations/${(await firstDemo(cloth)).id}`);
     await shoot(`sizes/model-${String(width)}x${String(height)}`, `/models/${done.model_id}`);
+    await shootDialogue(`sizes/dialogue-${String(width)}x${String(height)}`, (await firstDemo(cloth)).id, done.model_id);
   }
 } finally {
   await browser.close();
