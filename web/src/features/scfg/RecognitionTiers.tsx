@@ -2,8 +2,9 @@
 // px scale as the tiers around them: what the low-level detectors said (a
 // heat map, the parsed path outlined, as Table II of the paper prints it),
 // the parsed path as segments, and how sure the parser was of each action as
-// the steps came in.
+// the steps came in. The heat map is drawn in the colour scheme's colours.
 import { useEffect, useRef } from 'react';
+import { themeColour, useColourScheme, withAlpha } from '../../shared/theme';
 import { actionColour, heatmapCells, prefixPosterior, seconds, terminalColour } from './tiers';
 import { type Recognition } from './api';
 
@@ -25,6 +26,7 @@ function Heatmap({ recognition, xOf, widthPx }: Props) {
   const cssWidth = Math.max(1, widthPx);
   const pixelWidth = Math.max(1, Math.min(Math.round(cssWidth * dpr), MAX_CANVAS_PX));
   const pixelHeight = Math.round(rows * ROW_PX * dpr);
+  const scheme = useColourScheme();
 
   useEffect(() => {
     const ctx = canvas.current?.getContext('2d');
@@ -32,22 +34,23 @@ function Heatmap({ recognition, xOf, widthPx }: Props) {
     ctx.setTransform(pixelWidth / cssWidth, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, cssWidth, rows * ROW_PX);
     const cells = heatmapCells(recognition, xOf);
+    const cell = themeColour('--heatmap-cell', '#2857c5');
     for (const c of cells) {
-      ctx.fillStyle = `rgba(40, 87, 197, ${String(c.value)})`;
+      ctx.fillStyle = withAlpha(cell, c.value);
       ctx.fillRect(c.x, c.row * ROW_PX, Math.max(1, c.width), ROW_PX);
     }
     // Outlines after every fill, so a neighbour's fill cannot cover them.
-    ctx.strokeStyle = '#1d2330';
+    ctx.strokeStyle = themeColour('--fg', '#1d2330');
     ctx.lineWidth = 1.5;
     for (const c of cells) if (c.onPath) ctx.strokeRect(c.x + 0.75, c.row * ROW_PX + 0.75, Math.max(1, c.width - 1.5), ROW_PX - 1.5);
-  }, [recognition, xOf, cssWidth, pixelWidth, dpr, rows]);
+  }, [recognition, xOf, cssWidth, pixelWidth, dpr, rows, scheme]);
 
   return (
     <div
       className="tier scfg-detectors"
       data-testid="tier-detectors"
       style={{ height: `${String(rows * ROW_PX + 1)}px` }}
-      title="Detectors: each terminal's probability per step (darker: more likely); outlined: the parsed path"
+      title="Detectors: each terminal's probability per step (stronger colour: more likely); outlined: the parsed path"
     >
       <canvas
         ref={canvas}

@@ -1,9 +1,11 @@
 // The three.js side of the glove's hand view, loaded on demand (HandScene
 // imports this module dynamically, so three.js is a chunk of its own). Meshcat's
-// conventions: z up, a grey grid on the floor, a white background. Bones are
-// cylinders coloured by their sensor's force, joints small spheres.
+// conventions: z up, a grey grid on the floor, a plain background (white,
+// or the card's dark in the dark scheme, following the scheme as it changes).
+// Bones are cylinders coloured by their sensor's force, joints small spheres.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { onColourSchemeChange, themeColour } from '../../shared/theme';
 import { type GloveHand } from './api';
 
 export interface HandRenderer {
@@ -21,12 +23,24 @@ function vec(p: number[] | undefined): THREE.Vector3 {
   return new THREE.Vector3(p?.[0] ?? 0, p?.[1] ?? 0, p?.[2] ?? 0);
 }
 
+/** The scene's colours in the current scheme. */
+function sceneColours() {
+  return {
+    background: themeColour('--hand-bg', '#ffffff'),
+    grid: themeColour('--hand-grid', '#888888'),
+    gridMinor: themeColour('--hand-grid-minor', '#cccccc'),
+    joint: themeColour('--hand-joint', '#4a5568'),
+    tip: themeColour('--hand-tip', '#2c5282'),
+  };
+}
+
 /** Builds the scene in `container`; throws when WebGL cannot start. */
 export function createHandRenderer(container: HTMLElement, hand: GloveHand): HandRenderer {
   const renderer = new THREE.WebGLRenderer({ antialias: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0xffffff);
+  let colours = sceneColours();
+  scene.background = new THREE.Color(colours.background);
 
   // Frame the camera on everything the hand reaches.
   const box = new THREE.Box3();
@@ -42,9 +56,13 @@ export function createHandRenderer(container: HTMLElement, hand: GloveHand): Han
 
   // The floor grid in the xy plane (GridHelper lies in xz), 10 cm cells, at z = 0.
   const span = Math.max(1, Math.ceil(2 * Math.max(Math.abs(centre.x), Math.abs(centre.y)) + reach * 2));
-  const grid = new THREE.GridHelper(span, span * 10, 0x888888, 0xcccccc);
-  grid.rotation.x = Math.PI / 2;
-  scene.add(grid);
+  const makeGrid = () => {
+    const g = new THREE.GridHelper(span, span * 10, colours.grid, colours.gridMinor);
+    g.rotation.x = Math.PI / 2;
+    scene.add(g);
+    return g;
+  };
+  let grid = makeGrid();
   scene.add(new THREE.AmbientLight(0xffffff, 0.7));
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
   sun.position.set(1, -1, 2);
@@ -57,8 +75,8 @@ export function createHandRenderer(container: HTMLElement, hand: GloveHand): Han
     scene.add(mesh);
     return mesh;
   });
-  const jointMaterial = new THREE.MeshLambertMaterial({ color: 0x4a5568 });
-  const tipMaterial = new THREE.MeshLambertMaterial({ color: 0x2c5282 });
+  const jointMaterial = new THREE.MeshLambertMaterial({ color: colours.joint });
+  const tipMaterial = new THREE.MeshLambertMaterial({ color: colours.tip });
   const wristMaterial = new THREE.MeshLambertMaterial({ color: 0x969ea8 });
   const nPoints = Math.max(0, ...hand.points.map((f) => f.length));
   const joints = Array.from({ length: nPoints }, (_, p) => {
@@ -90,6 +108,18 @@ export function createHandRenderer(container: HTMLElement, hand: GloveHand): Han
   observer?.observe(container);
   resize();
 
+  // The grid's colours are baked into its geometry: a new scheme gets a new grid.
+  const stopRecolouring = onColourSchemeChange(() => {
+    colours = sceneColours();
+    scene.background = new THREE.Color(colours.background);
+    jointMaterial.color.set(colours.joint);
+    tipMaterial.color.set(colours.tip);
+    scene.remove(grid);
+    grid.dispose();
+    grid = makeGrid();
+    render();
+  });
+
   const a = new THREE.Vector3();
   const b = new THREE.Vector3();
   return {
@@ -119,6 +149,7 @@ export function createHandRenderer(container: HTMLElement, hand: GloveHand): Han
       render();
     },
     dispose() {
+      stopRecolouring();
       observer?.disconnect();
       controls.removeEventListener('change', render);
       controls.dispose();

@@ -41,6 +41,7 @@ const DEFAULT_LAG_MS = 250;
 
 export function TimelineEditor(p: Props) {
   const scroller = useRef<HTMLDivElement>(null);
+  const section = useRef<HTMLElement>(null);
   const [pxPerSec, setPxPerSec] = useState<number | null>(null);
   const [selectedId, setSelectedId] = useState<string | null>(null);
   const [segmentStart, setSegmentStart] = useState<number | null>(null);
@@ -244,6 +245,10 @@ export function TimelineEditor(p: Props) {
   useEffect(() => {
     const onKey = (e: KeyboardEvent) => {
       if (isTypingTarget(e.target)) return;
+      // Tab steps through utterances only once one is selected and the
+      // focus is nowhere else (the page, or the timeline); otherwise it
+      // moves the keyboard focus, as everywhere.
+      if (e.key === 'Tab' && (selectedId === null || !(e.target === document.body || section.current?.contains(e.target as Node)))) return;
       const action = editorAction(e);
       if (!action) return;
       e.preventDefault();
@@ -256,7 +261,7 @@ export function TimelineEditor(p: Props) {
   });
 
   return (
-    <section className="card timeline" aria-label="Timeline" data-testid="timeline">
+    <section ref={section} className="card timeline" aria-label="Timeline" data-testid="timeline">
       <div className="timeline-bar">
         <span data-testid="timeline-time">{timeAndFrame(p.currentMs, p.fps)}</span>
         <span className="muted">{p.fps ? `${p.fps.toFixed(2)} fps` : 'frame rate unknown'}</span>

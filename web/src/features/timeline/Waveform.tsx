@@ -2,9 +2,18 @@
 // computed, playing and seeking through the page's <video> (so the two never
 // disagree about the time). wavesurfer scrolls and zooms itself, drawing only
 // the canvases in view, and is kept at the same zoom and scroll position as
-// the tiers below it.
+// the tiers below it. Its colours are the colour scheme's.
 import { useEffect, useRef } from 'react';
 import WaveSurfer from 'wavesurfer.js';
+import { themeColour, useColourScheme } from '../../shared/theme';
+
+function waveColours() {
+  return {
+    waveColor: themeColour('--wave', '#90a4c8'),
+    progressColor: themeColour('--wave-progress', '#3b5b92'),
+    cursorColor: themeColour('--recording', '#c53030'),
+  };
+}
 
 interface Props {
   media: HTMLVideoElement | null;
@@ -36,9 +45,7 @@ export function Waveform({ media, peaks, durationMs, pxPerSec, scrollLeft, onScr
       duration: durationMs / 1000,
       height: 56,
       normalize: true,
-      waveColor: '#90a4c8',
-      progressColor: '#3b5b92',
-      cursorColor: '#c53030',
+      ...waveColours(),
       interact: true,
       fillParent: false,
       minPxPerSec: zoom.current,
@@ -55,6 +62,11 @@ export function Waveform({ media, peaks, durationMs, pxPerSec, scrollLeft, onScr
       w.destroy();
     };
   }, [media, peaks, durationMs]);
+
+  const scheme = useColourScheme();
+  useEffect(() => {
+    ws.current?.setOptions(waveColours());
+  }, [scheme]);
 
   useEffect(() => {
     try {

@@ -1,14 +1,16 @@
 // An And-Or graph drawn with Cytoscape (dagre layout, top to bottom). The
 // parent owns the state (collapsed nodes, selection, search matches); this
 // draws it, reports taps (select) and double taps (collapse/expand), and
-// offers fit, fit-to and PNG/SVG export through its ref.
+// offers fit, fit-to and PNG/SVG export through its ref. It is drawn in the
+// current colour scheme's colours, and redrawn in the new ones when it changes.
 import { useEffect, useImperativeHandle, useMemo, useRef, type Ref } from 'react';
 import type { Core, EventObject, LayoutOptions, NodeSingular } from 'cytoscape';
+import { onColourSchemeChange } from '../../../shared/theme';
 import { cytoscape, exportSvg } from './cytoscape';
 import { hiddenNodes, nodeElementId, nodeIdOf, toElements, type GraphMarks } from './graph';
 import { childOrderFix, type Box } from './order';
 import type { AogGraph as Graph } from './model';
-import { GRAPH_STYLE } from './style';
+import { graphColours, graphStyle } from './style';
 
 export interface AogGraphHandle {
   /** The whole graph in view, unless its labels would be drawn smaller than 10 px: then the top of it at that size. */
@@ -82,7 +84,7 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
     if (!el) return;
     const cy = cytoscape({
       container: el,
-      style: GRAPH_STYLE,
+      style: graphStyle(),
       elements: [],
       minZoom: 0.05,
       maxZoom: 2.5,
@@ -109,7 +111,11 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
     cy.on('zoom', showScale);
     const observer = typeof ResizeObserver === 'undefined' ? null : new ResizeObserver(() => cy.resize());
     observer?.observe(el);
+    const stopRestyling = onColourSchemeChange(() => {
+      cy.style(graphStyle());
+    });
     return () => {
+      stopRestyling();
       observer?.disconnect();
       cyRef.current = null;
       cy.destroy();
@@ -177,8 +183,9 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
         for (const id of ids) nodes.merge(cy.getElementById(nodeElementId(id)));
         if (nodes.nonempty()) cy.fit(nodes, 60);
       },
-      png: () => cyRef.current?.png({ output: 'blob', full: true, scale: 2, bg: '#ffffff' }) ?? null,
-      svg: () => (cyRef.current ? exportSvg(cyRef.current, { full: true, bg: '#ffffff' }) : null),
+      // Exported on the card's colour, so the labels (light in the dark scheme) stay readable.
+      png: () => cyRef.current?.png({ output: 'blob', full: true, scale: 2, bg: graphColours().canvas }) ?? null,
+      svg: () => (cyRef.current ? exportSvg(cyRef.current, { full: true, bg: graphColours().canvas }) : null),
     }),
     [],
   );
