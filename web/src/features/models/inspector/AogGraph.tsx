@@ -34,6 +34,8 @@ interface Props {
   ref?: Ref<AogGraphHandle>;
   testId?: string;
   label?: string;
+  /** Node id → an image of its state, for terminals drawn as thumbnails. */
+  thumbnails?: ReadonlyMap<number, string>;
 }
 
 /** The node labels' font size in the stylesheet, and the smallest it may be drawn at by Fit. */
@@ -68,7 +70,7 @@ const LAYOUT = {
   animate: false,
 } as LayoutOptions;
 
-export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSelect, onToggle, ref, testId = 'aog-graph', label }: Props) {
+export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSelect, onToggle, ref, testId = 'aog-graph', label, thumbnails }: Props) {
   const container = useRef<HTMLDivElement>(null);
   const cyRef = useRef<Core | null>(null);
   const handlers = useRef({ onSelect, onToggle });
@@ -76,7 +78,7 @@ export function AogGraph({ graph, collapsed, marks, selected, highlighted, onSel
     handlers.current = { onSelect, onToggle };
   });
 
-  const elements = useMemo(() => toElements(graph, { collapsed, marks: marks ?? null }), [graph, collapsed, marks]);
+  const elements = useMemo(() => toElements(graph, { collapsed, marks: marks ?? null, thumbnails }), [graph, collapsed, marks, thumbnails]);
   const hidden = useMemo(() => hiddenNodes(graph, collapsed), [graph, collapsed]);
 
   useEffect(() => {

@@ -36,13 +36,15 @@ const graph = toAogGraph({
   occurrences: [{ node: 1, demonstration_id: 'd1', state_span: [0, 2], time_span_ms: [1500, 4200] }],
 });
 
-function renderInspector() {
+/** Renders the inspector and waits for its graph (drawn once it is known which demonstrations have video). */
+async function renderInspector() {
   vi.spyOn(api, 'getDemonstration').mockResolvedValue({ id: 'd1', name: 'fold 1' } as Demonstration);
   render(
     <MemoryRouter>
       <GraphInspector graph={graph} fileStem="model-v1" />
     </MemoryRouter>,
   );
+  await screen.findByTestId('aog-graph');
 }
 
 const listButton = (id: number) => within(screen.getByTestId('node-list')).getByText((_, el) => el?.getAttribute('data-node-id') === String(id));
@@ -54,7 +56,7 @@ afterEach(() => {
 
 describe('GraphInspector', () => {
   it('shows a node picked in the node list: kind, states, labels, support, occurrences', async () => {
-    renderInspector();
+    await renderInspector();
     expect(screen.queryByTestId('node-panel')).toBeNull();
     fireEvent.click(listButton(1));
     const panel = screen.getByTestId('node-panel');
@@ -76,8 +78,8 @@ describe('GraphInspector', () => {
     expect(within(panel).getAllByTestId('occurrence-frame')).toHaveLength(1);
   });
 
-  it('clears the selection with Escape, but not while typing in the search', () => {
-    renderInspector();
+  it('clears the selection with Escape, but not while typing in the search', async () => {
+    await renderInspector();
     fireEvent.click(listButton(2));
     expect(screen.getByTestId('node-panel')).toBeTruthy();
     fireEvent.keyDown(screen.getByTestId('node-search'), { key: 'Escape' });
@@ -86,16 +88,16 @@ describe('GraphInspector', () => {
     expect(screen.queryByTestId('node-panel')).toBeNull();
   });
 
-  it('highlights search matches', () => {
-    renderInspector();
+  it('highlights search matches', async () => {
+    await renderInspector();
     fireEvent.change(screen.getByTestId('node-search'), { target: { value: 'sleeve' } });
     expect(screen.getByTestId('search-count').textContent).toBe('1 match');
     expect(screen.getByTestId('aog-graph').dataset.highlighted).toBe('1');
     expect(listButton(1).className).toContain('match');
   });
 
-  it('collapses the selected node and opens it again when a hidden node is picked', () => {
-    renderInspector();
+  it('collapses the selected node and opens it again when a hidden node is picked', async () => {
+    await renderInspector();
     fireEvent.click(listButton(0));
     fireEvent.click(screen.getByTestId('toggle-collapse'));
     expect(screen.getByTestId('aog-graph').dataset.collapsed).toBe('0');

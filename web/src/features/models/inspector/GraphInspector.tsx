@@ -2,7 +2,8 @@
 // SVG export), the drawn graph, the selected node's panel and the node list.
 // Keys: "f" fits, "+" and "-" zoom, "/" focuses the search, Escape clears
 // the selection.
-import { useEffect, useRef } from 'react';
+import { useEffect, useMemo, useRef } from 'react';
+import { api } from '../../../api/client';
 import { AogGraph, type AogGraphHandle } from './AogGraph';
 import { plural } from '../../../shared/format';
 import { download } from './cytoscape';
@@ -10,6 +11,8 @@ import { inspectorCommand } from './keys';
 import type { AogGraph as Graph } from './model';
 import { NodeList } from './NodeList';
 import { NodePanel } from './NodePanel';
+import { terminalFrames } from './graph';
+import { useDemonstrationsWithVideo } from './useDemonstrationNames';
 import { useGraphState } from './useGraphState';
 import { ViewButtons, ZOOM_STEP } from './ViewButtons';
 
@@ -26,6 +29,13 @@ export function GraphInspector({ graph, fileStem }: Props) {
   const searchRef = useRef<HTMLInputElement>(null);
   const node = selected === null ? undefined : graph.nodes.find((n) => n.id === selected);
   const hasChildren = selected !== null && graph.edges.some((e) => e.from === selected);
+  const withVideo = useDemonstrationsWithVideo(graph.occurrences.map((o) => o.demonstration_id));
+  // Drawn once it is known which terminals have a picture, so the layout
+  // (and the teacher's zoom) is not redone when the pictures arrive.
+  const thumbnails = useMemo(
+    () => (withVideo ? terminalFrames(graph, withVideo, (d, ms) => api.thumbnailUrl(d, ms, 128)) : null),
+    [graph, withVideo],
+  );
 
   useEffect(() => {
     const onKey = (e: KeyboardEvent) => {
@@ -107,15 +117,20 @@ export function GraphInspector({ graph, fileStem }: Props) {
         </button>
       </div>
       <div className="inspector-layout">
-        <AogGraph
-          ref={graphRef}
-          graph={graph}
-          collapsed={collapsed}
-          selected={selected}
-          highlighted={matches}
-          onSelect={select}
-          onToggle={toggle}
-        />
+        {thumbnails ? (
+          <AogGraph
+            ref={graphRef}
+            graph={graph}
+            collapsed={collapsed}
+            selected={selected}
+            highlighted={matches}
+            onSelect={select}
+            onToggle={toggle}
+            thumbnails={thumbnails}
+          />
+        ) : (
+          <p className="muted aog-graph-loading">Drawing the graph…</p>
+        )}
         <div className="inspector-side">
           {node ? <NodePanel key={node.id} graph={graph} node={node} onSelect={select} /> : <p className="muted">Click a node to see its labels and occurrences. Double-click collapses it.</p>}
           <details open className="card">

@@ -8,6 +8,7 @@ import {
   outline,
   revealNode,
   rootsOf,
+  terminalFrames,
   toElements,
   toggleCollapsed,
   type GraphMarks,
@@ -147,6 +148,38 @@ describe('search', () => {
     expect(matchNodes(graph, 's1→s3')).toEqual([2]);
     expect(matchNodes(graph, '  ')).toEqual([]);
     expect(matchNodes(graph, 'unfold')).toEqual([]);
+  });
+});
+
+describe('terminal thumbnails', () => {
+  const withTimes = toAogGraph({
+    ...raw,
+    occurrences: [
+      { node: 1, demonstration_id: 'd1', state_span: [0, 3], time_span_ms: [0, 5200] },
+      { node: 3, demonstration_id: 'silent', state_span: [0, 1], time_span_ms: [0, 900] },
+      { node: 3, demonstration_id: 'd1', state_span: [0, 1], time_span_ms: [0, 1200] },
+      { node: 3, demonstration_id: 'd2', state_span: [0, 1], time_span_ms: [0, 1500] },
+      { node: 2, demonstration_id: 'd1', state_span: [1, 3], time_span_ms: [1200, 5200] },
+    ],
+  });
+  const url = (d: string, ms: number) => `${d}@${String(ms)}`;
+
+  it('shows each terminal at the state it reaches, first occurrence with video', () => {
+    const frames = terminalFrames(withTimes, new Set(['d1', 'd2']), url);
+    // And-node 1 is no terminal; terminal 4 never occurs.
+    expect([...frames.entries()].sort()).toEqual([
+      [2, 'd1@5200'],
+      [3, 'd1@1200'],
+    ]);
+    expect(terminalFrames(withTimes, new Set(), url).size).toBe(0);
+  });
+
+  it('draws a terminal with a picture as a captioned thumbnail', () => {
+    const els = toElements(withTimes, { thumbnails: new Map([[3, 'd1@1200']]) });
+    const t3 = els.find((e) => e.data.id === 'n3');
+    expect(t3?.classes).toBe('terminal thumbnail');
+    expect(t3?.data.thumbnail).toBe('d1@1200');
+    expect(els.find((e) => e.data.id === 'n2')?.classes).toBe('terminal');
   });
 });
 

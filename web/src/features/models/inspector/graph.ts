@@ -177,7 +177,33 @@ export function formatProbability(p: number): string {
 export interface ElementOptions {
   collapsed?: ReadonlySet<number>;
   marks?: GraphMarks | null;
+  /** Node id → the URL of an image of its state (terminals drawn as thumbnails). */
+  thumbnails?: ReadonlyMap<number, string>;
 }
+
+/**
+ * Where each terminal's state can be seen: its first occurrence in a
+ * demonstration with video, at the time the state change ends (the state
+ * the terminal reaches), as `url(demonstration, ms)` gives it.
+ */
+export function terminalFrames(
+  graph: AogGraph,
+  withVideo: ReadonlySet<string>,
+  url: (demonstrationId: string, ms: number) => string,
+): Map<number, string> {
+  const terminals = new Set(graph.nodes.filter((n) => n.kind === 'terminal').map((n) => n.id));
+  const out = new Map<number, string>();
+  for (const o of graph.occurrences) {
+    if (terminals.has(o.node) && !out.has(o.node) && withVideo.has(o.demonstration_id)) {
+      out.set(o.node, url(o.demonstration_id, o.time_span_ms[1]));
+    }
+  }
+  return out;
+}
+
+/** A thumbnail terminal's size in the graph (a 4:3 frame). */
+export const THUMBNAIL_W = 64;
+export const THUMBNAIL_H = 48;
 
 /** Cytoscape elements of the visible part of the graph. */
 export function toElements(graph: AogGraph, options: ElementOptions = {}): ElementDefinition[] {
@@ -198,15 +224,21 @@ export function toElements(graph: AogGraph, options: ElementOptions = {}): Eleme
     if (n.root) classes.push('root');
     if (isCollapsed) classes.push('collapsed');
     if (mark) classes.push(mark.mark);
+    const thumbnail = options.thumbnails?.get(n.id);
+    if (thumbnail) classes.push('thumbnail');
     out.push({
       group: 'nodes',
-      data: {
-        id: nodeElementId(n.id),
-        label: caption,
-        kind: n.kind,
-        w: Math.min(260, Math.max(n.kind === 'or' ? 70 : 50, widest * 6.6 + (n.kind === 'or' ? 40 : 18))),
-        h: lines.length * 15 + (n.kind === 'or' ? 26 : 12),
-      },
+      // A thumbnail terminal is the picture with its caption under it, as
+      // wide as the caption so the layout keeps captions apart.
+      data: thumbnail
+        ? { id: nodeElementId(n.id), label: caption, kind: n.kind, thumbnail, w: Math.min(260, Math.max(THUMBNAIL_W, widest * 6.6)), h: THUMBNAIL_H }
+        : {
+            id: nodeElementId(n.id),
+            label: caption,
+            kind: n.kind,
+            w: Math.min(260, Math.max(n.kind === 'or' ? 70 : 50, widest * 6.6 + (n.kind === 'or' ? 40 : 18))),
+            h: lines.length * 15 + (n.kind === 'or' ? 26 : 12),
+          },
       classes: classes.join(' '),
     });
   }

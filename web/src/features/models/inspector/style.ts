@@ -1,10 +1,11 @@
 // The Cytoscape stylesheet of an And-Or graph: And-nodes boxes, Or-nodes
-// diamonds, terminals ellipses; search matches, the selection, collapsed
+// diamonds, terminals ellipses (or thumbnails of their state, captioned below); search matches, the selection, collapsed
 // nodes and diff marks (added green, removed red, relabelled orange). Its
 // colours are palette.css's, read when the graph is drawn, so it follows the
 // light or dark scheme.
 import type { StylesheetJson } from 'cytoscape';
 import { themeColour } from '../../../shared/theme';
+import { THUMBNAIL_H, THUMBNAIL_W } from './graph';
 
 /** Each colour the graph uses: the CSS variable it comes from, and the light value where there is none (unit tests). */
 const COLOUR_VARIABLES = {
@@ -63,6 +64,19 @@ export function graphStyle(c: GraphColours = graphColours()): StylesheetJson {
     { selector: 'node.and', style: { shape: 'round-rectangle', 'background-color': c.andBg, 'border-color': c.andBorder } },
     { selector: 'node.or', style: { shape: 'diamond', 'background-color': c.orBg, 'border-color': c.orBorder } },
     { selector: 'node.terminal', style: { shape: 'ellipse', 'background-color': c.terminalBg } },
+    {
+      selector: 'node.thumbnail',
+      style: {
+        shape: 'round-rectangle',
+        'background-image': 'data(thumbnail)',
+        // The frame at its own size in the middle of a node as wide as its caption.
+        'background-width': THUMBNAIL_W,
+        'background-height': THUMBNAIL_H,
+        'background-clip': 'node',
+        'text-valign': 'bottom',
+        'text-margin-y': 4,
+      },
+    },
     { selector: 'node.root', style: { 'border-width': 3 } },
     { selector: 'node.collapsed', style: { 'border-style': 'dashed', 'border-width': 2.5 } },
     { selector: 'node.match', style: { 'background-color': c.matchBg, 'border-color': c.matchBorder, 'border-width': 3 } },
