@@ -91,3 +91,37 @@ test('recognise the sample speech, then accept and reject proposals', { timeout:
     assert.equal(all.length, kept.length + detected);
     await page.close();
   }));
+
+test('at 768×1024 the proposals have their own tier on screen, and accept all keeps them', { timeout: 180_000 }, () =>
+  studio.run(async ({ server, browser }) => {
+    const projects = await apiJson(server, 'GET', '/api/v1/projects');
+    const sample = projects.items.find((p) => /Sample/.test(p.name));
+    const demos = await apiJson(server, 'GET', `/api/v1/projects/${encodeURIComponent(sample.id)}/demonstrations`);
+    const demo = demos.items[1];
+    const utterancesOf = async () => (await apiJson(server, 'GET', `/api/v1/demonstrations/${encodeURIComponent(demo.id)}/utterances`)).items;
+    const before = (await utterancesOf()).length;
+    const page = await browser.ctx.newPage();
+    await page.setViewportSize({ width: 768, height: 1024 });
+    try {
+      await page.goto(`${server.baseUrl}/demonstrations/${encodeURIComponent(demo.id)}`);
+      await page.getByTestId('utterance-list').waitFor();
+      await page.getByTestId('job-detect-speech').click();
+      const tier = page.getByTestId('tier-proposals');
+      await tier.locator('[data-testid="utterance-block"]').first().waitFor({ timeout: 120_000 });
+      // The tier lies in the timeline, within the page's width.
+      const [box, timeline] = [await tier.boundingBox(), await page.getByTestId('timeline').boundingBox()];
+      assert.ok(box && timeline && box.y >= timeline.y && box.y + box.height <= timeline.y + timeline.height, `${JSON.stringify(box)} in ${JSON.stringify(timeline)}`);
+      assert.ok(timeline.x >= 0 && timeline.x + timeline.width <= 768, `the timeline fits the width: ${JSON.stringify(timeline)}`);
+      const proposed = (await utterancesOf()).filter((u) => u.proposed).length;
+      assert.ok(proposed > 0);
+      const accept = page.getByTestId('accept-all-proposals');
+      await accept.scrollIntoViewIfNeeded();
+      await accept.click();
+      await tier.waitFor({ state: 'detached' });
+      const after = await utterancesOf();
+      assert.equal(after.length, before + proposed);
+      assert.ok(after.every((u) => !u.proposed));
+    } finally {
+      await page.close();
+    }
+  }));
