@@ -1,0 +1,51 @@
+//! The two tasks of the logic-words paper (Yamada, Murata, Arie & Ogata,
+//! "Representation Learning of Logic Words by an RNN", Front. Neurorobot.
+//! 2017): instructions with referential words ("red", "up", "hit",
+//! "slowly") and logic words ("true", "false", "and", "or", "not") that a
+//! robot turns into arm motion, given what it sees and its posture.
+//!
+//! - [`flag`]: the simulated flag task (§3): two flags, two shoulder joints,
+//!   576 situations in four types.
+//! - [`bell`]: the bell task (§4): three bells, two five-joint arms, 432
+//!   situations in four types. The paper's trajectories come from a real
+//!   robot and are not public; ours are synthesised (see the module).
+//!
+//! Each rule cites its section of the paper; `../shared/design/lstm.md`
+//! reads the paper against the authors' code.
+
+pub mod bell;
+pub mod flag;
+
+/// Red, green and blue, in the order the paper's vectors use them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Colour {
+    Red,
+    Green,
+    Blue,
+}
+
+impl Colour {
+    pub const ALL: [Colour; 3] = [Colour::Red, Colour::Green, Colour::Blue];
+
+    pub fn word(self) -> &'static str {
+        match self {
+            Colour::Red => "red",
+            Colour::Green => "green",
+            Colour::Blue => "blue",
+        }
+    }
+
+    /// The index in the paper's vectors (R, G, B).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The initial the paper's tables use (R, G, B).
+    pub fn initial(self) -> char {
+        match self {
+            Colour::Red => 'R',
+            Colour::Green => 'G',
+            Colour::Blue => 'B',
+        }
+    }
+}
