@@ -20,6 +20,8 @@
 //!   (the SCFG paper's Table I form) with their checks.
 //! - [`parse`]: the AoG chart parser, PCFG Viterbi, and Stolcke's Earley parser
 //!   over tokens or per-step detector probabilities, with EM on its chart.
+//! - [`rnn`]: the logic-words paper's recurrent policy: an LSTM layer
+//!   (peephole or plain cells) with a tanh output, full BPTT and Adam.
 //! - [`taog`]: the tactile-glove paper's temporal And-Or graphs: Ward, DTAK,
 //!   ACA, event labels across demonstrations, T-AOG induction (Tu et al.),
 //!   annealed inference, jAOG's formats, and the pipeline that runs them.
@@ -37,6 +39,7 @@ pub mod grammar;
 pub mod hmm;
 pub mod interrupt;
 pub mod parse;
+pub mod rnn;
 pub mod samples;
 pub mod taog;
 pub mod verb_frame;
