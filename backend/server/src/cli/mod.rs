@@ -89,6 +89,11 @@ enum Command {
         #[command(flatten)]
         store: StoreArgs,
     },
+    /// The logic-words tasks and LSTM models: count situations, run a model file.
+    Rnn {
+        #[command(subcommand)]
+        what: crate::methods::rnn::cli::RnnCommand,
+    },
     /// Grammars as files: score one on a corpus, check an action grammar.
     Grammar {
         #[command(subcommand)]
@@ -244,6 +249,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::Parse { what } => commands::parse(what),
         Command::Grammar { what } => crate::cli::grammar::run(what),
+        Command::Rnn { what } => crate::methods::rnn::cli::run(what),
         Command::Job {
             what,
             server,

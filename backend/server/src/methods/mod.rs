@@ -8,12 +8,15 @@
 //! - [`scfg`]: stochastic context-free action grammars of the box study,
 //!   recognition from detector weights and EM re-estimation;
 //! - [`taog`]: temporal And-Or graphs from tactile-glove data (segmenting,
-//!   induction, annealing), and jAOG grammars.
+//!   induction, annealing), and jAOG grammars;
+//! - [`rnn`]: the logic-words paper's LSTM for the flag and bell tasks (so
+//!   far its command line).
 
 use utoipa::openapi::{RefOr, Schema};
 
 pub mod aog;
 pub mod grammar_graph;
+pub mod rnn;
 pub mod scfg;
 pub mod taog;
 

@@ -1,0 +1,126 @@
+//! `taskstudio rnn …`: the flag and bell tasks' situations counted by the
+//! paper's types, and a model file's open-loop outputs for given inputs.
+
+use anyhow::Context;
+use clap::{Subcommand, ValueEnum};
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use taskstudio_datasets::logic_words::{bell, flag};
+use taskstudio_learn::rnn::{Lstm, ModelFile};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Task {
+    Flag,
+    Bell,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum RnnCommand {
+    /// Count every situation of a task by the paper's types (flag: one, and,
+    /// or_unique, or_ambiguous; bell: one, and, or, not).
+    Situations {
+        #[arg(long, value_enum)]
+        task: Task,
+        /// Print `{"task", "total", "by_type"}` instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// A model file's open-loop outputs for inputs given one time step per
+    /// CSV row (input_size numbers, no header), from the zero state.
+    Forward {
+        #[arg(long)]
+        model: PathBuf,
+        #[arg(long)]
+        input: PathBuf,
+        /// Print `{"outputs": [[…], …]}` instead of CSV rows.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn run(what: RnnCommand) -> anyhow::Result<()> {
+    match what {
+        RnnCommand::Situations { task, json } => {
+            let (name, by_type): (&str, BTreeMap<&str, usize>) = match task {
+                Task::Flag => ("flag", flag::count_by_type(&flag::situations())),
+                Task::Bell => ("bell", bell::count_by_type(&bell::situations())),
+            };
+            let total: usize = by_type.values().sum();
+            if json {
+                println!(
+                    "{}",
+                    json!({"task": name, "total": total, "by_type": by_type})
+                );
+            } else {
+                println!("{name} task: {total} situations");
+                for (kind, n) in &by_type {
+                    println!("  {kind:<13} {n:>4}");
+                }
+            }
+            Ok(())
+        }
+        RnnCommand::Forward { model, input, json } => {
+            let text = std::fs::read_to_string(&model)
+                .with_context(|| format!("cannot read {}", model.display()))?;
+            let file: ModelFile = serde_json::from_str(&text)
+                .with_context(|| format!("{} is not a model file", model.display()))?;
+            let lstm =
+                Lstm::try_from(&file).map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
+            let rows = read_rows(&input, lstm.input_size)?;
+            let xs: Vec<f32> = rows.concat();
+            let y = lstm.forward(&xs, rows.len(), 1).y;
+            let outputs: Vec<&[f32]> = y.chunks(lstm.output_size).collect();
+            if json {
+                println!("{}", json!({"outputs": outputs}));
+            } else {
+                for row in outputs {
+                    let cells: Vec<String> = row.iter().map(f32::to_string).collect();
+                    println!("{}", cells.join(","));
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+/// The CSV's rows of `width` numbers; errors name the line and column.
+fn read_rows(path: &Path, width: usize) -> anyhow::Result<Vec<Vec<f32>>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').collect();
+        anyhow::ensure!(
+            cells.len() == width,
+            "{}:{}: {} values; the model reads {width}",
+            path.display(),
+            i + 1,
+            cells.len()
+        );
+        let row = cells
+            .iter()
+            .enumerate()
+            .map(|(j, c)| {
+                c.trim()
+                    .parse::<f32>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .with_context(|| {
+                        format!(
+                            "{}:{}: column {}: {:?} is not a number",
+                            path.display(),
+                            i + 1,
+                            j + 1,
+                            c.trim()
+                        )
+                    })
+            })
+            .collect::<anyhow::Result<Vec<f32>>>()?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
