@@ -272,6 +272,165 @@ pub fn count_by_type(situations: &[Situation]) -> BTreeMap<&'static str, usize> 
     out
 }
 
+/// The length of a time step's vector (§3.2): 2 joints, 3 vision, 9 words.
+pub const STEP_SIZE: usize = 14;
+
+/// Steps an UP↔DOWN change takes (§3.2).
+pub const ACTION_STEPS: usize = 6;
+
+/// How training and test sequences are made. The paper fixes the episode
+/// count (10) and the noise (SD 0.02, §3.2); the waiting length and how often
+/// the flags change are not given (design note, open questions 1 and 4), so
+/// these are ours.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequenceConfig {
+    pub episodes: usize,
+    /// Zero-word steps before each instruction, drawn uniformly in this range (inclusive).
+    pub wait_steps: (usize, usize),
+    /// SD of the Gaussian noise on the joint values (§3.2: 0.02; 0 for the noise-free variant).
+    pub noise_sd: f64,
+    /// The chance that the flags change after an action (Fig. 3: "sometimes not changed").
+    pub flag_change: f64,
+}
+
+impl Default for SequenceConfig {
+    fn default() -> Self {
+        SequenceConfig {
+            episodes: 10,
+            wait_steps: (3, 5),
+            noise_sd: 0.02,
+            flag_change: 0.5,
+        }
+    }
+}
+
+/// One episode of a sequence: the situation, where its sentence ends, and
+/// the answer the sequence acts out (for OR with two answers, one at random, §2.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Episode {
+    pub situation: Situation,
+    /// The row of the instruction's last word.
+    pub last_word_row: usize,
+    pub answer: Postures,
+}
+
+/// A sequence of time steps S_t = [j; v; w] (§3.2, eq. 7) and its episodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlagSequence {
+    pub rows: Vec<[f64; STEP_SIZE]>,
+    pub episodes: Vec<Episode>,
+}
+
+impl FlagSequence {
+    /// The network's inputs (every row but the last) and targets (the next
+    /// row's joints), flattened (§2.1: predict j_{t+1}).
+    pub fn inputs_and_targets(&self) -> (Vec<f32>, Vec<f32>) {
+        let n = self.rows.len().saturating_sub(1);
+        let xs = self.rows[..n]
+            .iter()
+            .flat_map(|r| r.iter().map(|&v| v as f32))
+            .collect();
+        let ys = self.rows[1..]
+            .iter()
+            .flat_map(|r| [r[0] as f32, r[1] as f32])
+            .collect();
+        (xs, ys)
+    }
+}
+
+/// The word vector's index of a word (§3.2).
+fn word_index(word: &str) -> usize {
+    WORDS
+        .iter()
+        .position(|w| *w == word)
+        .expect("a word of the vocabulary")
+}
+
+fn gaussian(rng: &mut (impl rand::Rng + ?Sized), sd: f64) -> f64 {
+    if sd == 0.0 {
+        return 0.0;
+    }
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos() * sd
+}
+
+/// One training or test sequence: each episode waits, hears its sentence one
+/// word per step (holding the posture), then moves to the answer in
+/// [`ACTION_STEPS`] linear steps (§3.2; the ramp's shape is ours, Fig. 3 only
+/// shows it). Each episode starts from where the last ended; its situation
+/// is drawn from `allowed` among those with the current flags and posture.
+pub fn sequence(
+    rng: &mut impl rand::Rng,
+    config: &SequenceConfig,
+    allowed: &[Situation],
+) -> FlagSequence {
+    use rand::seq::IndexedRandom;
+    assert!(!allowed.is_empty(), "no situation to draw from");
+    let first = *allowed.choose(rng).expect("not empty");
+    let (mut flags, mut posture) = (first.flags, first.posture);
+    let mut joints = [posture[0].joint(), posture[1].joint()];
+    let mut rows = Vec::new();
+    let mut episodes = Vec::new();
+    let mut push = |rows: &mut Vec<[f64; STEP_SIZE]>,
+                    joints: [f64; 2],
+                    flags: Flags,
+                    word: Option<&str>,
+                    rng: &mut dyn rand::RngCore| {
+        let mut r = [0.0; STEP_SIZE];
+        r[0] = joints[0] + gaussian(rng, config.noise_sd);
+        r[1] = joints[1] + gaussian(rng, config.noise_sd);
+        r[2..5].copy_from_slice(&flags.vision());
+        if let Some(w) = word {
+            r[5 + word_index(w)] = 0.8;
+        }
+        rows.push(r);
+    };
+    for e in 0..config.episodes {
+        if e > 0 && rng.random_bool(config.flag_change) {
+            flags = *Flags::all().choose(rng).expect("six arrangements");
+        }
+        let mut here: Vec<&Situation> = allowed
+            .iter()
+            .filter(|s| s.flags == flags && s.posture == posture)
+            .collect();
+        if here.is_empty() {
+            // Nothing allowed here (a generalisation split): other flags.
+            here = allowed.iter().filter(|s| s.posture == posture).collect();
+        }
+        let situation = match here.choose(rng) {
+            Some(s) => **s,
+            None => *allowed.choose(rng).expect("not empty"),
+        };
+        flags = situation.flags;
+        let (lo, hi) = config.wait_steps;
+        for _ in 0..rng.random_range(lo..=hi.max(lo)) {
+            push(&mut rows, joints, flags, None, rng);
+        }
+        for w in situation.instruction.words() {
+            push(&mut rows, joints, flags, Some(w), rng);
+        }
+        let last_word_row = rows.len() - 1;
+        let answer = *situation
+            .answers()
+            .choose(rng)
+            .expect("one answer at least");
+        let start = joints;
+        for k in 1..=ACTION_STEPS {
+            let f = k as f64 / ACTION_STEPS as f64;
+            joints = [0, 1].map(|a| start[a] + (answer[a].joint() - start[a]) * f);
+            push(&mut rows, joints, flags, None, rng);
+        }
+        posture = answer;
+        episodes.push(Episode {
+            situation,
+            last_word_row,
+            answer,
+        });
+    }
+    FlagSequence { rows, episodes }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -338,6 +497,53 @@ mod tests {
         assert_eq!(
             either.instruction.words(),
             ["red", "or", "blue", "up", "true"]
+        );
+    }
+
+    #[test]
+    fn a_sequence_acts_out_its_episodes() {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2017);
+        let quiet = SequenceConfig {
+            noise_sd: 0.0,
+            ..SequenceConfig::default()
+        };
+        let seq = sequence(&mut rng, &quiet, &situations());
+        assert_eq!(seq.episodes.len(), 10);
+        for (k, e) in seq.episodes.iter().enumerate() {
+            let words = e.situation.instruction.words();
+            // The sentence, one word per step, ends at last_word_row; the posture holds while it is said.
+            for (j, w) in words.iter().enumerate() {
+                let row = &seq.rows[e.last_word_row + 1 - words.len() + j];
+                assert_eq!(row[5 + word_index(w)], 0.8);
+                assert_eq!(row[5..].iter().filter(|&&v| v != 0.0).count(), 1);
+                assert_eq!([row[0], row[1]], e.situation.posture.map(Posture::joint));
+                assert_eq!([row[2], row[3], row[4]], e.situation.flags.vision());
+            }
+            // Six steps later the arms are at the answer, one of the situation's.
+            let after = &seq.rows[e.last_word_row + ACTION_STEPS];
+            assert_eq!([after[0], after[1]], e.answer.map(Posture::joint));
+            assert!(e.situation.answers().contains(&e.answer));
+            // The next episode starts from it.
+            if let Some(next) = seq.episodes.get(k + 1) {
+                assert_eq!(next.situation.posture, e.answer);
+            }
+        }
+        let (xs, ys) = seq.inputs_and_targets();
+        assert_eq!(xs.len(), (seq.rows.len() - 1) * STEP_SIZE);
+        assert_eq!(ys.len(), (seq.rows.len() - 1) * 2);
+        assert_eq!(ys[0], seq.rows[1][0] as f32);
+        // With the paper's noise the joints wobble by about 0.02.
+        let noisy = sequence(&mut rng, &SequenceConfig::default(), &situations());
+        let wobble: Vec<f64> = noisy
+            .rows
+            .iter()
+            .take(3)
+            .map(|r| (r[0].abs() - 0.8).abs())
+            .collect();
+        assert!(
+            wobble.iter().all(|&d| d < 0.1) && wobble.iter().any(|&d| d > 0.0),
+            "{wobble:?}"
         );
     }
 }
