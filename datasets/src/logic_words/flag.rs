@@ -372,7 +372,7 @@ pub fn sequence(
     let mut joints = [posture[0].joint(), posture[1].joint()];
     let mut rows = Vec::new();
     let mut episodes = Vec::new();
-    let mut push = |rows: &mut Vec<[f64; STEP_SIZE]>,
+    let push = |rows: &mut Vec<[f64; STEP_SIZE]>,
                     joints: [f64; 2],
                     flags: Flags,
                     word: Option<&str>,
