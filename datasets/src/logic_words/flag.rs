@@ -373,10 +373,10 @@ pub fn sequence(
     let mut rows = Vec::new();
     let mut episodes = Vec::new();
     let push = |rows: &mut Vec<[f64; STEP_SIZE]>,
-                    joints: [f64; 2],
-                    flags: Flags,
-                    word: Option<&str>,
-                    rng: &mut dyn rand::RngCore| {
+                joints: [f64; 2],
+                flags: Flags,
+                word: Option<&str>,
+                rng: &mut dyn rand::RngCore| {
         let mut r = [0.0; STEP_SIZE];
         r[0] = joints[0] + gaussian(rng, config.noise_sd);
         r[1] = joints[1] + gaussian(rng, config.noise_sd);
@@ -429,6 +429,50 @@ pub fn sequence(
         });
     }
     FlagSequence { rows, episodes }
+}
+
+/// How close both arms must come to a correct posture (§3.3).
+pub const SUCCESS_TOLERANCE: f64 = 0.04;
+
+/// How one episode went when the network drove the arms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Both arms within [`SUCCESS_TOLERANCE`] of the answer, which arm
+    /// moved telling type (4)'s choice: `Some(0)` left, `Some(1)` right.
+    Success {
+        moved: Option<usize>,
+    },
+    Failure,
+}
+
+/// Scores an episode of a closed-loop run (`joints`: the network's
+/// predictions, 2 per step, where step t predicts row t + 1): success when
+/// both arms are within 0.04 of a correct posture six steps after the
+/// instruction's last word (§3.3). The correct postures follow from the
+/// posture the network itself held when the sentence ended, as the authors'
+/// scoring did (design note §4), since a drifting run may start an episode
+/// elsewhere than the sequence planned.
+pub fn score(joints: &[f32], episode: &Episode) -> Outcome {
+    let row = episode.last_word_row + ACTION_STEPS;
+    let at = |r: usize| -> Option<[f64; 2]> {
+        let k = r.checked_sub(1)? * 2;
+        Some([f64::from(*joints.get(k)?), f64::from(*joints.get(k + 1)?)])
+    };
+    let (Some(start), Some(end)) = (at(episode.last_word_row), at(row)) else {
+        return Outcome::Failure;
+    };
+    let held = start.map(|j| if j >= 0.0 { Posture::Up } else { Posture::Down });
+    let situation = Situation {
+        posture: held,
+        ..episode.situation
+    };
+    for answer in situation.answers() {
+        if (0..2).all(|a| (end[a] - answer[a].joint()).abs() < SUCCESS_TOLERANCE) {
+            let moved = (0..2).find(|&a| answer[a] != held[a] && answer[1 - a] == held[1 - a]);
+            return Outcome::Success { moved };
+        }
+    }
+    Outcome::Failure
 }
 
 #[cfg(test)]
@@ -545,5 +589,48 @@ mod tests {
             wobble.iter().all(|&d| d < 0.1) && wobble.iter().any(|&d| d > 0.0),
             "{wobble:?}"
         );
+    }
+
+    #[test]
+    fn an_episode_succeeds_only_near_a_correct_posture_six_steps_on() {
+        use Colour::*;
+        use Posture::*;
+        let situation = Situation {
+            flags: Flags {
+                left: Red,
+                right: Blue,
+            },
+            posture: [Down, Down],
+            instruction: Instruction {
+                objective: Objective::Or(Red, Blue),
+                verb: Verb::Up,
+                truth: true,
+            },
+        };
+        let episode = Episode {
+            situation,
+            last_word_row: 5,
+            answer: [Up, Down],
+        };
+        // Predictions for rows 1..=12 (step t predicts row t + 1): held DOWN-DOWN until row 5.
+        let run = |end: [f32; 2]| {
+            let mut j = vec![-0.8f32; 24];
+            j[20] = end[0];
+            j[21] = end[1];
+            j
+        };
+        // Row 11 = 5 + 6 is predicted at step 10, values 20 and 21.
+        assert_eq!(
+            score(&run([0.79, -0.81]), &episode),
+            Outcome::Success { moved: Some(0) }
+        );
+        assert_eq!(
+            score(&run([-0.8, 0.78]), &episode),
+            Outcome::Success { moved: Some(1) }
+        );
+        assert_eq!(score(&run([0.7, -0.8]), &episode), Outcome::Failure);
+        assert_eq!(score(&run([0.8, 0.8]), &episode), Outcome::Failure);
+        // Too short a run: no verdict but failure.
+        assert_eq!(score(&[0.0; 6], &episode), Outcome::Failure);
     }
 }

@@ -9,7 +9,9 @@
 //!   pass (full BPTT);
 //! - [`format`]: the model file, one JSON format for the studio's model
 //!   body and `taskstudio rnn export`;
-//! - [`adam`]: Adam with global-norm gradient clipping.
+//! - [`adam`]: Adam with global-norm gradient clipping;
+//! - [`train`]: batches of whole sequences, a teacher-forced update, and
+//!   closed-loop generation (predictions fed back as the joint input).
 //!
 //! The gate order everywhere is i, f, g, o:
 //!
@@ -26,6 +28,8 @@ pub mod adam;
 pub mod format;
 mod gemm;
 pub mod lstm;
+pub mod train;
 
 pub use format::ModelFile;
 pub use lstm::{Cell, Grads, Lstm, Trace};
+pub use train::{Batch, Sequence, closed_loop, train_step};
