@@ -7,7 +7,8 @@
 //! - [`correct`]: dialogue-style correction with a simulated teacher;
 //! - [`boxes`]: the SCFG paper's box-handling study (Table IV, EM);
 //! - [`glove`]: Table I of the tactile-glove paper on the glove simulator;
-//! - [`openbottle`]: T-AOG induction on OpenBottle beside jAOG's grammar.
+//! - [`openbottle`]: T-AOG induction on OpenBottle beside jAOG's grammar;
+//! - [`flag`]: the logic-words paper's flag task (Fig. 4, the OR choice).
 //!
 //! `benches/` holds the speed benches that compare the parsers and ACA/DTAK
 //! with their Python peers (`make bench`).
@@ -15,5 +16,6 @@
 pub mod aog;
 pub mod boxes;
 pub mod correct;
+pub mod flag;
 pub mod glove;
 pub mod openbottle;

@@ -448,31 +448,35 @@ pub enum Outcome {
 /// Scores an episode of a closed-loop run (`joints`: the network's
 /// predictions, 2 per step, where step t predicts row t + 1): success when
 /// both arms are within 0.04 of a correct posture six steps after the
-/// instruction's last word (§3.3). The correct postures follow from the
-/// posture the network itself held when the sentence ended, as the authors'
-/// scoring did (design note §4), since a drifting run may start an episode
-/// elsewhere than the sequence planned.
-pub fn score(joints: &[f32], episode: &Episode) -> Outcome {
+/// instruction's last word (§3.3). A drifting run may start an episode in
+/// another posture than the sequence planned, so the situation faced is
+/// read from the posture the network held when the sentence ended, as the
+/// authors' scoring did (design note §4); it is returned with the outcome,
+/// and trials are counted against it.
+pub fn score(joints: &[f32], episode: &Episode) -> (Situation, Outcome) {
     let row = episode.last_word_row + ACTION_STEPS;
     let at = |r: usize| -> Option<[f64; 2]> {
         let k = r.checked_sub(1)? * 2;
         Some([f64::from(*joints.get(k)?), f64::from(*joints.get(k + 1)?)])
     };
-    let (Some(start), Some(end)) = (at(episode.last_word_row), at(row)) else {
-        return Outcome::Failure;
+    let held = match at(episode.last_word_row) {
+        Some(start) => start.map(|j| if j >= 0.0 { Posture::Up } else { Posture::Down }),
+        None => episode.situation.posture,
     };
-    let held = start.map(|j| if j >= 0.0 { Posture::Up } else { Posture::Down });
-    let situation = Situation {
+    let faced = Situation {
         posture: held,
         ..episode.situation
     };
-    for answer in situation.answers() {
+    let Some(end) = at(row) else {
+        return (faced, Outcome::Failure);
+    };
+    for answer in faced.answers() {
         if (0..2).all(|a| (end[a] - answer[a].joint()).abs() < SUCCESS_TOLERANCE) {
             let moved = (0..2).find(|&a| answer[a] != held[a] && answer[1 - a] == held[1 - a]);
-            return Outcome::Success { moved };
+            return (faced, Outcome::Success { moved });
         }
     }
-    Outcome::Failure
+    (faced, Outcome::Failure)
 }
 
 #[cfg(test)]
@@ -622,15 +626,27 @@ mod tests {
         // Row 11 = 5 + 6 is predicted at step 10, values 20 and 21.
         assert_eq!(
             score(&run([0.79, -0.81]), &episode),
-            Outcome::Success { moved: Some(0) }
+            (situation, Outcome::Success { moved: Some(0) })
         );
         assert_eq!(
-            score(&run([-0.8, 0.78]), &episode),
+            score(&run([-0.8, 0.78]), &episode).1,
             Outcome::Success { moved: Some(1) }
         );
-        assert_eq!(score(&run([0.7, -0.8]), &episode), Outcome::Failure);
-        assert_eq!(score(&run([0.8, 0.8]), &episode), Outcome::Failure);
+        assert_eq!(score(&run([0.7, -0.8]), &episode).1, Outcome::Failure);
+        assert_eq!(score(&run([0.8, 0.8]), &episode).1, Outcome::Failure);
         // Too short a run: no verdict but failure.
-        assert_eq!(score(&[0.0; 6], &episode), Outcome::Failure);
+        assert_eq!(score(&[0.0; 6], &episode).1, Outcome::Failure);
+        // A run that drifted up before the sentence ended faces "or … up true" from UP-UP: keep it.
+        let mut drifted = vec![0.8f32; 24];
+        drifted[20] = 0.8;
+        let (faced, outcome) = score(&drifted, &episode);
+        assert_eq!(
+            (faced.posture, faced.kind(), outcome),
+            (
+                [Up, Up],
+                SituationType::OrUnique,
+                Outcome::Success { moved: None }
+            )
+        );
     }
 }

@@ -30,6 +30,7 @@ mod gemm;
 pub mod lstm;
 pub mod train;
 
+pub use adam::Adam;
 pub use format::ModelFile;
 pub use lstm::{Cell, Grads, Lstm, Trace};
 pub use train::{Batch, Sequence, closed_loop, train_step};

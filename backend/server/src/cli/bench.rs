@@ -1,4 +1,4 @@
-//! `taskstudio bench aog | boxes | glove | openbottle | correct`: the
+//! `taskstudio bench aog | boxes | glove | openbottle | correct | flag`: the
 //! papers' tables, computed by the `taskstudio-bench` crate; and
 //! `taskstudio bench speech`, the recogniser's speed and word accuracy
 //! (`bench_speech`, here because the recogniser is the server's).
@@ -69,6 +69,24 @@ pub(super) enum BenchCommand {
         #[arg(long)]
         json: Option<PathBuf>,
         #[arg(long, default_value_t = 2016)]
+        seed: u64,
+    },
+    /// The logic-words paper's flag task: Fig. 4 (situations appropriately
+    /// learned per type and hidden size) and the arm chosen for OR.
+    Flag {
+        /// The reduced configuration (64 units; minutes, not the paper's days).
+        #[arg(long)]
+        quick: bool,
+        /// Hidden sizes (default: 64 with --quick, else the paper's 50, 70, 100, 150, 300).
+        #[arg(long, value_delimiter = ',')]
+        hidden: Vec<usize>,
+        /// Updates per model (default 5,000).
+        #[arg(long)]
+        updates: Option<usize>,
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2017)]
         seed: u64,
     },
     /// Speech recognition's seconds per second of audio and word accuracy,
@@ -143,6 +161,29 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             options.seed = seed;
             tokio::task::spawn_blocking(move || {
                 taskstudio_bench::correct::run(&options, json.as_deref()).map(|_| ())
+            })
+            .await?
+        }
+        BenchCommand::Flag {
+            quick,
+            hidden,
+            updates,
+            json,
+            seed,
+        } => {
+            let mut options = taskstudio_bench::flag::FlagOptions::quick();
+            if !quick {
+                options.hidden_sizes = vec![50, 70, 100, 150, 300];
+            }
+            if !hidden.is_empty() {
+                options.hidden_sizes = hidden;
+            }
+            if let Some(u) = updates {
+                options.updates = u;
+            }
+            options.seed = seed;
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::flag::run(&options, json.as_deref()).map(|_| ())
             })
             .await?
         }

@@ -1,0 +1,221 @@
+//! The logic-words paper's flag task (§3, Fig. 4): an LSTM trained on
+//! sequences of instructions and arm motion, then run closed-loop on fresh
+//! sequences, each situation scored on up to 10 trials; a situation is
+//! "appropriately learned" when it succeeds more than 7 times in 10 (§3.3).
+//! Also the arm chosen for OR with two answers (§3.4: left 45.4 %, right
+//! 52.5 %, neither 2.1 % at 300 units).
+//!
+//! The paper trains 2,048 fixed sequences for 10,000 full-batch updates
+//! (about a day per run here, design note §7); `--quick` is the design
+//! note's reduced configuration: 64 fresh sequences of 6 episodes per
+//! update, lr 3e-3, 5,000 updates at 64 units.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::Path;
+use taskstudio_datasets::logic_words::flag::{
+    self, Outcome, SequenceConfig, Situation, SituationType,
+};
+use taskstudio_learn::rnn::{Adam, Batch, Cell, Lstm, Sequence, closed_loop, train_step};
+
+/// What one run trains.
+#[derive(Debug, Clone)]
+pub struct FlagOptions {
+    pub hidden_sizes: Vec<usize>,
+    pub cell: Cell,
+    pub updates: usize,
+    pub batch: usize,
+    pub episodes_per_sequence: usize,
+    pub lr: f32,
+    pub beta1: f32,
+    pub noise_sd: f64,
+    pub seed: u64,
+    /// Trials per situation at evaluation.
+    pub trials: usize,
+}
+
+impl FlagOptions {
+    /// The design note's reduced configuration (§7): minutes, not days.
+    pub fn quick() -> FlagOptions {
+        FlagOptions {
+            hidden_sizes: vec![64],
+            cell: Cell::Peephole,
+            updates: 5_000,
+            batch: 64,
+            episodes_per_sequence: 6,
+            lr: 3e-3,
+            beta1: 0.95,
+            noise_sd: 0.02,
+            seed: 2017,
+            trials: 10,
+        }
+    }
+}
+
+/// The sequence of `flag::sequence` as the network's input and target.
+fn as_sequence(seq: &flag::FlagSequence) -> Sequence {
+    let (inputs, targets) = seq.inputs_and_targets();
+    Sequence { inputs, targets }
+}
+
+/// Trains one model; `progress(update, loss)` after every 100 updates.
+pub fn train(
+    options: &FlagOptions,
+    hidden: usize,
+    allowed: &[Situation],
+    progress: &mut dyn FnMut(usize, f64),
+) -> Lstm {
+    let mut rng = ChaCha8Rng::seed_from_u64(options.seed ^ hidden as u64);
+    let mut model = Lstm::new(options.cell, flag::STEP_SIZE, hidden, 2, &mut rng);
+    let mut adam = Adam::new(options.lr);
+    adam.beta1 = options.beta1;
+    let config = SequenceConfig {
+        episodes: options.episodes_per_sequence,
+        noise_sd: options.noise_sd,
+        ..SequenceConfig::default()
+    };
+    for update in 1..=options.updates {
+        let sequences: Vec<Sequence> = (0..options.batch)
+            .map(|_| as_sequence(&flag::sequence(&mut rng, &config, allowed)))
+            .collect();
+        let batch = Batch::new(&sequences, flag::STEP_SIZE, 2);
+        let loss = train_step(&mut model, &mut adam, &batch);
+        if update % 100 == 0 || update == options.updates {
+            progress(update, loss);
+        }
+    }
+    model
+}
+
+/// Per situation (by name): its outcomes over up to `trials` closed-loop trials.
+pub fn evaluate(
+    model: &Lstm,
+    options: &FlagOptions,
+    rng: &mut ChaCha8Rng,
+) -> BTreeMap<String, (Situation, Vec<Outcome>)> {
+    let all = flag::situations();
+    let config = SequenceConfig {
+        episodes: 10,
+        noise_sd: 0.0,
+        ..SequenceConfig::default()
+    };
+    let mut tally: BTreeMap<String, (Situation, Vec<Outcome>)> = BTreeMap::new();
+    // Fresh random sequences until every situation has its trials (or a cap), as the authors tallied (design note §4).
+    for _ in 0..20_000 {
+        if tally.len() == all.len() && tally.values().all(|(_, o)| o.len() >= options.trials) {
+            break;
+        }
+        let seq = flag::sequence(rng, &config, &all);
+        let (inputs, _) = seq.inputs_and_targets();
+        let (joints, _) = closed_loop(model, &inputs, &[0, 1]);
+        for e in &seq.episodes {
+            // Counted against the situation the network actually faced (its own posture).
+            let (faced, outcome) = flag::score(&joints, e);
+            let entry = tally.entry(faced.name()).or_insert((faced, Vec::new()));
+            if entry.1.len() < options.trials {
+                entry.1.push(outcome);
+            }
+        }
+    }
+    tally
+}
+
+/// Situations learned (> 7 of 10 successes) per type, and trial success rates.
+pub fn summarise(tally: &BTreeMap<String, (Situation, Vec<Outcome>)>) -> serde_json::Value {
+    let mut learned: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut rate: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+    let (mut left, mut right, mut neither) = (0usize, 0usize, 0usize);
+    for (situation, outcomes) in tally.values() {
+        let kind = situation.kind();
+        let ok = outcomes
+            .iter()
+            .filter(|o| matches!(o, Outcome::Success { .. }))
+            .count();
+        *learned.entry(kind.key()).or_default() += usize::from(ok * 10 > 7 * outcomes.len());
+        let r = rate.entry(kind.key()).or_default();
+        r.0 += ok;
+        r.1 += outcomes.len();
+        if kind == SituationType::OrAmbiguous {
+            for o in outcomes {
+                match o {
+                    Outcome::Success { moved: Some(0) } => left += 1,
+                    Outcome::Success { moved: Some(1) } => right += 1,
+                    _ => neither += 1,
+                }
+            }
+        }
+    }
+    let n = (left + right + neither).max(1) as f64;
+    json!({
+        "appropriately_learned": learned,
+        "trial_success": rate.iter().map(|(k, (ok, all))| (*k, *ok as f64 / (*all).max(1) as f64)).collect::<BTreeMap<_, _>>(),
+        "or_choice": {"left": left as f64 / n, "right": right as f64 / n, "neither": neither as f64 / n},
+    })
+}
+
+/// Trains and evaluates each hidden size; prints Fig. 4's table beside the paper's.
+pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<serde_json::Value> {
+    let started = std::time::Instant::now();
+    let all = flag::situations();
+    let totals = flag::count_by_type(&all);
+    let mut by_size = serde_json::Map::new();
+    let mut or_choice = json!(null);
+    println!(
+        "\n## The flag task (Fig. 4): situations appropriately learned (> 7 of 10 trials), {:?} cell, {} updates of {} sequences\n",
+        options.cell, options.updates, options.batch
+    );
+    println!(
+        "| hidden | one (of 192) | and (of 192) | or, one answer (of 144) | or, two answers (of 48) | final loss | train s |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    let mut train_seconds = 0.0;
+    for &h in &options.hidden_sizes {
+        let t0 = std::time::Instant::now();
+        let mut last = f64::NAN;
+        let model = train(options, h, &all, &mut |u, loss| {
+            last = loss;
+            if u % 1000 == 0 {
+                eprintln!("  H={h}: update {u}, loss {loss:.4}");
+            }
+        });
+        let seconds = t0.elapsed().as_secs_f64();
+        train_seconds += seconds;
+        let mut rng = ChaCha8Rng::seed_from_u64(options.seed.wrapping_add(1));
+        let summary = summarise(&evaluate(&model, options, &mut rng));
+        let l = &summary["appropriately_learned"];
+        let n = |k: &str| l[k].as_u64().unwrap_or(0);
+        println!(
+            "| {h} | {} | {} | {} | {} | {last:.4} | {seconds:.0} |",
+            n("one"),
+            n("and"),
+            n("or_unique"),
+            n("or_ambiguous")
+        );
+        or_choice = summary["or_choice"].clone();
+        by_size.insert(h.to_string(), summary);
+    }
+    println!(
+        "\nThe paper (Fig. 4, 10 seeds, 2,048 sequences × 10,000 updates): types 1–3 \"mostly\" learned at every size; type 4 rises with size; no numbers in the text."
+    );
+    println!(
+        "OR with two answers, arm moved (largest size here): left {:.1} %, right {:.1} %, neither {:.1} % (paper at 300 units: 45.4 / 52.5 / 2.1 %).",
+        or_choice["left"].as_f64().unwrap_or(0.0) * 100.0,
+        or_choice["right"].as_f64().unwrap_or(0.0) * 100.0,
+        or_choice["neither"].as_f64().unwrap_or(0.0) * 100.0
+    );
+    let report = json!({
+        "hidden_sizes": options.hidden_sizes,
+        "totals": totals,
+        "appropriately_learned": by_size.iter().map(|(h, s)| (h.clone(), s["appropriately_learned"].clone())).collect::<serde_json::Map<_, _>>(),
+        "trial_success": by_size.iter().map(|(h, s)| (h.clone(), s["trial_success"].clone())).collect::<serde_json::Map<_, _>>(),
+        "or_choice": or_choice,
+        "train_seconds": train_seconds,
+        "seconds": started.elapsed().as_secs_f64(),
+    });
+    if let Some(path) = json_out {
+        std::fs::write(path, serde_json::to_string_pretty(&report)?)?;
+    }
+    Ok(report)
+}
