@@ -4,7 +4,9 @@
 //! and a colour) and an adverb (slowly, quickly). A side bell is acted on by
 //! the nearer hand, the centre bell by either (§4.1).
 //!
-//! This module enumerates the situations and their correct actions.
+//! This module enumerates the situations and their correct actions, and
+//! makes sequences of them with synthesised arm trajectories (ours: the
+//! paper's were recorded on a real robot and are not public).
 
 use super::Colour;
 use std::collections::BTreeMap;
@@ -248,6 +250,184 @@ pub fn count_by_type(situations: &[Situation]) -> BTreeMap<&'static str, usize> 
     out
 }
 
+/// The length of a time step's vector (§4.2): 10 joints, 6 vision, 10 words.
+pub const STEP_SIZE: usize = 26;
+
+/// Joints per arm: shoulder pitch, shoulder roll, elbow roll, elbow yaw, wrist yaw (§4.2).
+pub const ARM_JOINTS: usize = 5;
+
+/// Steps an action takes (§4.2: "approximately 16" quickly, "approximately 25" slowly).
+pub fn action_steps(adverb: Adverb) -> usize {
+    match adverb {
+        Adverb::Quickly => 16,
+        Adverb::Slowly => 25,
+    }
+}
+
+/// Where a hand goes for a bell: the joint offsets from home at the
+/// action's apex. The paper's trajectories were recorded on a real robot
+/// and are not public (design note §5); these are ours: the arm reaches
+/// across for the far places, pitches down to hit and stays higher and
+/// straighter to point, the wrist turning to strike.
+fn apex(hand: Hand, place: Place, verb: Verb) -> [f64; ARM_JOINTS] {
+    // Roll towards the bell: outwards for its own side, inwards across.
+    let side = match (hand, place) {
+        (Hand::Left, Place::Left) | (Hand::Right, Place::Right) => 0.35,
+        (_, Place::Centre) => 0.0,
+        _ => -0.35,
+    };
+    let mirror = if hand == Hand::Left { 1.0 } else { -1.0 };
+    match verb {
+        Verb::Hit => [0.55, mirror * side, mirror * -0.45, 0.2, mirror * 0.5],
+        Verb::Point => [0.7, mirror * side, mirror * -0.1, 0.0, 0.0],
+    }
+}
+
+/// The arms' joints at `k` of `steps` steps into `action`, from home (0):
+/// each moving hand goes out and back along a cosine bump.
+pub fn joints_at(action: &Action, verb: Verb, k: usize, steps: usize) -> [f64; 2 * ARM_JOINTS] {
+    let mut j = [0.0; 2 * ARM_JOINTS];
+    let phase = (1.0 - (2.0 * std::f64::consts::PI * k as f64 / steps.max(1) as f64).cos()) / 2.0;
+    for &(hand, place) in action {
+        let at = if hand == Hand::Left { 0 } else { ARM_JOINTS };
+        for (n, a) in apex(hand, place, verb).iter().enumerate() {
+            j[at + n] = a * phase;
+        }
+    }
+    j
+}
+
+/// One episode of a bell sequence and the answer it acts out (for an
+/// ambiguous instruction, one at random, §2.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Episode {
+    pub situation: Situation,
+    pub last_word_row: usize,
+    pub answer: Action,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BellSequence {
+    pub rows: Vec<[f64; STEP_SIZE]>,
+    pub episodes: Vec<Episode>,
+}
+
+/// How bell sequences are made (§4.3: 8 episodes; the waiting length,
+/// noise and how often the bells move are not given, design note §5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequenceConfig {
+    pub episodes: usize,
+    pub wait_steps: (usize, usize),
+    pub noise_sd: f64,
+    pub bell_change: f64,
+}
+
+impl Default for SequenceConfig {
+    fn default() -> Self {
+        SequenceConfig {
+            episodes: 8,
+            wait_steps: (3, 5),
+            noise_sd: 0.0,
+            bell_change: 0.5,
+        }
+    }
+}
+
+impl BellSequence {
+    /// The network's inputs (every row but the last) and targets (the next row's joints).
+    pub fn inputs_and_targets(&self) -> (Vec<f32>, Vec<f32>) {
+        let n = self.rows.len().saturating_sub(1);
+        let xs = self.rows[..n]
+            .iter()
+            .flat_map(|r| r.iter().map(|&v| v as f32))
+            .collect();
+        let ys = self.rows[1..]
+            .iter()
+            .flat_map(|r| r[..2 * ARM_JOINTS].iter().map(|&v| v as f32))
+            .collect();
+        (xs, ys)
+    }
+}
+
+/// One sequence: each episode waits at home, hears its sentence one word a
+/// step, then acts (both hands at once for AND and NOT) and is home again.
+pub fn sequence(
+    rng: &mut impl rand::Rng,
+    config: &SequenceConfig,
+    allowed: &[Situation],
+) -> BellSequence {
+    use rand::seq::IndexedRandom;
+    assert!(!allowed.is_empty(), "no situation to draw from");
+    let mut bells = allowed.choose(rng).expect("not empty").bells;
+    let (mut rows, mut episodes) = (Vec::new(), Vec::new());
+    let noise = |rng: &mut dyn rand::RngCore| -> f64 {
+        if config.noise_sd == 0.0 {
+            return 0.0;
+        }
+        let u1: f64 = rand::Rng::random::<f64>(rng).max(f64::MIN_POSITIVE);
+        let u2: f64 = rand::Rng::random(rng);
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos() * config.noise_sd
+    };
+    let push = |rows: &mut Vec<[f64; STEP_SIZE]>,
+                joints: [f64; 2 * ARM_JOINTS],
+                bells: Bells,
+                word: Option<&str>,
+                rng: &mut dyn rand::RngCore| {
+        let mut r = [0.0; STEP_SIZE];
+        for (k, j) in joints.iter().enumerate() {
+            r[k] = j + noise(rng);
+        }
+        r[10..16].copy_from_slice(&bells.vision());
+        if let Some(w) = word {
+            r[16 + WORDS
+                .iter()
+                .position(|x| *x == w)
+                .expect("a word of the vocabulary")] = 0.8;
+        }
+        rows.push(r);
+    };
+    for e in 0..config.episodes {
+        if e > 0 && rng.random_bool(config.bell_change) {
+            bells = *Bells::all().choose(rng).expect("six arrangements");
+        }
+        let here: Vec<&Situation> = allowed.iter().filter(|s| s.bells == bells).collect();
+        let situation = match here.choose(rng) {
+            Some(s) => **s,
+            None => *allowed.choose(rng).expect("not empty"),
+        };
+        bells = situation.bells;
+        let (lo, hi) = config.wait_steps;
+        for _ in 0..rng.random_range(lo..=hi.max(lo)) {
+            push(&mut rows, [0.0; 10], bells, None, rng);
+        }
+        for w in situation.instruction.words() {
+            push(&mut rows, [0.0; 10], bells, Some(w), rng);
+        }
+        let last_word_row = rows.len() - 1;
+        let answer = situation
+            .answers()
+            .choose(rng)
+            .expect("one answer at least")
+            .clone();
+        let steps = action_steps(situation.instruction.adverb);
+        for k in 1..=steps {
+            push(
+                &mut rows,
+                joints_at(&answer, situation.instruction.verb, k, steps),
+                bells,
+                None,
+                rng,
+            );
+        }
+        episodes.push(Episode {
+            situation,
+            last_word_row,
+            answer,
+        });
+    }
+    BellSequence { rows, episodes }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -305,6 +485,57 @@ mod tests {
         assert_eq!(
             s.answers(),
             [vec![(Hand::Left, Place::Left), (Hand::Right, Place::Right)]]
+        );
+    }
+
+    #[test]
+    fn a_sequence_acts_each_answer_out_and_back_home() {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2017);
+        let seq = sequence(&mut rng, &SequenceConfig::default(), &situations());
+        assert_eq!(seq.episodes.len(), 8);
+        for e in &seq.episodes {
+            let steps = action_steps(e.situation.instruction.adverb);
+            let words = e.situation.instruction.words();
+            let first = e.last_word_row + 1 - words.len();
+            for (j, w) in words.iter().enumerate() {
+                let row = &seq.rows[first + j];
+                assert_eq!(row[16 + WORDS.iter().position(|x| x == w).unwrap()], 0.8);
+                assert!(
+                    row[..10].iter().all(|&v| v == 0.0),
+                    "home while the sentence is said"
+                );
+                assert_eq!(&row[10..16], &e.situation.bells.vision());
+            }
+            // Halfway through, each acting hand is away from home and an idle one is home; at the end both are home.
+            let mid = &seq.rows[e.last_word_row + steps / 2];
+            for hand in [Hand::Left, Hand::Right] {
+                let at = if hand == Hand::Left { 0 } else { ARM_JOINTS };
+                let moving = e.answer.iter().any(|(h, _)| *h == hand);
+                let away = mid[at..at + ARM_JOINTS].iter().any(|v| v.abs() > 0.2);
+                assert_eq!(away, moving, "{:?} {hand:?}", e.situation);
+            }
+            assert!(
+                seq.rows[e.last_word_row + steps][..10]
+                    .iter()
+                    .all(|v| v.abs() < 1e-9)
+            );
+            assert!(e.situation.answers().contains(&e.answer));
+        }
+        let (xs, ys) = seq.inputs_and_targets();
+        assert_eq!(xs.len(), (seq.rows.len() - 1) * STEP_SIZE);
+        assert_eq!(ys.len(), (seq.rows.len() - 1) * 10);
+        // Quick actions are shorter than slow ones, and hitting differs from pointing.
+        assert!(action_steps(Adverb::Quickly) < action_steps(Adverb::Slowly));
+        let to_left = vec![(Hand::Left, Place::Left)];
+        assert_ne!(
+            joints_at(&to_left, Verb::Hit, 8, 16),
+            joints_at(&to_left, Verb::Point, 8, 16)
+        );
+        // A hand reaching for the centre differs from one at its own side.
+        assert_ne!(
+            joints_at(&vec![(Hand::Left, Place::Centre)], Verb::Hit, 8, 16),
+            joints_at(&to_left, Verb::Hit, 8, 16)
         );
     }
 }
