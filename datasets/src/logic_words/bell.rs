@@ -8,7 +8,7 @@
 //! makes sequences of them with synthesised arm trajectories (ours: the
 //! paper's were recorded on a real robot and are not public).
 
-use super::Colour;
+use super::{Colour, gaussian};
 use std::collections::BTreeMap;
 
 /// Where a bell stands.
@@ -360,14 +360,6 @@ pub fn sequence(
     assert!(!allowed.is_empty(), "no situation to draw from");
     let mut bells = allowed.choose(rng).expect("not empty").bells;
     let (mut rows, mut episodes) = (Vec::new(), Vec::new());
-    let noise = |rng: &mut dyn rand::RngCore| -> f64 {
-        if config.noise_sd == 0.0 {
-            return 0.0;
-        }
-        let u1: f64 = rand::Rng::random::<f64>(rng).max(f64::MIN_POSITIVE);
-        let u2: f64 = rand::Rng::random(rng);
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos() * config.noise_sd
-    };
     let push = |rows: &mut Vec<[f64; STEP_SIZE]>,
                 joints: [f64; 2 * ARM_JOINTS],
                 bells: Bells,
@@ -375,7 +367,7 @@ pub fn sequence(
                 rng: &mut dyn rand::RngCore| {
         let mut r = [0.0; STEP_SIZE];
         for (k, j) in joints.iter().enumerate() {
-            r[k] = j + noise(rng);
+            r[k] = j + gaussian(rng, config.noise_sd);
         }
         r[10..16].copy_from_slice(&bells.vision());
         if let Some(w) = word {

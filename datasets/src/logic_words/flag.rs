@@ -7,7 +7,7 @@
 //! This module enumerates the situations and their correct postures; the
 //! sequences the network is trained on are built from them.
 
-use super::Colour;
+use super::{Colour, gaussian};
 use std::collections::BTreeMap;
 
 /// An arm's posture; its joint value is ±0.8 (§3.2).
@@ -344,15 +344,6 @@ fn word_index(word: &str) -> usize {
         .iter()
         .position(|w| *w == word)
         .expect("a word of the vocabulary")
-}
-
-fn gaussian(rng: &mut (impl rand::Rng + ?Sized), sd: f64) -> f64 {
-    if sd == 0.0 {
-        return 0.0;
-    }
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos() * sd
 }
 
 /// One training or test sequence: each episode waits, hears its sentence one

@@ -49,3 +49,13 @@ impl Colour {
         }
     }
 }
+
+/// A sample of N(0, sd²) (Box–Muller), for the joint noise; 0 when `sd` is 0.
+pub(crate) fn gaussian(rng: &mut (impl rand::Rng + ?Sized), sd: f64) -> f64 {
+    if sd == 0.0 {
+        return 0.0;
+    }
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos() * sd
+}

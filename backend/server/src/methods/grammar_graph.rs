@@ -1,14 +1,17 @@
 //! A grammar drawn as the inspector's And-Or graph, shared by the methods
 //! whose models are grammars (an action grammar of `scfg`, a T-AOG of
 //! `taog`): nonterminals as And- or Or-nodes, terminals as leaves, each
-//! node's support counted from the Viterbi parses of a corpus.
+//! node's support counted from the Viterbi parses of a corpus; and such a
+//! model's export formats.
 
-use crate::routes::models::{GraphEdge, GraphNode, GraphView};
+use crate::http::error::{ApiError, ApiResult};
+use crate::routes::models::{GraphEdge, GraphNode, GraphView, ModelExport};
 use std::collections::HashMap;
 use taskstudio_learn::VerbFrame;
 use taskstudio_learn::aog::LabelCount;
 use taskstudio_learn::grammar::{Scfg, ScfgSymbol};
 use taskstudio_learn::parse::{EarleyGrammar, ScfgTree, parse_tokens};
+use taskstudio_storage::Model;
 
 /// How often each node is used by the Viterbi parses of `corpus`.
 fn usage(g: &Scfg, corpus: &[Vec<String>]) -> HashMap<(String, Vec<String>), usize> {
@@ -143,6 +146,42 @@ pub fn grammar_graph(g: &Scfg, corpus: &[Vec<String>]) -> GraphView {
         }
     }
     GraphView { nodes, edges }
+}
+
+/// A grammar model as `json` (its body), `pcfg` (NLTK's text) or `scfg`
+/// (`scfg_text`), in a file named `{stem}-v{version}.{ext}`; `kind` names
+/// the model in the error for another format.
+pub fn export_grammar(
+    model: &Model,
+    grammar: &Scfg,
+    scfg_text: String,
+    format: &str,
+    (stem, kind): (&str, &str),
+) -> ApiResult<ModelExport> {
+    let (text, ext) = match format {
+        "json" => (
+            serde_json::to_string_pretty(&model.body).map_err(ApiError::internal)?,
+            "json",
+        ),
+        "pcfg" => (grammar.to_nltk(), "pcfg"),
+        "scfg" => (scfg_text, "scfg"),
+        other => {
+            return Err(ApiError::bad_request(format!(
+                "unknown export format {other:?} for {kind}; use json, pcfg or scfg"
+            ))
+            .with_field("format"));
+        }
+    };
+    let media_type = if ext == "json" {
+        "application/json"
+    } else {
+        "text/plain; charset=utf-8"
+    };
+    Ok(ModelExport {
+        text,
+        media_type,
+        file_name: format!("{stem}-v{}.{ext}", model.summary.version),
+    })
 }
 
 #[cfg(test)]

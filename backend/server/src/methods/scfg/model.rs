@@ -4,7 +4,7 @@
 //! SCFG text).
 
 use crate::http::error::{ApiError, ApiResult};
-use crate::methods::grammar_graph::grammar_graph;
+use crate::methods::grammar_graph::{export_grammar, grammar_graph};
 use crate::methods::scfg::studio::SCFG_KIND;
 use crate::routes::models::{ModelExport, ModelKind};
 use taskstudio_learn::grammar::Scfg;
@@ -25,31 +25,10 @@ fn grammar_of(model: &Model) -> ApiResult<Scfg> {
 /// The model as `json` (its body), `pcfg` (NLTK's text) or `scfg` (the
 /// grammar's text as the teacher wrote it).
 pub fn export(model: &Model, format: &str) -> ApiResult<ModelExport> {
-    let (text, ext) = match format {
-        "json" => (
-            serde_json::to_string_pretty(&model.body).map_err(ApiError::internal)?,
-            "json",
-        ),
-        "pcfg" => (grammar_of(model)?.to_nltk(), "pcfg"),
-        "scfg" => match model.body["text"].as_str() {
-            Some(text) => (text.to_string(), "scfg"),
-            None => (grammar_of(model)?.to_text(), "scfg"),
-        },
-        other => {
-            return Err(ApiError::bad_request(format!(
-                "unknown export format {other:?} for an action grammar; use json, pcfg or scfg"
-            ))
-            .with_field("format"));
-        }
+    let grammar = grammar_of(model)?;
+    let text = match model.body["text"].as_str() {
+        Some(text) => text.to_string(),
+        None => grammar.to_text(),
     };
-    let media_type = if ext == "json" {
-        "application/json"
-    } else {
-        "text/plain; charset=utf-8"
-    };
-    Ok(ModelExport {
-        text,
-        media_type,
-        file_name: format!("scfg-v{}.{ext}", model.summary.version),
-    })
+    export_grammar(model, &grammar, text, format, ("scfg", "an action grammar"))
 }
