@@ -93,9 +93,9 @@ pub fn train(
 pub fn evaluate(
     model: &Lstm,
     options: &FlagOptions,
+    all: &[Situation],
     rng: &mut ChaCha8Rng,
 ) -> BTreeMap<String, (Situation, Vec<Outcome>)> {
-    let all = flag::situations();
     let config = SequenceConfig {
         episodes: 10,
         noise_sd: 0.0,
@@ -107,7 +107,7 @@ pub fn evaluate(
         if tally.len() == all.len() && tally.values().all(|(_, o)| o.len() >= options.trials) {
             break;
         }
-        let seq = flag::sequence(rng, &config, &all);
+        let seq = flag::sequence(rng, &config, all);
         let (inputs, _) = seq.inputs_and_targets();
         let (joints, _) = closed_loop(model, &inputs, &[0, 1]);
         for e in &seq.episodes {
@@ -183,7 +183,7 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         let seconds = t0.elapsed().as_secs_f64();
         train_seconds += seconds;
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed.wrapping_add(1));
-        let summary = summarise(&evaluate(&model, options, &mut rng));
+        let summary = summarise(&evaluate(&model, options, &all, &mut rng));
         let l = &summary["appropriately_learned"];
         let n = |k: &str| l[k].as_u64().unwrap_or(0);
         println!(
@@ -218,4 +218,48 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         std::fs::write(path, serde_json::to_string_pretty(&report)?)?;
     }
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The test-sized run: one-objective instructions only, a small
+    /// network, three episodes a sequence; 3,000 updates take about 15 s
+    /// optimised (the dev profile optimises the learner for this).
+    #[test]
+    fn a_test_sized_run_learns_the_one_objective_instructions() {
+        let one: Vec<Situation> = flag::situations()
+            .into_iter()
+            .filter(|s| s.kind() == SituationType::One)
+            .collect();
+        let options = FlagOptions {
+            hidden_sizes: vec![48],
+            updates: 3_000,
+            batch: 32,
+            episodes_per_sequence: 3,
+            lr: 0.02,
+            beta1: 0.9,
+            seed: 1,
+            ..FlagOptions::quick()
+        };
+        let model = train(&options, 48, &one, &mut |_, _| {});
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let tally = evaluate(&model, &options, &one, &mut rng);
+        let outcomes: Vec<&Outcome> = tally.values().flat_map(|(_, o)| o).collect();
+        let ok = outcomes
+            .iter()
+            .filter(|o| matches!(o, Outcome::Success { .. }))
+            .count();
+        // Every one-objective situation was tried, 10 times each.
+        assert_eq!(tally.len(), 192);
+        assert_eq!(outcomes.len(), 1920);
+        let rate = ok as f64 / outcomes.len() as f64;
+        assert!(rate >= 0.95, "one-objective success {ok}/1920 = {rate:.3}");
+        let learned = summarise(&tally)["appropriately_learned"]["one"].as_u64();
+        assert!(
+            learned >= Some(182),
+            "{learned:?} of 192 appropriately learned"
+        );
+    }
 }
