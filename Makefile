@@ -10,6 +10,8 @@ CARGO_TARGET_DIR ?= $(CURDIR)/target
 export CARGO_TARGET_DIR
 ADDR ?= 127.0.0.1:8080
 DATA_DIR ?= ./data
+# Where meshcat clients (meshcat-python, Drake) connect: meshcat's own default port.
+MESHCAT_ZMQ ?= tcp://127.0.0.1:6000
 
 # Debian packages each command needs, as command=package pairs.
 RUN_TOOLS := ffmpeg=ffmpeg espeak-ng=espeak-ng
@@ -27,7 +29,15 @@ RERUN_VIEWER_SHA256 := 82d1d7ba0b0f236a054ec1e2bf044fbf03f23f2ba408ebaff00b2d1bd
 RERUN_VIEWER_DIR := build/rerun-viewer
 export TASKSTUDIO_RERUN_VIEWER_DIR := $(CURDIR)/$(RERUN_VIEWER_DIR)
 
-.PHONY: help run test bench screenshots lint web web-deps e2e-deps speech-venv rerun-viewer openapi run-deps test-deps clean fuzz fuzz-deps
+# meshcat's JavaScript viewer ships inside PyPI's meshcat 0.3.2 (the wheel's
+# meshcat/viewer/dist/); pip downloads the wheel, checked against its sha256,
+# and its main.min.js (with its licence files) is unpacked here.
+MESHCAT_VERSION := 0.3.2
+MESHCAT_WHEEL_SHA256 := cba0465d0e29658c48bb65d27f5c8e04ff0a1ac8ce916d65621146c06258a1c7
+MESHCAT_VIEWER_DIR := build/meshcat-viewer
+export TASKSTUDIO_MESHCAT_VIEWER_DIR := $(CURDIR)/$(MESHCAT_VIEWER_DIR)
+
+.PHONY: help run test bench screenshots lint web web-deps e2e-deps speech-venv rerun-viewer meshcat-viewer robot-venv openapi run-deps test-deps clean fuzz fuzz-deps
 
 help:
 	@sed -n 's/^#   //p' Makefile
@@ -79,6 +89,34 @@ $(RERUN_VIEWER_DIR)/.installed:
 	@touch $@
 
 rerun-viewer: $(RERUN_VIEWER_DIR)/.installed
+
+$(MESHCAT_VIEWER_DIR)/.installed:
+	@mkdir -p build/meshcat-wheel && rm -f build/meshcat-wheel/*.whl && \
+	python3 -m pip download --quiet --disable-pip-version-check --no-deps --only-binary :all: \
+	  -d build/meshcat-wheel meshcat==$(MESHCAT_VERSION) && \
+	wheel=build/meshcat-wheel/meshcat-$(MESHCAT_VERSION)-py3-none-any.whl && \
+	echo "$(MESHCAT_WHEEL_SHA256)  $$wheel" | sha256sum -c --quiet - && \
+	rm -rf $(MESHCAT_VIEWER_DIR) && mkdir -p $(MESHCAT_VIEWER_DIR) && \
+	python3 -c 'import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); d = "meshcat/viewer/dist/"; \
+	  [open(sys.argv[2] + "/" + n[len(d):], "wb").write(z.read(n)) for n in ("main.min.js", "main.min.js.LICENSE.txt", "main.min.js.THIRD_PARTY_LICENSES.json") for n in [d + n]]' \
+	  $$wheel $(MESHCAT_VIEWER_DIR) && \
+	rm -rf build/meshcat-wheel
+	@touch $@
+
+meshcat-viewer: $(MESHCAT_VIEWER_DIR)/.installed
+
+# meshcat-python and viser, for the robot page's browser tests (a meshcat
+# client drawing into the studio) and the viser companion.
+ROBOT_VENV := $(CARGO_TARGET_DIR)/robot-venv
+export TASKSTUDIO_ROBOT_PYTHON := $(ROBOT_VENV)/bin/python
+$(ROBOT_VENV)/.installed:
+	python3 -m venv $(ROBOT_VENV) 2>/dev/null || { rm -rf $(ROBOT_VENV); \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-venv && \
+	  python3 -m venv $(ROBOT_VENV); }
+	$(ROBOT_VENV)/bin/pip install --quiet --disable-pip-version-check meshcat==$(MESHCAT_VERSION)
+	@touch $@
+
+robot-venv: $(ROBOT_VENV)/.installed
 # pyarrow in the same virtualenv, for the LeRobot schema check of the tests.
 $(SPEECH_VENV)/.pyarrow: $(SPEECH_VENV)/.installed
 	$(SPEECH_VENV)/bin/pip install --quiet --disable-pip-version-check pyarrow==26.0.1
@@ -105,19 +143,19 @@ web: web-deps
 # server uses it as soon as it is there (recordings answer 503 until then).
 RRD_WRITER_LOG := build/rrd-writer.log
 
-run: run-deps speech-venv rerun-viewer web
+run: run-deps speech-venv rerun-viewer meshcat-viewer web
 	cargo build --release -p taskstudio
 	@mkdir -p build
 	@echo "building the Rerun recording writer in the background ($(RRD_WRITER_LOG)); recordings are ready when it ends"
 	@nohup nice cargo build --release -p taskstudio-rrd >$(RRD_WRITER_LOG) 2>&1 &
-	$(CARGO_TARGET_DIR)/release/taskstudio serve --addr $(ADDR) --data-dir $(DATA_DIR) --web-dir web/dist
+	$(CARGO_TARGET_DIR)/release/taskstudio serve --addr $(ADDR) --data-dir $(DATA_DIR) --web-dir web/dist --meshcat-zmq $(MESHCAT_ZMQ)
 
 lint: web-deps
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	cd web && npm run lint && npm run typecheck
 
-test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow $(API_VENV)/.installed rerun-viewer web-deps e2e-deps lint
+test: test-deps speech-venv $(SPEECH_VENV)/.pyarrow $(API_VENV)/.installed rerun-viewer meshcat-viewer robot-venv web-deps e2e-deps lint
 	cargo test --workspace
 	$(MAKE) fuzz
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/test_check_lerobot.py

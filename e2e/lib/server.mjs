@@ -28,8 +28,9 @@ const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 /**
  * Spawns `taskstudio serve` and waits until GET /healthz answers 200 (up to 60 s).
  * Returns { baseUrl, dataDir, logs(), stop() }; stop() sends SIGTERM and waits for the exit.
+ * `args` are more of `serve`'s options.
  */
-export async function startServer({ timeoutMs = 60_000 } = {}) {
+export async function startServer({ timeoutMs = 60_000, args: more = [] } = {}) {
   if (!fs.existsSync(serverBin)) {
     throw new Error(`no server binary at ${serverBin} (build it with cargo, or set TASKSTUDIO_BIN)`);
   }
@@ -38,7 +39,7 @@ export async function startServer({ timeoutMs = 60_000 } = {}) {
   }
   const port = await freePort();
   const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-e2e-'));
-  const args = ['serve', '--addr', `127.0.0.1:${port}`, '--data-dir', dataDir, '--web-dir', webDir];
+  const args = ['serve', '--addr', `127.0.0.1:${port}`, '--data-dir', dataDir, '--web-dir', webDir, ...more];
   const child = spawn(serverBin, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
   let output = '';
   const keep = (chunk) => {

@@ -10,16 +10,16 @@ import { startServer } from './server.mjs';
 /**
  * Registers the file's before/after hooks; `server` and `browser` are set
  * once `before` has run. `setUp` and `tearDown` add a file's own steps
- * (after the start, before the stop).
+ * (after the start, before the stop); `serverArgs` more of `serve`'s options.
  */
-export function useStudio({ setUp, tearDown } = {}) {
+export function useStudio({ setUp, tearDown, serverArgs } = {}) {
   const studio = {
     server: null,
     browser: null,
     run: (fn) => withDiagnostics(studio.server, studio.browser, () => fn(studio)),
   };
   before(async () => {
-    studio.server = await startServer();
+    studio.server = await startServer({ args: (await serverArgs?.()) ?? [] });
     studio.browser = await launchBrowser();
     await setUp?.(studio);
   });

@@ -13,12 +13,11 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
-use std::collections::BTreeMap;
 use std::path::Path;
-use taskstudio_datasets::logic_words::flag::{
-    self, Outcome, SequenceConfig, Situation, SituationType,
-};
-use taskstudio_learn::rnn::{Adam, Batch, Cell, Lstm, Sequence, closed_loop, train_step};
+use taskstudio_datasets::logic_words::evaluate::{evaluate, summarise};
+use taskstudio_datasets::logic_words::flag::{self, SequenceConfig, Situation};
+use taskstudio_datasets::logic_words::instruct::training_batch;
+use taskstudio_learn::rnn::{Adam, Cell, Lstm, train_step};
 
 /// What one run trains.
 #[derive(Debug, Clone)]
@@ -54,12 +53,6 @@ impl FlagOptions {
     }
 }
 
-/// The sequence of `flag::sequence` as the network's input and target.
-fn as_sequence(seq: &flag::FlagSequence) -> Sequence {
-    let (inputs, targets) = seq.inputs_and_targets();
-    Sequence { inputs, targets }
-}
-
 /// Trains one model; `progress(update, loss)` after every 100 updates.
 pub fn train(
     options: &FlagOptions,
@@ -77,82 +70,13 @@ pub fn train(
         ..SequenceConfig::default()
     };
     for update in 1..=options.updates {
-        let sequences: Vec<Sequence> = (0..options.batch)
-            .map(|_| as_sequence(&flag::sequence(&mut rng, &config, allowed)))
-            .collect();
-        let batch = Batch::new(&sequences, flag::STEP_SIZE, 2);
+        let batch = training_batch(&mut rng, &config, allowed, options.batch);
         let loss = train_step(&mut model, &mut adam, &batch);
         if update % 100 == 0 || update == options.updates {
             progress(update, loss);
         }
     }
     model
-}
-
-/// Per situation (by name): its outcomes over up to `trials` closed-loop trials.
-pub fn evaluate(
-    model: &Lstm,
-    options: &FlagOptions,
-    all: &[Situation],
-    rng: &mut ChaCha8Rng,
-) -> BTreeMap<String, (Situation, Vec<Outcome>)> {
-    let config = SequenceConfig {
-        episodes: 10,
-        noise_sd: 0.0,
-        ..SequenceConfig::default()
-    };
-    let mut tally: BTreeMap<String, (Situation, Vec<Outcome>)> = BTreeMap::new();
-    // Fresh random sequences until every situation has its trials (or a cap), as the authors tallied (design note §4).
-    for _ in 0..20_000 {
-        if tally.len() == all.len() && tally.values().all(|(_, o)| o.len() >= options.trials) {
-            break;
-        }
-        let seq = flag::sequence(rng, &config, all);
-        let (inputs, _) = seq.inputs_and_targets();
-        let (joints, _) = closed_loop(model, &inputs, &[0, 1]);
-        for e in &seq.episodes {
-            // Counted against the situation the network actually faced (its own posture).
-            let (faced, outcome) = flag::score(&joints, e);
-            let entry = tally.entry(faced.name()).or_insert((faced, Vec::new()));
-            if entry.1.len() < options.trials {
-                entry.1.push(outcome);
-            }
-        }
-    }
-    tally
-}
-
-/// Situations learned (> 7 of 10 successes) per type, and trial success rates.
-pub fn summarise(tally: &BTreeMap<String, (Situation, Vec<Outcome>)>) -> serde_json::Value {
-    let mut learned: BTreeMap<&str, usize> = BTreeMap::new();
-    let mut rate: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
-    let (mut left, mut right, mut neither) = (0usize, 0usize, 0usize);
-    for (situation, outcomes) in tally.values() {
-        let kind = situation.kind();
-        let ok = outcomes
-            .iter()
-            .filter(|o| matches!(o, Outcome::Success { .. }))
-            .count();
-        *learned.entry(kind.key()).or_default() += usize::from(ok * 10 > 7 * outcomes.len());
-        let r = rate.entry(kind.key()).or_default();
-        r.0 += ok;
-        r.1 += outcomes.len();
-        if kind == SituationType::OrAmbiguous {
-            for o in outcomes {
-                match o {
-                    Outcome::Success { moved: Some(0) } => left += 1,
-                    Outcome::Success { moved: Some(1) } => right += 1,
-                    _ => neither += 1,
-                }
-            }
-        }
-    }
-    let n = (left + right + neither).max(1) as f64;
-    json!({
-        "appropriately_learned": learned,
-        "trial_success": rate.iter().map(|(k, (ok, all))| (*k, *ok as f64 / (*all).max(1) as f64)).collect::<BTreeMap<_, _>>(),
-        "or_choice": {"left": left as f64 / n, "right": right as f64 / n, "neither": neither as f64 / n},
-    })
 }
 
 /// Trains and evaluates each hidden size; prints Fig. 4's table beside the paper's.
@@ -183,7 +107,7 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         let seconds = t0.elapsed().as_secs_f64();
         train_seconds += seconds;
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed.wrapping_add(1));
-        let summary = summarise(&evaluate(&model, options, &all, &mut rng));
+        let summary = summarise(&evaluate(&model, options.trials, &all, &mut rng));
         let l = &summary["appropriately_learned"];
         let n = |k: &str| l[k].as_u64().unwrap_or(0);
         println!(
@@ -223,6 +147,7 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
 #[cfg(test)]
 mod tests {
     use super::*;
+    use taskstudio_datasets::logic_words::flag::{Outcome, SituationType};
 
     /// The test-sized run: one-objective instructions only, a small
     /// network, three episodes a sequence; 3,000 updates take about 15 s
@@ -245,7 +170,7 @@ mod tests {
         };
         let model = train(&options, 48, &one, &mut |_, _| {});
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let tally = evaluate(&model, &options, &one, &mut rng);
+        let tally = evaluate(&model, options.trials, &one, &mut rng);
         let outcomes: Vec<&Outcome> = tally.values().flat_map(|(_, o)| o).collect();
         let ok = outcomes
             .iter()

@@ -26,10 +26,26 @@ pub fn router(state: AppState) -> Router {
     if let Some(dir) = &state.config.rerun_viewer_dir {
         app = app.nest_service("/rerun", ServeDir::new(dir));
     }
+    if let Some(dir) = &state.config.meshcat_viewer_dir {
+        app = app.nest_service("/meshcat", ServeDir::new(dir));
+    }
     app = app
         .route(
             "/rerun-embed.html",
             get(|| async { axum::response::Html(include_str!("rerun_embed.html")) }),
+        )
+        .route(
+            "/meshcat-embed.html",
+            get(|| async { axum::response::Html(include_str!("meshcat_embed.html")) }),
+        )
+        .route(
+            "/meshcat-embed.js",
+            get(|| async {
+                (
+                    [(header::CONTENT_TYPE, "text/javascript; charset=utf-8")],
+                    include_str!("meshcat_embed.js"),
+                )
+            }),
         )
         .route(
             "/rerun-embed.js",

@@ -17,6 +17,8 @@
 //! - [`cli`]: `taskstudio serve | import | export | transcript | stream |
 //!   learn | model | grammar | parse | job | simulate | bench | user | migrate`
 //!   (`bench` runs the `taskstudio-bench` crate's paper benchmarks).
+//! - [`meshcat`]: live 3D scenes in meshcat's protocol (the WebSocket its
+//!   viewer opens, and the ZeroMQ endpoint its clients send to).
 //! - [`frame_grammar`]: a project's verb-frame grammar; [`failpoint`]: crash-test hooks.
 //!
 //! The methods, one folder each ([`methods`]): `aog` (And-Or graphs and the
@@ -31,6 +33,7 @@ pub mod frame_grammar;
 pub mod http;
 pub mod io;
 pub mod jobs;
+pub mod meshcat;
 pub mod methods;
 pub mod openapi;
 pub mod routes;

@@ -31,6 +31,13 @@ pub struct ServerConfig {
     pub header_read_timeout: Duration,
     /// Connections served at once; more wait in the listen backlog.
     pub max_connections: usize,
+    /// meshcat's viewer (from PyPI's meshcat 0.3.2) served under `/meshcat/`;
+    /// `make meshcat-viewer` unpacks it. `None` or missing: 404 there.
+    pub meshcat_viewer_dir: Option<PathBuf>,
+    /// The ZeroMQ endpoint meshcat clients connect to, when `serve` bound one.
+    pub meshcat_zmq: Option<String>,
+    /// The project meshcat clients always draw into (else the one viewed last).
+    pub meshcat_project: Option<String>,
 }
 
 impl Default for ServerConfig {
@@ -45,6 +52,9 @@ impl Default for ServerConfig {
             bound_addr: None,
             header_read_timeout: Duration::from_secs(30),
             max_connections: 1024,
+            meshcat_viewer_dir: None,
+            meshcat_zmq: None,
+            meshcat_project: None,
         }
     }
 }
@@ -58,6 +68,8 @@ pub struct AppState {
     /// Set once the studio has seen a user, and never cleared while it runs:
     /// removing the last user must not turn a networked studio open.
     pub accounts_seen: Arc<std::sync::atomic::AtomicBool>,
+    /// Every project's live 3D scene (meshcat's protocol).
+    pub meshcat: Arc<crate::meshcat::MeshcatHub>,
 }
 
 impl AppState {
@@ -65,6 +77,9 @@ impl AppState {
     /// [`JobRunner::start`].
     pub fn new(store: Store, config: ServerConfig, runner: RunnerConfig) -> AppState {
         AppState {
+            meshcat: Arc::new(crate::meshcat::MeshcatHub::new(
+                config.meshcat_project.clone(),
+            )),
             jobs: JobRunner::new(store.clone(), runner),
             store,
             config: Arc::new(config),

@@ -6,6 +6,9 @@
 //!
 //! - [`flag`]: the simulated flag task (§3): two flags, two shoulder joints,
 //!   576 situations in four types.
+//! - [`instruct`]: a typed instruction checked and laid out for a run, and
+//!   training batches of fresh flag sequences.
+//! - [`evaluate`]: a flag model scored as §3.3 scores it.
 //! - [`bell`]: the bell task (§4): three bells, two five-joint arms, 432
 //!   situations in four types. The paper's trajectories come from a real
 //!   robot and are not public; ours are synthesised (see the module).
@@ -14,7 +17,9 @@
 //! reads the paper against the authors' code.
 
 pub mod bell;
+pub mod evaluate;
 pub mod flag;
+pub mod instruct;
 
 /// Red, green and blue, in the order the paper's vectors use them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -3,6 +3,7 @@
 import { aogMethod } from './aog/method';
 import type { Method } from './method';
 import { scfgMethod } from './scfg/method';
+import { rnnMethod } from './rnn/method';
 import { taogMethod } from './taog/method';
 
-export const methods: readonly Method[] = [scfgMethod, aogMethod, taogMethod];
+export const methods: readonly Method[] = [scfgMethod, aogMethod, taogMethod, rnnMethod];

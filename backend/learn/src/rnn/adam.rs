@@ -4,7 +4,8 @@
 
 use super::lstm::{Grads, Lstm};
 
-#[derive(Debug, Clone)]
+/// Serialisable, so that a training job's checkpoint resumes where it stopped.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Adam {
     pub lr: f32,
     pub beta1: f32,

@@ -7,7 +7,9 @@
 use super::lstm::{Cell, Lstm};
 use serde::{Deserialize, Serialize};
 
+/// The model file (see the module's first lines).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
     pub cell: Cell,

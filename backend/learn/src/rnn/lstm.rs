@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 /// Which cell: with peephole connections (the paper, §2.2) or without (the
 /// authors' code, Chainer's `L.LSTM`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Cell {
     Peephole,

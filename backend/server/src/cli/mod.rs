@@ -35,7 +35,7 @@ struct Cli {
 }
 
 #[derive(Debug, Args)]
-pub(super) struct StoreArgs {
+pub struct StoreArgs {
     /// Where the database and media live.
     #[arg(
         long,
@@ -89,7 +89,7 @@ enum Command {
         #[command(flatten)]
         store: StoreArgs,
     },
-    /// The logic-words tasks and LSTM models: count situations, run a model file.
+    /// The logic-words tasks and LSTM models: count situations, run a model file, export a stored model.
     Rnn {
         #[command(subcommand)]
         what: crate::methods::rnn::cli::RnnCommand,
@@ -214,7 +214,7 @@ async fn refuse_open_network(addr: &str, has_users: bool) -> anyhow::Result<()> 
     }
 }
 
-pub(super) async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
+pub(crate) async fn open(store: &StoreArgs) -> anyhow::Result<Store> {
     Store::open(&store.data_dir, store.database_url.as_deref())
         .await
         .with_context(|| {
@@ -249,7 +249,7 @@ async fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::Parse { what } => commands::parse(what),
         Command::Grammar { what } => crate::cli::grammar::run(what),
-        Command::Rnn { what } => crate::methods::rnn::cli::run(what),
+        Command::Rnn { what } => crate::methods::rnn::cli::run(what).await,
         Command::Job {
             what,
             server,

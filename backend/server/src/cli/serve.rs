@@ -17,6 +17,21 @@ pub(super) struct ServeArgs {
         default_value = "build/rerun-viewer"
     )]
     rerun_viewer_dir: PathBuf,
+    /// meshcat's viewer, served under /meshcat/ (`make meshcat-viewer` unpacks it).
+    #[arg(
+        long,
+        env = "TASKSTUDIO_MESHCAT_VIEWER_DIR",
+        default_value = "build/meshcat-viewer"
+    )]
+    meshcat_viewer_dir: PathBuf,
+    /// A ZeroMQ endpoint for meshcat clients (meshcat-python's
+    /// `Visualizer(zmq_url=…)`, Drake, Pinocchio), e.g. tcp://127.0.0.1:6000.
+    #[arg(long, env = "TASKSTUDIO_MESHCAT_ZMQ")]
+    meshcat_zmq: Option<String>,
+    /// The project meshcat clients draw into (default: the one whose robot
+    /// page was opened last).
+    #[arg(long, env = "TASKSTUDIO_MESHCAT_PROJECT")]
+    meshcat_project: Option<String>,
     /// Largest media upload, in bytes.
     #[arg(long, env = "TASKSTUDIO_MAX_UPLOAD_BYTES", default_value_t = 2 << 30)]
     max_upload_bytes: u64,
@@ -54,6 +69,9 @@ pub(super) async fn run(args: ServeArgs) -> anyhow::Result<()> {
         addr,
         web_dir,
         rerun_viewer_dir,
+        meshcat_viewer_dir,
+        meshcat_zmq,
+        meshcat_project,
         max_upload_bytes,
         request_timeout_s,
         public_url,
@@ -93,6 +111,9 @@ pub(super) async fn run(args: ServeArgs) -> anyhow::Result<()> {
         request_timeout: Duration::from_secs(request_timeout_s),
         web_dir: Some(web_dir),
         rerun_viewer_dir: Some(rerun_viewer_dir),
+        meshcat_viewer_dir: Some(meshcat_viewer_dir),
+        meshcat_zmq: meshcat_zmq.clone(),
+        meshcat_project,
         public_url,
         bound_addr: Some(bound),
         ..ServerConfig::default()
@@ -108,6 +129,10 @@ pub(super) async fn run(args: ServeArgs) -> anyhow::Result<()> {
     };
     let state = AppState::new(db.clone(), config, runner);
     state.jobs.start().await?;
+    if let Some(endpoint) = &meshcat_zmq {
+        let base = format!("http://{bound}");
+        crate::meshcat::zmq::bind(endpoint, state.meshcat.clone(), base).await?;
+    }
     app::serve(listener, state).await?;
     db.close().await;
     Ok(())

@@ -39,7 +39,12 @@ pub async fn guard(State(app): State<AppState>, request: Request, next: Next) ->
         .into_response();
     }
     let public_origin = app.config.public_url.as_deref().map(origin_of);
-    if !request.method().is_safe()
+    // A WebSocket is opened by a GET but then acts: it must come from our pages too.
+    let websocket = request
+        .headers()
+        .get(header::UPGRADE)
+        .is_some_and(|v| v.as_bytes().eq_ignore_ascii_case(b"websocket"));
+    if (!request.method().is_safe() || websocket)
         && let Err(why) = same_origin(request.headers(), host.as_deref(), public_origin.as_deref())
     {
         return ApiError::new(StatusCode::FORBIDDEN, "forbidden", why).into_response();

@@ -9,8 +9,8 @@
 //!   recognition from detector weights and EM re-estimation;
 //! - [`taog`]: temporal And-Or graphs from tactile-glove data (segmenting,
 //!   induction, annealing), and jAOG grammars;
-//! - [`rnn`]: the logic-words paper's LSTM for the flag and bell tasks (so
-//!   far its command line).
+//! - [`rnn`]: the logic-words paper's LSTM for the flag and bell tasks, its
+//!   training job and the robot page's routes.
 
 use utoipa::openapi::{RefOr, Schema};
 
@@ -22,8 +22,13 @@ pub mod taog;
 
 /// Every method's job kinds, in the order the API document lists them
 /// (after the shared kinds of `jobs::kinds`). A new method adds its line.
-pub(crate) fn job_kinds() -> [&'static [crate::jobs::kinds::JobKind]; 3] {
-    [aog::JOB_KINDS, scfg::JOB_KINDS, taog::JOB_KINDS]
+pub(crate) fn job_kinds() -> [&'static [crate::jobs::kinds::JobKind]; 4] {
+    [
+        aog::JOB_KINDS,
+        scfg::JOB_KINDS,
+        taog::JOB_KINDS,
+        rnn::JOB_KINDS,
+    ]
 }
 
 /// Every method's routes (under `/api/v1`, with the timed routes' limit and
@@ -34,11 +39,12 @@ pub(crate) fn routes() -> utoipa_axum::router::OpenApiRouter<crate::state::AppSt
         .merge(aog::diff_route::router())
         .merge(scfg::routes::router())
         .merge(taog::routes::router())
+        .merge(rnn::routes::router())
 }
 
 /// Every method's route rules (see `auth::policy`). A new method adds its line.
-pub(crate) fn rules() -> [&'static [crate::auth::policy::Rule]; 3] {
-    [aog::RULES, scfg::RULES, taog::RULES]
+pub(crate) fn rules() -> [&'static [crate::auth::policy::Rule]; 4] {
+    [aog::RULES, scfg::RULES, taog::RULES, rnn::RULES]
 }
 
 /// The body of a stored model, by its kind: the schema of `ModelView.body`
@@ -54,6 +60,7 @@ fn model_bodies(out: &mut Vec<(String, RefOr<Schema>)>) -> Vec<String> {
         schema::<taskstudio_learn::aog::AndOrGraph>(out),
         schema::<scfg::studio::GrammarBody>(out),
         schema::<taog::studio::TaogBody>(out),
+        schema::<rnn::studio::RnnBody>(out),
     ]
 }
 
@@ -86,10 +93,11 @@ pub enum ParseBody {
 
 /// Every method's model kinds (see `routes::models`). A new method that
 /// stores models adds its line.
-pub(crate) fn model_kinds() -> [&'static crate::routes::models::ModelKind; 3] {
+pub(crate) fn model_kinds() -> [&'static crate::routes::models::ModelKind; 4] {
     [
         &aog::model::MODEL_KIND,
         &scfg::model::MODEL_KIND,
         &taog::model::MODEL_KIND,
+        &rnn::model::MODEL_KIND,
     ]
 }

@@ -55,12 +55,14 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
             state.config.request_timeout,
         ));
     // Media transfers, exports and bundle uploads stream for as long as they
-    // take and have their own size limit; a job's event stream lasts as long as the job.
+    // take and have their own size limit; a job's event stream lasts as long as the job,
+    // a scene's WebSocket as long as its viewer.
     let v1 = OpenApiRouter::new()
         .merge(timed)
         .merge(media::router())
         .merge(exports::router())
-        .merge(jobs::streaming_router());
+        .merge(jobs::streaming_router())
+        .merge(crate::meshcat::route::router());
     let (router, mut doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .nest("/api/v1", v1)
         .split_for_parts();

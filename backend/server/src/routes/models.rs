@@ -92,8 +92,8 @@ pub struct ModelView {
 pub struct ModelKind {
     /// The model's `kind` as stored.
     pub name: &'static str,
-    /// Its nodes and edges, for the graph view.
-    pub graph: fn(&Model) -> ApiResult<GraphView>,
+    /// Its nodes and edges, for the graph view (`None`: it has no graph).
+    pub graph: Option<fn(&Model) -> ApiResult<GraphView>>,
     /// The model in an export format of the kind's.
     pub export: fn(&Model, &str) -> ApiResult<ModelExport>,
 }
@@ -136,8 +136,10 @@ async fn get_model(
 ) -> ApiResult<Json<ModelView>> {
     let model = app.store.model(&id).await?;
     let graph = match kind_of(&model) {
-        Some(kind) => Some((kind.graph)(&model)?),
-        None => None,
+        Some(ModelKind {
+            graph: Some(graph), ..
+        }) => Some(graph(&model)?),
+        _ => None,
     };
     let Model {
         summary,

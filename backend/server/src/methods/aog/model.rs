@@ -10,7 +10,7 @@ use taskstudio_storage::Model;
 /// The model kind of an And-Or graph.
 pub const MODEL_KIND: ModelKind = ModelKind {
     name: "aog",
-    graph: |model| Ok(graph_view(&aog_of(model)?)),
+    graph: Some(|model| Ok(graph_view(&aog_of(model)?))),
     export,
 };
 

@@ -1,6 +1,8 @@
 //! `taskstudio rnn …`: the flag and bell tasks' situations counted by the
-//! paper's types, and a model file's open-loop outputs for given inputs.
+//! paper's types, a model file's open-loop outputs for given inputs, and a
+//! stored `rnn` model written out as a model file.
 
+use super::studio::{RNN_KIND, RnnBody};
 use anyhow::Context;
 use clap::{Subcommand, ValueEnum};
 use serde_json::json;
@@ -37,9 +39,21 @@ pub enum RnnCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Write a stored `rnn` model (a train-rnn job's) as a model file, the
+    /// format `rnn forward --model` reads.
+    Export {
+        /// The model's id.
+        #[arg(long)]
+        model: String,
+        /// Where to write it (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        store: crate::cli::StoreArgs,
+    },
 }
 
-pub fn run(what: RnnCommand) -> anyhow::Result<()> {
+pub async fn run(what: RnnCommand) -> anyhow::Result<()> {
     match what {
         RnnCommand::Situations { task, json } => {
             let (name, by_type): (&str, BTreeMap<&str, usize>) = match task {
@@ -79,6 +93,25 @@ pub fn run(what: RnnCommand) -> anyhow::Result<()> {
                     println!("{}", cells.join(","));
                 }
             }
+            Ok(())
+        }
+        RnnCommand::Export { model, out, store } => {
+            let db = crate::cli::open(&store).await?;
+            let stored = db.model(&model).await?;
+            anyhow::ensure!(
+                stored.summary.kind == RNN_KIND,
+                "model {model} is a {} model, not an {RNN_KIND} one",
+                stored.summary.kind
+            );
+            let (body, _) =
+                RnnBody::of(&stored).map_err(|e| anyhow::anyhow!(e.message().to_string()))?;
+            let text = serde_json::to_string_pretty(&body.model)? + "\n";
+            match out {
+                Some(path) => std::fs::write(&path, text)
+                    .with_context(|| format!("cannot write {}", path.display()))?,
+                None => print!("{text}"),
+            }
+            db.close().await;
             Ok(())
         }
     }

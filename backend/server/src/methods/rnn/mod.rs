@@ -3,8 +3,42 @@
 //! motion for the flag and bell tasks. The learner is `taskstudio_learn::rnn`,
 //! the tasks `taskstudio_datasets::logic_words`.
 //!
-//! So far the method has its command line ([`cli`]: `taskstudio rnn
-//! situations` and `taskstudio rnn forward`); its training job, model kind,
-//! robot page and 3D views come next (issue 18).
+//! - [`jobs`]: `train-rnn` (a project), training with progress, cancel and
+//!   checkpoints that survive a restart, then scoring as §3.3 does;
+//! - [`studio`]: the `rnn` model body; [`model`]: its export (`json`);
+//! - [`routes`]: the robot page's routes (`/projects/{id}/robot`, `…/pose`,
+//!   `…/run`); [`robot`]: the flag robot drawn in the project's meshcat scene;
+//! - [`cli`]: `taskstudio rnn situations`, `rnn forward`, `rnn export`.
+//!
+//! The bell task trains only in the bench so far.
 
 pub mod cli;
+pub(crate) mod jobs;
+pub mod model;
+pub mod robot;
+pub(crate) mod routes;
+pub mod studio;
+
+use crate::jobs::kinds::{JobKind, RunsOn, schema};
+
+/// Its kinds of job.
+pub(crate) const JOB_KINDS: &[JobKind] = &[JobKind {
+    name: "train-rnn",
+    about: "train the logic-words LSTM on fresh flag-task sequences and score it closed-loop",
+    runs_on: RunsOn::Project,
+    check: jobs::check_train,
+    run: |ctx| Box::pin(jobs::train_rnn(ctx)),
+    config: schema::<jobs::TrainConfig>,
+    result: schema::<jobs::TrainResult>,
+}];
+
+use crate::auth::policy::{Rule, Scope::*, rule};
+use taskstudio_storage::{Owned::*, Role::*};
+
+/// The role each of its routes needs (see `auth::policy`).
+pub(crate) const RULES: &[Rule] = &[
+    rule("GET", "/projects/{id}/robot", Viewer, Path(Project)),
+    rule("POST", "/projects/{id}/robot/pose", Teacher, Path(Project)),
+    rule("POST", "/projects/{id}/robot/run", Teacher, Path(Project)),
+    rule("GET", "/projects/{id}/scene", Viewer, Path(Project)),
+];

@@ -13,7 +13,7 @@ use taskstudio_storage::Model;
 /// The model kind of a stochastic action grammar.
 pub const MODEL_KIND: ModelKind = ModelKind {
     name: SCFG_KIND,
-    graph: |model| Ok(grammar_graph(&grammar_of(model)?, &[])),
+    graph: Some(|model| Ok(grammar_graph(&grammar_of(model)?, &[]))),
     export,
 };
 

@@ -10,12 +10,12 @@ use taskstudio_storage::Model;
 /// The model kind of a temporal And-Or graph.
 pub const MODEL_KIND: ModelKind = ModelKind {
     name: TAOG_KIND,
-    graph: |model| {
+    graph: Some(|model| {
         Ok(grammar_graph(
             &taog_grammar(&model.body)?,
             &taog_corpus(&model.body),
         ))
-    },
+    }),
     export,
 };
 

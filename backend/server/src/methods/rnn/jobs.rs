@@ -1,0 +1,417 @@
+//! `train-rnn` (a project): an LSTM trained on fresh flag-task sequences
+//! (§3.2), scored closed-loop as §3.3 scores it, and stored as an `rnn`
+//! model. It trains in chunks of [`CHUNK`] updates on the blocking pool:
+//! between chunks it reports progress and the loss, honours cancel and the
+//! job budget, and writes a checkpoint (weights, Adam's moments, the loss
+//! so far) that a re-queued job resumes from after a restart. Each chunk
+//! draws its sequences from its own seed, so a resumed run trains on what
+//! an uninterrupted one would have.
+//!
+//! The defaults are the design note's reduced configuration (§7: 64 units,
+//! 5,000 updates of 64 sequences of 6 episodes, lr 3e-3, β1 0.95), which
+//! learns the first three types in minutes; the paper's sizes are settings.
+
+use crate::jobs::settings::{self, Settings, range};
+use crate::jobs::{JobContext, JobError, JobSuccess};
+use crate::methods::rnn::studio::{RNN_KIND, RnnBody};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+use std::path::PathBuf;
+use taskstudio_datasets::logic_words::evaluate::{evaluate, summarise};
+use taskstudio_datasets::logic_words::flag::{self, SequenceConfig, Situation, SituationType};
+use taskstudio_datasets::logic_words::instruct::training_batch;
+use taskstudio_learn::rnn::{Adam, Cell, Lstm, ModelFile, train_step};
+use taskstudio_storage::NewModel;
+use utoipa::ToSchema;
+
+/// Updates between progress reports and checkpoints.
+pub const CHUNK: usize = 50;
+
+fn failed(e: impl std::fmt::Display) -> JobError {
+    JobError::Failed(e.to_string())
+}
+
+/// The settings of `train-rnn`.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = TrainRnnConfig)]
+pub(crate) struct TrainConfig {
+    /// The task (default `flag`; the bell task is not trained in the studio yet).
+    #[schema(pattern = "^flag$")]
+    task: Option<String>,
+    /// The situations trained on: `all` (default) or `one` (one-objective
+    /// instructions only, which learn in a fraction of the time).
+    #[schema(pattern = "^(all|one)$")]
+    situations: Option<String>,
+    /// `peephole` (default, the paper's cell) or `plain` (the authors' code's).
+    #[schema(pattern = "^(peephole|plain)$")]
+    cell: Option<String>,
+    /// LSTM units (default 64; the paper's flag sizes are 50–300).
+    #[schema(minimum = 4, maximum = 700)]
+    hidden_size: Option<usize>,
+    /// Updates (default 5000).
+    #[schema(minimum = 1, maximum = 200000)]
+    updates: Option<usize>,
+    /// Fresh sequences per update (default 64).
+    #[schema(minimum = 1, maximum = 2048)]
+    batch: Option<usize>,
+    /// Episodes per sequence (default 6; the paper's sequences have 10).
+    #[schema(minimum = 1, maximum = 20)]
+    episodes: Option<usize>,
+    /// Adam's step size (default 0.003).
+    #[schema(minimum = 0.00001, maximum = 0.1)]
+    lr: Option<f32>,
+    /// Adam's β1 (default 0.95, the authors' code).
+    #[schema(minimum = 0, maximum = 0.999)]
+    beta1: Option<f32>,
+    /// SD of the joints' Gaussian noise (default 0.02, §3.2; 0 is the noise-free variant).
+    #[schema(minimum = 0, maximum = 0.2)]
+    noise_sd: Option<f64>,
+    /// Closed-loop trials per situation when scoring (default 10, §3.3).
+    #[schema(minimum = 1, maximum = 10)]
+    trials: Option<usize>,
+    /// The random seed (default 2017).
+    seed: Option<u64>,
+}
+
+impl Settings for TrainConfig {
+    fn check(&self) -> Result<(), String> {
+        let one_of = |field: &str, value: &Option<String>, allowed: &[&str]| match value {
+            Some(v) if !allowed.contains(&v.as_str()) => Err(format!(
+                "{field}: {v:?} is not one of {}",
+                allowed.join(", ")
+            )),
+            _ => Ok(()),
+        };
+        one_of("task", &self.task, &["flag"])?;
+        one_of("situations", &self.situations, &["all", "one"])?;
+        one_of("cell", &self.cell, &["peephole", "plain"])?;
+        range("hidden_size", self.hidden_size, 4, 700)?;
+        range("updates", self.updates, 1, 200_000)?;
+        range("batch", self.batch, 1, 2048)?;
+        range("episodes", self.episodes, 1, 20)?;
+        range("lr", self.lr, 0.00001, 0.1)?;
+        range("beta1", self.beta1, 0.0, 0.999)?;
+        range("noise_sd", self.noise_sd, 0.0, 0.2)?;
+        range("trials", self.trials, 1, 10)
+    }
+}
+
+pub(crate) fn check_train(config: &serde_json::Value) -> Result<(), String> {
+    settings::read::<TrainConfig>(config).map(drop)
+}
+
+/// The settings with every default filled in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Plan {
+    one_only: bool,
+    cell: Cell,
+    hidden: usize,
+    updates: usize,
+    batch: usize,
+    episodes: usize,
+    lr: f32,
+    beta1: f32,
+    noise_sd: f64,
+    trials: usize,
+    seed: u64,
+}
+
+impl From<&TrainConfig> for Plan {
+    fn from(c: &TrainConfig) -> Plan {
+        Plan {
+            one_only: c.situations.as_deref() == Some("one"),
+            cell: if c.cell.as_deref() == Some("plain") {
+                Cell::Plain
+            } else {
+                Cell::Peephole
+            },
+            hidden: c.hidden_size.unwrap_or(64),
+            updates: c.updates.unwrap_or(5_000),
+            batch: c.batch.unwrap_or(64),
+            episodes: c.episodes.unwrap_or(6),
+            lr: c.lr.unwrap_or(3e-3),
+            beta1: c.beta1.unwrap_or(0.95),
+            noise_sd: c.noise_sd.unwrap_or(0.02),
+            trials: c.trials.unwrap_or(10),
+            seed: c.seed.unwrap_or(2017),
+        }
+    }
+}
+
+/// What a checkpoint holds: enough to go on exactly where it stopped.
+#[derive(Debug, Serialize, Deserialize)]
+struct Checkpoint {
+    plan: Plan,
+    done: usize,
+    model: ModelFile,
+    adam: Adam,
+    loss: Vec<[f64; 2]>,
+}
+
+/// The result of `train-rnn`.
+#[derive(Debug, Serialize, ToSchema)]
+#[schema(as = TrainRnnResult)]
+pub(crate) struct TrainResult {
+    /// The model stored.
+    model_id: String,
+    updates: usize,
+    /// The loss of the last update.
+    final_loss: f64,
+    /// The update a checkpoint resumed from (0: from the start).
+    resumed_from: usize,
+    /// Seconds spent training in this run of the job.
+    train_seconds: f64,
+    /// Per type: the share of trials that succeeded, and the situations appropriately learned.
+    scores: serde_json::Value,
+}
+
+fn checkpoint_path(ctx: &JobContext) -> PathBuf {
+    ctx.store
+        .blobs()
+        .cache_dir()
+        .join("rnn-checkpoints")
+        .join(format!("{}.json", ctx.job.id))
+}
+
+/// The checkpoint of this job, if one was written for the same settings.
+fn read_checkpoint(path: &std::path::Path, plan: &Plan) -> Option<(Checkpoint, Lstm)> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let c: Checkpoint = serde_json::from_str(&text).ok()?;
+    let lstm = Lstm::try_from(&c.model).ok()?;
+    (c.plan == *plan && c.done <= plan.updates).then_some((c, lstm))
+}
+
+fn write_checkpoint(path: &std::path::Path, c: &Checkpoint) -> std::io::Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    // Written aside and renamed, so a crash mid-write leaves the old one.
+    let partial = path.with_extension("partial");
+    std::fs::write(
+        &partial,
+        serde_json::to_vec(c).map_err(std::io::Error::other)?,
+    )?;
+    std::fs::rename(partial, path)
+}
+
+/// The situations the plan trains on.
+fn situations(plan: &Plan) -> Vec<Situation> {
+    flag::situations()
+        .into_iter()
+        .filter(|s| !plan.one_only || s.kind() == SituationType::One)
+        .collect()
+}
+
+/// `CHUNK` updates (fewer at the end) from chunk number `chunk`'s own seed.
+fn train_chunk(plan: &Plan, model: &mut Lstm, adam: &mut Adam, chunk: usize, n: usize) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(plan.seed ^ (chunk as u64).wrapping_mul(0x9e37_79b9));
+    let config = SequenceConfig {
+        episodes: plan.episodes,
+        noise_sd: plan.noise_sd,
+        ..SequenceConfig::default()
+    };
+    let allowed = situations(plan);
+    let mut loss = f64::NAN;
+    for _ in 0..n {
+        let batch = training_batch(&mut rng, &config, &allowed, plan.batch);
+        loss = train_step(model, adam, &batch);
+    }
+    loss
+}
+
+pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let c: TrainConfig = settings::read(&ctx.job.config).map_err(failed)?;
+    let plan = Plan::from(&c);
+    let project = ctx.job.project_id.clone().unwrap_or_default();
+    let path = checkpoint_path(ctx);
+    let (mut model, mut adam, mut loss, resumed_from) = match read_checkpoint(&path, &plan) {
+        Some((c, lstm)) => {
+            ctx.log(&format!("resumed from the checkpoint at update {}", c.done))
+                .await;
+            (lstm, c.adam, c.loss, c.done)
+        }
+        None => {
+            let mut rng = ChaCha8Rng::seed_from_u64(plan.seed);
+            let model = Lstm::new(plan.cell, flag::STEP_SIZE, plan.hidden, 2, &mut rng);
+            let mut adam = Adam::new(plan.lr);
+            adam.beta1 = plan.beta1;
+            (model, adam, Vec::new(), 0)
+        }
+    };
+    let started = std::time::Instant::now();
+    let mut done = resumed_from;
+    while done < plan.updates {
+        ctx.check()?;
+        let n = CHUNK.min(plan.updates - done);
+        let chunk = done / CHUNK;
+        let p = plan.clone();
+        let (m, a, last) = tokio::task::spawn_blocking(move || {
+            let (mut m, mut a) = (model, adam);
+            let last = train_chunk(&p, &mut m, &mut a, chunk, n);
+            (m, a, last)
+        })
+        .await
+        .map_err(|e| failed(format!("training crashed: {e}")))?;
+        (model, adam) = (m, a);
+        done += n;
+        if !last.is_finite() {
+            return Err(failed(format!(
+                "the loss diverged at update {done} (try a smaller lr)"
+            )));
+        }
+        loss.push([done as f64, last]);
+        let checkpoint = Checkpoint {
+            plan: plan.clone(),
+            done,
+            model: ModelFile::from(&model),
+            adam: adam.clone(),
+            loss: loss.clone(),
+        };
+        let at = path.clone();
+        tokio::task::spawn_blocking(move || write_checkpoint(&at, &checkpoint))
+            .await
+            .map_err(failed)?
+            .map_err(|e| failed(format!("cannot write the checkpoint: {e}")))?;
+        ctx.progress(
+            0.9 * done as f64 / plan.updates as f64,
+            &format!("update {done} of {}, loss {last:.4}", plan.updates),
+        )
+        .await;
+    }
+    let train_seconds = started.elapsed().as_secs_f64();
+    ctx.progress(0.9, "scoring closed-loop runs").await;
+    let p = plan.clone();
+    let (model, scores) = tokio::task::spawn_blocking(move || {
+        let mut rng = ChaCha8Rng::seed_from_u64(p.seed.wrapping_add(1));
+        let tally = evaluate(&model, p.trials, &situations(&p), &mut rng);
+        (model, summarise(&tally))
+    })
+    .await
+    .map_err(failed)?;
+    ctx.check()?;
+    let final_loss = loss.last().map_or(f64::NAN, |l| l[1]);
+    let body = RnnBody {
+        task: "flag".into(),
+        vocabulary: flag::WORDS.iter().map(|w| w.to_string()).collect(),
+        model: ModelFile::from(&model),
+        loss,
+        scores: scores.clone(),
+    };
+    let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
+    let stored = tx
+        .create_model(
+            &project,
+            NewModel {
+                kind: RNN_KIND.into(),
+                parent_id: None,
+                config: ctx.job.config.clone(),
+                body: serde_json::to_value(&body).map_err(failed)?,
+                metrics: json!({
+                    "final_loss": final_loss,
+                    "trial_success": scores["trial_success"],
+                    "appropriately_learned": scores["appropriately_learned"],
+                }),
+                training_data: json!({"task": "flag", "updates": plan.updates, "batch": plan.batch}),
+                occurrences: json!([]),
+            },
+        )
+        .await?;
+    tx.commit().await?;
+    let _ = std::fs::remove_file(&path);
+    let one = scores["trial_success"]["one"].as_f64().unwrap_or(0.0);
+    JobSuccess::new(
+        format!(
+            "trained {} units for {} updates: loss {final_loss:.4}, one-objective trials {:.0} % right",
+            plan.hidden,
+            plan.updates,
+            one * 100.0
+        ),
+        &TrainResult {
+            model_id: stored.id.clone(),
+            updates: plan.updates,
+            final_loss,
+            resumed_from,
+            train_seconds,
+            scores,
+        },
+        Some(stored.id),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tiny() -> Plan {
+        Plan::from(&TrainConfig {
+            task: None,
+            situations: Some("one".into()),
+            cell: None,
+            hidden_size: Some(6),
+            updates: Some(4 * CHUNK),
+            batch: Some(2),
+            episodes: Some(2),
+            lr: None,
+            beta1: None,
+            noise_sd: None,
+            trials: Some(1),
+            seed: Some(3),
+        })
+    }
+
+    #[test]
+    fn a_run_resumed_from_its_checkpoint_trains_as_an_uninterrupted_one() {
+        let plan = tiny();
+        let fresh = || {
+            let mut rng = ChaCha8Rng::seed_from_u64(plan.seed);
+            let m = Lstm::new(plan.cell, flag::STEP_SIZE, plan.hidden, 2, &mut rng);
+            (m, Adam::new(plan.lr))
+        };
+        let (mut straight, mut adam) = fresh();
+        for chunk in 0..4 {
+            train_chunk(&plan, &mut straight, &mut adam, chunk, CHUNK);
+        }
+        // Two chunks, a checkpoint through the file, then the other two.
+        let (mut model, mut adam) = fresh();
+        for chunk in 0..2 {
+            train_chunk(&plan, &mut model, &mut adam, chunk, CHUNK);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rnn-checkpoints").join("job.json");
+        let saved = Checkpoint {
+            plan: plan.clone(),
+            done: 2 * CHUNK,
+            model: ModelFile::from(&model),
+            adam,
+            loss: vec![],
+        };
+        write_checkpoint(&path, &saved).unwrap();
+        let (c, mut resumed) = read_checkpoint(&path, &plan).expect("the checkpoint reads back");
+        assert_eq!(c.done, 2 * CHUNK);
+        let mut adam = c.adam;
+        for chunk in 2..4 {
+            train_chunk(&plan, &mut resumed, &mut adam, chunk, CHUNK);
+        }
+        assert_eq!(ModelFile::from(&resumed), ModelFile::from(&straight));
+        // Another job's settings do not resume from it.
+        let other = Plan { hidden: 7, ..plan };
+        assert!(read_checkpoint(&path, &other).is_none());
+    }
+
+    #[test]
+    fn settings_out_of_range_are_refused_by_name() {
+        for (config, field) in [
+            (json!({"hidden_size": 2}), "hidden_size"),
+            (json!({"task": "bell"}), "task"),
+            (json!({"situations": "some"}), "situations"),
+            (json!({"lr": 1.0}), "lr"),
+        ] {
+            let e = check_train(&config).unwrap_err();
+            assert!(e.contains(field), "{config}: {e}");
+        }
+        check_train(&json!({})).unwrap();
+    }
+}

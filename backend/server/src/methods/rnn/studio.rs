@@ -1,0 +1,66 @@
+//! The logic-words method's storage glue: the `rnn` model body (the model
+//! file of `learn::rnn::format`, the task and its vocabulary, the loss
+//! curve and the job's scores), and finding a project's newest one.
+
+use crate::http::error::{ApiError, ApiResult};
+use serde::{Deserialize, Serialize};
+use taskstudio_learn::rnn::{Lstm, ModelFile};
+use taskstudio_storage::{Model, PageRequest, Store};
+use utoipa::ToSchema;
+
+/// The model kind of a logic-words LSTM.
+pub const RNN_KIND: &str = "rnn";
+
+/// An `rnn` model as stored.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = RnnBody)]
+pub struct RnnBody {
+    /// The task it was trained on: `flag`.
+    pub task: String,
+    /// The words of its input vector, in order.
+    pub vocabulary: Vec<String>,
+    /// The weights, in the format `taskstudio rnn export` writes.
+    pub model: ModelFile,
+    /// `[update, loss]` pairs, every 50 updates.
+    pub loss: Vec<[f64; 2]>,
+    /// Per situation type: the share of closed-loop trials that succeeded
+    /// (§3.3), and how many situations were appropriately learned.
+    pub scores: serde_json::Value,
+}
+
+impl RnnBody {
+    /// The body of a stored model, checked (the weights' shapes too).
+    pub fn of(model: &Model) -> ApiResult<(RnnBody, Lstm)> {
+        let body: RnnBody = serde_json::from_value(model.body.clone()).map_err(|e| {
+            ApiError::internal(format!(
+                "model {} is not an rnn body: {e}",
+                model.summary.id
+            ))
+        })?;
+        let lstm = Lstm::try_from(&body.model)
+            .map_err(|e| ApiError::internal(format!("model {}: {e}", model.summary.id)))?;
+        Ok((body, lstm))
+    }
+}
+
+/// The project's newest `rnn` model, or 404 saying how to make one.
+pub async fn newest_rnn(store: &Store, project_id: &str) -> ApiResult<Model> {
+    let mut page = PageRequest {
+        cursor: None,
+        limit: Some(500),
+    };
+    loop {
+        let models = store.models(project_id, &page).await?;
+        if let Some(found) = models.items.iter().find(|m| m.kind == RNN_KIND) {
+            return Ok(store.model(&found.id).await?);
+        }
+        match models.next_cursor {
+            Some(next) => page.cursor = Some(next),
+            None => {
+                return Err(ApiError::not_found(format!(
+                    "project {project_id} has no rnn model yet: train one (a train-rnn job)"
+                )));
+            }
+        }
+    }
+}
