@@ -105,15 +105,17 @@ $(MESHCAT_VIEWER_DIR)/.installed:
 
 meshcat-viewer: $(MESHCAT_VIEWER_DIR)/.installed
 
-# meshcat-python and viser, for the robot page's browser tests (a meshcat
-# client drawing into the studio) and the viser companion.
+# meshcat-python and the viser companion (python/taskstudio-viser, with viser
+# 1.1.1), for the robot page's browser tests: a meshcat client drawing into the
+# studio, and the companion showing a demonstration.
 ROBOT_VENV := $(CARGO_TARGET_DIR)/robot-venv
 export TASKSTUDIO_ROBOT_PYTHON := $(ROBOT_VENV)/bin/python
-$(ROBOT_VENV)/.installed:
+VISER_COMPANION := python/taskstudio-viser
+$(ROBOT_VENV)/.installed: $(VISER_COMPANION)/pyproject.toml $(wildcard $(VISER_COMPANION)/taskstudio_viser/*.py)
 	python3 -m venv $(ROBOT_VENV) 2>/dev/null || { rm -rf $(ROBOT_VENV); \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-venv && \
 	  python3 -m venv $(ROBOT_VENV); }
-	$(ROBOT_VENV)/bin/pip install --quiet --disable-pip-version-check meshcat==$(MESHCAT_VERSION)
+	$(ROBOT_VENV)/bin/pip install --quiet --disable-pip-version-check meshcat==$(MESHCAT_VERSION) ./$(VISER_COMPANION)
 	@touch $@
 
 robot-venv: $(ROBOT_VENV)/.installed

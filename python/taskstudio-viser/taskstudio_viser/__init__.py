@@ -1,0 +1,1 @@
+"""Opens a taskstudio demonstration in viser (see `app`)."""

@@ -1,0 +1,3 @@
+from taskstudio_viser.app import main
+
+main()
