@@ -172,3 +172,23 @@ async fn train_aog(s: &TestServer, project: &str) -> String {
     assert_eq!(job["status"], "succeeded", "{job}");
     job["model_id"].as_str().unwrap().to_string()
 }
+
+#[tokio::test]
+async fn another_site_cannot_open_a_scene_websocket() {
+    let s = TestServer::start().await;
+    let p = project(&s, "flags").await;
+    let upgrade = |origin: &str| {
+        s.client()
+            .get(s.url(&format!("/api/v1/projects/{p}/scene")))
+            .header("connection", "upgrade")
+            .header("upgrade", "websocket")
+            .header("sec-websocket-version", "13")
+            .header("sec-websocket-key", "dGhlIHNhbXBsZSBub25jZQ==")
+            .header("origin", origin.to_string())
+    };
+    let r = s.send(upgrade("http://evil.example")).await;
+    assert_eq!(r.status, 403, "{}", r.text());
+    let own = s.url("");
+    let r = s.send(upgrade(own.trim_end_matches('/'))).await;
+    assert_eq!(r.status, 101, "{}", r.text());
+}
