@@ -2,7 +2,7 @@
 #   make run    install what is missing, build the UI and the server, serve on 127.0.0.1:8080
 #   make test   install what is missing, run every test (cargo, fuzzing, web unit, browser end-to-end)
 #   make screenshots  the README's screenshots, from the running samples
-#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, the AoG paper's tables, dialogue correction, the box study's confusion matrix, exports vs pyarrow, the editor on a long demonstration, speech recognition's speed and word accuracy
+#   make bench  benchmarks: API load, parsing speed vs NLTK (AoG, PCFG, SCFG), ACA/DTAK speed vs NumPy, LSTM training steps vs PyTorch, the AoG paper's tables, dialogue correction, the box study's confusion matrix, the logic-words flag and bell tasks (reduced), exports vs pyarrow, the editor on a long demonstration, speech recognition's speed and word accuracy
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
@@ -207,11 +207,18 @@ $(BENCH_VENV)/.numpy: $(BENCH_VENV)/.installed
 	$(BENCH_VENV)/bin/pip install --quiet --disable-pip-version-check numpy==2.4.6
 	@touch $@
 
-bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
+# PyTorch 2.15.0 from PyPI (with the CUDA libraries its Linux wheel requires, some
+# GB; the bench runs it on the CPU) for the LSTM step-time peer (benches/lstm_torch.py).
+$(BENCH_VENV)/.torch: $(BENCH_VENV)/.numpy
+	$(BENCH_VENV)/bin/pip install --quiet --disable-pip-version-check torch==2.15.0
+	@touch $@
+
+bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(BENCH_VENV)/.torch $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
 	cargo bench -p taskstudio --bench api_load
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench parse_speed
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench scfg_speed
 	NUMPY_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench taog_speed
+	TORCH_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench lstm_speed
 	cargo build --release -p taskstudio -p taskstudio-rrd
 	mkdir -p $(CARGO_TARGET_DIR)/bench
 	$(CARGO_TARGET_DIR)/release/taskstudio bench aog --json $(CARGO_TARGET_DIR)/bench/aog.json
@@ -219,6 +226,10 @@ bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(SPEECH_VENV)/.pyarrow tes
 	$(CARGO_TARGET_DIR)/release/taskstudio bench boxes --json $(CARGO_TARGET_DIR)/bench/boxes.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench openbottle --json $(CARGO_TARGET_DIR)/bench/openbottle.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench glove --json $(CARGO_TARGET_DIR)/bench/glove.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --json $(CARGO_TARGET_DIR)/bench/flag.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --removed 25 --json $(CARGO_TARGET_DIR)/bench/flag-25.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --removed 50 --json $(CARGO_TARGET_DIR)/bench/flag-50.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench bell --quick --json $(CARGO_TARGET_DIR)/bench/bell.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench speech --python $(TASKSTUDIO_SPEECH_PYTHON) --json $(CARGO_TARGET_DIR)/bench/speech.json
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/bench_export.py --bin $(CARGO_TARGET_DIR)/release/taskstudio --sizes 100,1000 --json $(CARGO_TARGET_DIR)/bench/export.json
 	$(MAKE) web

@@ -14,9 +14,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 use std::path::Path;
-use taskstudio_datasets::logic_words::evaluate::{evaluate, summarise};
+use taskstudio_datasets::logic_words::evaluate::{cells_after_instructions, evaluate, summarise};
 use taskstudio_datasets::logic_words::flag::{self, SequenceConfig, Situation};
 use taskstudio_datasets::logic_words::instruct::training_batch;
+use taskstudio_datasets::logic_words::split::{Removed, held_out, split};
 use taskstudio_learn::rnn::{Adam, Cell, Lstm, train_step};
 
 /// What one run trains.
@@ -95,6 +96,7 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
     );
     println!("|---|---|---|---|---|---|---|");
     let mut train_seconds = 0.0;
+    let mut last_model = None;
     for &h in &options.hidden_sizes {
         let t0 = std::time::Instant::now();
         let mut last = f64::NAN;
@@ -119,6 +121,7 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         );
         or_choice = summary["or_choice"].clone();
         by_size.insert(h.to_string(), summary);
+        last_model = Some(model);
     }
     println!(
         "\nThe paper (Fig. 4, 10 seeds, 2,048 sequences × 10,000 updates): types 1–3 \"mostly\" learned at every size; type 4 rises with size; no numbers in the text."
@@ -137,6 +140,112 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         "or_choice": or_choice,
         "train_seconds": train_seconds,
         "seconds": started.elapsed().as_secs_f64(),
+    });
+    if let Some(path) = json_out {
+        std::fs::write(path, serde_json::to_string_pretty(&report)?)?;
+        if let Some(model) = &last_model {
+            for plot in pca_plots(model, options.seed, path)? {
+                println!("wrote {}", plot.display());
+            }
+        }
+    }
+    Ok(report)
+}
+
+/// What a PCA plot colours its points by.
+type Grouping = fn(&Situation) -> String;
+
+/// The PCA of the memory cells after each instruction (Figs. 6–9), as two
+/// SVG scatters beside `json_path`: coloured by verb and truth value, and by
+/// the instruction's type.
+fn pca_plots(model: &Lstm, seed: u64, json_path: &Path) -> anyhow::Result<Vec<std::path::PathBuf>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_add(2));
+    let states = cells_after_instructions(model, &flag::situations(), 100, &mut rng);
+    let rows: Vec<Vec<f32>> = states.iter().map(|(_, c)| c.clone()).collect();
+    let pcs = taskstudio_learn::rnn::pca::components(&rows);
+    let mut written = Vec::new();
+    let plots: [(&str, &str, Grouping); 2] = [
+        (
+            "pca-verb",
+            "Memory cells after the instruction, by verb and truth value",
+            |s| {
+                let w = s.instruction.words();
+                w[w.len() - 2..].join(" ")
+            },
+        ),
+        (
+            "pca-type",
+            "Memory cells after the instruction, by its type",
+            |s| s.kind().key().to_string(),
+        ),
+    ];
+    for (suffix, title, group) in plots {
+        let points: Vec<([f64; 2], String)> = states
+            .iter()
+            .map(|(s, c)| (pcs.project(c), group(s)))
+            .collect();
+        let path = json_path.with_extension(format!("{suffix}.svg"));
+        std::fs::write(&path, crate::pca::scatter_svg(title, &points))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Fig. 10 (§3.6): trained without Table 1's held-out situations, how many
+/// of those unseen situations each size handles (> 7 of 10 trials), per type.
+pub fn generalisation(
+    options: &FlagOptions,
+    removed: Removed,
+    json_out: Option<&Path>,
+) -> anyhow::Result<serde_json::Value> {
+    let (train_on, held) = split(removed);
+    let unseen_totals = flag::count_by_type(&held);
+    let n_of = |k: &str| unseen_totals.get(k).copied().unwrap_or(0);
+    println!(
+        "\n## Generalisation (Fig. 10): {} % of the situations held out ({}), unseen situations appropriately learned\n",
+        removed.percent(),
+        if removed == Removed::Quarter {
+            "Table 1's cells"
+        } else {
+            "Table 1's and one more per group, ours"
+        }
+    );
+    println!(
+        "| hidden | one (of {}) | and (of {}) | or, one answer (of {}) | or, two answers (of {}) | train s |",
+        n_of("one"),
+        n_of("and"),
+        n_of("or_unique"),
+        n_of("or_ambiguous")
+    );
+    println!("|---|---|---|---|---|---|");
+    let all = flag::situations();
+    let mut by_size = serde_json::Map::new();
+    for &h in &options.hidden_sizes {
+        let t0 = std::time::Instant::now();
+        let model = train(options, h, &train_on, &mut |_, _| {});
+        let seconds = t0.elapsed().as_secs_f64();
+        let mut rng = ChaCha8Rng::seed_from_u64(options.seed.wrapping_add(1));
+        let mut tally = evaluate(&model, options.trials, &all, &mut rng);
+        tally.retain(|_, (s, _)| held_out(s, removed));
+        let summary = summarise(&tally);
+        let n = |k: &str| summary["appropriately_learned"][k].as_u64().unwrap_or(0);
+        println!(
+            "| {h} | {} | {} | {} | {} | {seconds:.0} |",
+            n("one"),
+            n("and"),
+            n("or_unique"),
+            n("or_ambiguous")
+        );
+        by_size.insert(h.to_string(), summary["appropriately_learned"].clone());
+    }
+    println!(
+        "\nThe paper (§3.6, 100–300 units): at 50 % removed, types 2–4 handled for many unseen situations and type 1 for about a third (chance); at 25 %, over 80 % of unseen type-1 situations."
+    );
+    let report = json!({
+        "removed_percent": removed.percent(),
+        "hidden_sizes": options.hidden_sizes,
+        "unseen_totals": unseen_totals,
+        "unseen_learned": by_size,
     });
     if let Some(path) = json_out {
         std::fs::write(path, serde_json::to_string_pretty(&report)?)?;

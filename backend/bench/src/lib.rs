@@ -8,14 +8,18 @@
 //! - [`boxes`]: the SCFG paper's box-handling study (Table IV, EM);
 //! - [`glove`]: Table I of the tactile-glove paper on the glove simulator;
 //! - [`openbottle`]: T-AOG induction on OpenBottle beside jAOG's grammar;
-//! - [`flag`]: the logic-words paper's flag task (Fig. 4, the OR choice).
+//! - [`flag`]: the logic-words paper's flag task (Fig. 4, the OR choice);
+//! - [`bell`]: its bell task (Fig. 13, Table 2); [`pca`]: the PCA plots of
+//!   its memory cells (Figs. 6–9).
 //!
 //! `benches/` holds the speed benches that compare the parsers and ACA/DTAK
 //! with their Python peers (`make bench`).
 
 pub mod aog;
+pub mod bell;
 pub mod boxes;
 pub mod correct;
 pub mod flag;
 pub mod glove;
 pub mod openbottle;
+pub mod pca;

@@ -151,6 +151,15 @@ async fn the_robot_refuses_unknown_words_other_kinds_and_bad_flags() {
         )
         .await;
     assert_eq!(r.status, 204, "{}", r.text());
+    // A body is an object: serde would read the fields from an array too.
+    let r = s
+        .post(
+            &format!("/api/v1/projects/{p}/robot/pose"),
+            json!([null, null]),
+        )
+        .await;
+    assert_eq!(r.status, 400, "{}", r.text());
+    assert!(r.json()["detail"].as_str().unwrap().contains("JSON object"));
     let r = s.get(&format!("/api/v1/projects/{p}/scene")).await;
     assert_eq!(r.status, 400, "{}", r.text());
     assert_eq!(

@@ -75,3 +75,32 @@ pub fn summarise(tally: &BTreeMap<String, (Situation, Vec<Outcome>)>) -> serde_j
         "or_choice": {"left": left as f64 / n, "right": right as f64 / n, "neither": neither as f64 / n},
     })
 }
+
+/// The memory cells after the last word of each episode of `sequences`
+/// fresh noise-free closed-loop runs, with the situation heard (for the
+/// PCA of Figs. 6–9).
+pub fn cells_after_instructions(
+    model: &Lstm,
+    all: &[Situation],
+    sequences: usize,
+    rng: &mut impl rand::Rng,
+) -> Vec<(Situation, Vec<f32>)> {
+    let config = SequenceConfig {
+        episodes: 10,
+        noise_sd: 0.0,
+        ..SequenceConfig::default()
+    };
+    let h = model.hidden_size;
+    let mut out = Vec::new();
+    for _ in 0..sequences {
+        let seq = flag::sequence(rng, &config, all);
+        let (inputs, _) = seq.inputs_and_targets();
+        let (_, cells) = closed_loop(model, &inputs, &[0, 1]);
+        for e in &seq.episodes {
+            if let Some(c) = cells.get(e.last_word_row * h..(e.last_word_row + 1) * h) {
+                out.push((e.situation, c.to_vec()));
+            }
+        }
+    }
+    out
+}

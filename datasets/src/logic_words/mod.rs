@@ -6,9 +6,11 @@
 //!
 //! - [`flag`]: the simulated flag task (§3): two flags, two shoulder joints,
 //!   576 situations in four types.
+//! - [`split`]: the generalisation splits of Table 1 (25 % and 50 % held out).
 //! - [`instruct`]: a typed instruction checked and laid out for a run, and
 //!   training batches of fresh flag sequences.
-//! - [`evaluate`]: a flag model scored as §3.3 scores it.
+//! - [`evaluate`]: a flag model scored as §3.3 scores it; [`bell_score`]: a
+//!   bell model scored as §4.3 does, with Table 2's choices.
 //! - [`bell`]: the bell task (§4): three bells, two five-joint arms, 432
 //!   situations in four types. The paper's trajectories come from a real
 //!   robot and are not public; ours are synthesised (see the module).
@@ -17,9 +19,11 @@
 //! reads the paper against the authors' code.
 
 pub mod bell;
+pub mod bell_score;
 pub mod evaluate;
 pub mod flag;
 pub mod instruct;
+pub mod split;
 
 /// Red, green and blue, in the order the paper's vectors use them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -10,6 +10,7 @@
 //! - [`format`]: the model file, one JSON format for the studio's model
 //!   body and `taskstudio rnn export`;
 //! - [`adam`]: Adam with global-norm gradient clipping;
+//! - [`pca`]: the first two principal components of memory-cell states;
 //! - [`train`]: batches of whole sequences, a teacher-forced update, and
 //!   closed-loop generation (predictions fed back as the joint input).
 //!
@@ -28,6 +29,7 @@ pub mod adam;
 pub mod format;
 mod gemm;
 pub mod lstm;
+pub mod pca;
 pub mod train;
 
 pub use adam::Adam;

@@ -1,4 +1,4 @@
-//! `taskstudio bench aog | boxes | glove | openbottle | correct | flag`: the
+//! `taskstudio bench aog | boxes | glove | openbottle | correct | flag | bell`: the
 //! papers' tables, computed by the `taskstudio-bench` crate; and
 //! `taskstudio bench speech`, the recogniser's speed and word accuracy
 //! (`bench_speech`, here because the recogniser is the server's).
@@ -81,6 +81,29 @@ pub(super) enum BenchCommand {
         #[arg(long, value_delimiter = ',')]
         hidden: Vec<usize>,
         /// Updates per model (default 5,000).
+        #[arg(long)]
+        updates: Option<usize>,
+        /// Fig. 10 instead: hold out this percentage of the situations
+        /// (25: Table 1's cells; 50) and count the unseen ones learned.
+        #[arg(long, value_parser = ["25", "50"])]
+        removed: Option<String>,
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value_t = 2017)]
+        seed: u64,
+    },
+    /// The logic-words paper's bell task: Fig. 13 (situations appropriately
+    /// learned per type and hidden size) and Table 2 (the choice made where
+    /// several actions are correct). Our trajectories are synthesised.
+    Bell {
+        /// The reduced configuration (100 units, 3,000 updates; minutes).
+        #[arg(long)]
+        quick: bool,
+        /// Hidden sizes (default: 100 with --quick, else the paper's 100, 300, 500, 700).
+        #[arg(long, value_delimiter = ',')]
+        hidden: Vec<usize>,
+        /// Updates per model (default 3,000).
         #[arg(long)]
         updates: Option<usize>,
         /// Also write the report as JSON here.
@@ -168,6 +191,7 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             quick,
             hidden,
             updates,
+            removed,
             json,
             seed,
         } => {
@@ -182,8 +206,42 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
                 options.updates = u;
             }
             options.seed = seed;
+            use taskstudio_datasets::logic_words::split::Removed;
+            let removed = removed.map(|r| {
+                if r == "50" {
+                    Removed::Half
+                } else {
+                    Removed::Quarter
+                }
+            });
+            tokio::task::spawn_blocking(move || match removed {
+                Some(r) => {
+                    taskstudio_bench::flag::generalisation(&options, r, json.as_deref()).map(|_| ())
+                }
+                None => taskstudio_bench::flag::run(&options, json.as_deref()).map(|_| ()),
+            })
+            .await?
+        }
+        BenchCommand::Bell {
+            quick,
+            hidden,
+            updates,
+            json,
+            seed,
+        } => {
+            let mut options = taskstudio_bench::bell::BellOptions::quick();
+            if !quick {
+                options.hidden_sizes = vec![100, 300, 500, 700];
+            }
+            if !hidden.is_empty() {
+                options.hidden_sizes = hidden;
+            }
+            if let Some(u) = updates {
+                options.updates = u;
+            }
+            options.seed = seed;
             tokio::task::spawn_blocking(move || {
-                taskstudio_bench::flag::run(&options, json.as_deref()).map(|_| ())
+                taskstudio_bench::bell::run(&options, json.as_deref()).map(|_| ())
             })
             .await?
         }

@@ -10,7 +10,8 @@ use serde::de::DeserializeOwned;
 use taskstudio_storage::PageRequest;
 use utoipa::IntoParams;
 
-/// A JSON body; malformed JSON or a wrong field is a 400 naming where.
+/// A JSON object as the body; malformed JSON, another JSON value or a wrong
+/// field is a 400 naming where.
 #[derive(Debug)]
 pub struct ApiJson<T>(pub T);
 
@@ -38,6 +39,14 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for ApiJson<T> {
         let bytes = axum::body::Bytes::from_request(req, state)
             .await
             .map_err(|e| ApiError::new(e.status(), "body", e.body_text()))?;
+        // Every body the API takes is an object; serde would also read a
+        // struct from an array of its fields (`[null, null]`), which the
+        // document does not allow.
+        if let Some(&first) = bytes.iter().find(|b| !b.is_ascii_whitespace())
+            && first != b'{'
+        {
+            return Err(ApiError::bad_request("the body must be a JSON object"));
+        }
         let de = &mut serde_json::Deserializer::from_slice(&bytes);
         serde_path_to_error::deserialize(de)
             .map(ApiJson)

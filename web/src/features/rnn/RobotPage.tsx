@@ -11,6 +11,7 @@ import { JobProgress } from '../../shared/JobProgress';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { jointsAt, rnnApi, type RobotRunView } from './api';
+import { CellMap, type CellPca } from './CellMap';
 import { JointTraces } from './JointTraces';
 import './robot.css';
 
@@ -85,6 +86,8 @@ export function RobotPage({ projectId }: { projectId: string }) {
   }, [projectId, full]);
 
   const model = robot?.model ?? null;
+  const { data: fullModel } = useLoaded(() => (model ? api.getModel(model.id) : Promise.resolve(null)), [model?.id]);
+  const pca = ((fullModel?.body as { pca?: CellPca } | undefined)?.pca ?? null);
   const scores = (model?.metrics ?? {}) as Scores;
   const joints = run ? jointsAt(run, step) : null;
   return (
@@ -185,6 +188,15 @@ export function RobotPage({ projectId }: { projectId: string }) {
         </div>
       </section>
       {run ? <JointTraces run={run} step={step} /> : null}
+      {pca ? (
+        <section className="card" aria-labelledby="robot-cells-heading">
+          <h2 id="robot-cells-heading">What the network heard</h2>
+          <p className="muted">
+            The memory cells after each instruction of {pca.points.length} fresh runs, on their first two principal components.
+          </p>
+          <CellMap pca={pca} />
+        </section>
+      ) : null}
       {robot?.meshcat_zmq ? (
         <p className="muted" data-testid="meshcat-endpoint">
           meshcat clients draw here: <code>meshcat.Visualizer(zmq_url="{robot.meshcat_zmq}")</code>

@@ -13,13 +13,13 @@
 
 use crate::jobs::settings::{self, Settings, range};
 use crate::jobs::{JobContext, JobError, JobSuccess};
-use crate::methods::rnn::studio::{RNN_KIND, RnnBody};
+use crate::methods::rnn::studio::{CellPca, CellPoint, RNN_KIND, RnnBody};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::PathBuf;
-use taskstudio_datasets::logic_words::evaluate::{evaluate, summarise};
+use taskstudio_datasets::logic_words::evaluate::{cells_after_instructions, evaluate, summarise};
 use taskstudio_datasets::logic_words::flag::{self, SequenceConfig, Situation, SituationType};
 use taskstudio_datasets::logic_words::instruct::training_batch;
 use taskstudio_learn::rnn::{Adam, Cell, Lstm, ModelFile, train_step};
@@ -222,6 +222,32 @@ fn train_chunk(plan: &Plan, model: &mut Lstm, adam: &mut Adam, chunk: usize, n: 
     loss
 }
 
+/// The PCA of the memory cells after the instructions of 30 fresh runs
+/// (300 instructions) over the situations trained on.
+fn cell_pca(model: &Lstm, plan: &Plan, rng: &mut ChaCha8Rng) -> CellPca {
+    let states = cells_after_instructions(model, &situations(plan), 30, rng);
+    let rows: Vec<Vec<f32>> = states.iter().map(|(_, c)| c.clone()).collect();
+    let pcs = taskstudio_learn::rnn::pca::components(&rows);
+    let points = states
+        .iter()
+        .map(|(s, c)| {
+            let [x, y] = pcs.project(c);
+            CellPoint {
+                x,
+                y,
+                words: s.instruction.words().join(" "),
+                kind: s.kind().key().to_string(),
+                flags: format!("{}-{}", s.flags.left.word(), s.flags.right.word()),
+                posture: s.posture.iter().map(|p| p.initial()).collect(),
+            }
+        })
+        .collect();
+    CellPca {
+        variance: pcs.variance,
+        points,
+    }
+}
+
 pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let c: TrainConfig = settings::read(&ctx.job.config).map_err(failed)?;
     let plan = Plan::from(&c);
@@ -284,10 +310,11 @@ pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let train_seconds = started.elapsed().as_secs_f64();
     ctx.progress(0.9, "scoring closed-loop runs").await;
     let p = plan.clone();
-    let (model, scores) = tokio::task::spawn_blocking(move || {
+    let (model, scores, pca) = tokio::task::spawn_blocking(move || {
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed.wrapping_add(1));
         let tally = evaluate(&model, p.trials, &situations(&p), &mut rng);
-        (model, summarise(&tally))
+        let pca = cell_pca(&model, &p, &mut rng);
+        (model, summarise(&tally), pca)
     })
     .await
     .map_err(failed)?;
@@ -299,6 +326,7 @@ pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         model: ModelFile::from(&model),
         loss,
         scores: scores.clone(),
+        pca: Some(pca),
     };
     let mut tx = ctx.store.write(&format!("job:{}", ctx.job.id)).await?;
     let stored = tx

@@ -26,6 +26,32 @@ pub struct RnnBody {
     /// Per situation type: the share of closed-loop trials that succeeded
     /// (§3.3), and how many situations were appropriately learned.
     pub scores: serde_json::Value,
+    /// The memory cells after each instruction of fresh runs, on their first
+    /// two principal components (Figs. 6–9); absent in older models.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pca: Option<CellPca>,
+}
+
+/// Memory-cell states on their first two principal components.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct CellPca {
+    /// The variance along each component.
+    pub variance: [f64; 2],
+    pub points: Vec<CellPoint>,
+}
+
+/// One instruction's memory cells, projected.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct CellPoint {
+    pub x: f64,
+    pub y: f64,
+    /// The instruction's words, e.g. `red and blue up true`.
+    pub words: String,
+    /// Its type: `one`, `and`, `or_unique`, `or_ambiguous`.
+    pub kind: String,
+    /// The flags, `left-right`, and the posture it was heard in, e.g. `UD`.
+    pub flags: String,
+    pub posture: String,
 }
 
 impl RnnBody {

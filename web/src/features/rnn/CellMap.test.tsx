@@ -1,0 +1,26 @@
+// @vitest-environment jsdom
+import { cleanup, fireEvent, render, screen } from '@testing-library/react';
+import { afterEach, describe, expect, it } from 'vitest';
+import { CellMap, type CellPca } from './CellMap';
+
+const point = (x: number, y: number, words: string, kind: string) => ({ x, y, words, kind, flags: 'red-blue', posture: 'DD' });
+
+const pca: CellPca = {
+  variance: [2, 1],
+  points: [point(0, 0, 'red up true', 'one'), point(1, 1, 'red and blue up true', 'and'), point(2, 0, 'blue down false', 'one')],
+};
+
+afterEach(cleanup);
+
+describe('CellMap', () => {
+  it('draws every point and colours them by the part picked', () => {
+    render(<CellMap pca={pca} />);
+    expect(screen.getByTestId('cell-map').querySelectorAll('circle')).toHaveLength(3);
+    const legend = () => [...document.querySelectorAll('.cell-map-legend > span')].map((s) => s.textContent.trim());
+    expect(legend()).toEqual(['down false', 'up true']);
+    fireEvent.change(screen.getByTestId('cell-map-part'), { target: { value: 'kind' } });
+    expect(legend()).toEqual(['and', 'one']);
+    // A point says which instruction it is.
+    expect(screen.getByTestId('cell-map').querySelector('title')?.textContent).toBe('red up true (red-blue, DD)');
+  });
+});

@@ -1,0 +1,71 @@
+// The model's memory cells after each instruction of fresh runs, on their
+// first two principal components (the paper's Figs. 6–9), coloured by a part
+// of the instruction the teacher picks: how the network sorts what it heard.
+import { useState } from 'react';
+import type { Schemas } from '../../api/client';
+
+export type CellPca = Schemas['CellPca'];
+type Point = CellPca['points'][number];
+
+const verbOf = (p: Point) => p.words.split(' ').slice(-2).join(' ');
+
+const PARTS: { value: string; label: string; of: (p: Point) => string }[] = [
+  { value: 'verb', label: 'verb and truth value', of: verbOf },
+  { value: 'kind', label: 'instruction type', of: (p) => p.kind },
+  { value: 'objective', label: 'objective', of: (p) => p.words.split(' ').slice(0, -2).join(' ') },
+  { value: 'posture', label: 'posture heard in', of: (p) => p.posture },
+];
+
+const COLOURS = ['#d62728', '#1f77b4', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
+const W = 520;
+const H = 360;
+const PAD = 16;
+
+export function CellMap({ pca }: { pca: CellPca }) {
+  const [part, setPart] = useState('verb');
+  const of = PARTS.find((p) => p.value === part)?.of ?? verbOf;
+  const groups = [...new Set(pca.points.map(of))].sort();
+  const xs = pca.points.map((p) => p.x);
+  const ys = pca.points.map((p) => p.y);
+  const [x0, x1] = [Math.min(...xs), Math.max(...xs)];
+  const [y0, y1] = [Math.min(...ys), Math.max(...ys)];
+  const sx = (v: number) => PAD + ((W - 2 * PAD) * (v - x0)) / (x1 - x0 || 1);
+  const sy = (v: number) => H - PAD - ((H - 2 * PAD) * (v - y0)) / (y1 - y0 || 1);
+  const colour = (g: string) => (groups.length > COLOURS.length ? '#555' : COLOURS[groups.indexOf(g) % COLOURS.length]);
+  return (
+    <figure className="cell-map">
+      <label>
+        Colour by{' '}
+        <select
+          value={part}
+          onChange={(e) => {
+            setPart(e.target.value);
+          }}
+          data-testid="cell-map-part"
+        >
+          {PARTS.map((p) => (
+            <option key={p.value} value={p.value}>
+              {p.label}
+            </option>
+          ))}
+        </select>
+      </label>
+      <svg viewBox={`0 0 ${String(W)} ${String(H)}`} role="img" aria-label="Memory cells on their first two principal components" data-testid="cell-map">
+        {pca.points.map((p, k) => (
+          <circle key={k} cx={sx(p.x)} cy={sy(p.y)} r={3} fill={colour(of(p))} fillOpacity={0.75}>
+            <title>{`${p.words} (${p.flags}, ${p.posture})`}</title>
+          </circle>
+        ))}
+      </svg>
+      <figcaption className="cell-map-legend">
+        {groups.length <= COLOURS.length
+          ? groups.map((g) => (
+              <span key={g}>
+                <span className="swatch" style={{ background: colour(g) }} /> {g}
+              </span>
+            ))
+          : `${String(groups.length)} groups (hover a point for its instruction)`}
+      </figcaption>
+    </figure>
+  );
+}
