@@ -10,7 +10,7 @@
 //! updates at 100–700 units; its arm trajectories were recorded on a real
 //! robot and are not public, so ours are cosine bumps (`datasets`), and the
 //! numbers are not comparable (design note §5). `--quick` trains 100 units
-//! for 3,000 updates of 32 fresh sequences of 6 episodes.
+//! for 3,000 updates of 32 fresh sequences of 6 episodes, joint noise 0.02.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -29,6 +29,10 @@ pub struct BellOptions {
     pub episodes_per_sequence: usize,
     pub lr: f32,
     pub beta1: f32,
+    /// SD of the Gaussian noise on the training joints (the bell task's is
+    /// not given; the flag task's is 0.02, §3.2, and without it the network
+    /// learns to continue a motion it is shown rather than to start one).
+    pub noise_sd: f64,
     pub seed: u64,
     pub trials: usize,
 }
@@ -43,6 +47,7 @@ impl BellOptions {
             episodes_per_sequence: 6,
             lr: 3e-3,
             beta1: 0.95,
+            noise_sd: 0.02,
             seed: 2017,
             trials: 10,
         }
@@ -74,6 +79,7 @@ pub fn train(
     adam.beta1 = options.beta1;
     let config = SequenceConfig {
         episodes: options.episodes_per_sequence,
+        noise_sd: options.noise_sd,
         ..SequenceConfig::default()
     };
     for update in 1..=options.updates {
@@ -95,9 +101,9 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         options.cell, options.updates, options.batch
     );
     println!(
-        "| hidden | one (of 72) | and (of 144) | or (of 144) | not (of 72) | final loss | train s |"
+        "| hidden | one (of 72) | and (of 144) | or (of 144) | not (of 72) | median RMSE of a miss | final loss | train s |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     let mut by_size = serde_json::Map::new();
     let mut last_summary = json!(null);
     let mut train_seconds = 0.0;
@@ -115,8 +121,17 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed.wrapping_add(1));
         let summary = summarise(&evaluate(&model, options.trials, &all, &mut rng));
         let n = |k: &str| summary["appropriately_learned"][k].as_u64().unwrap_or(0);
+        let miss = summary["median_miss_rmse"]
+            .as_object()
+            .map(|m| {
+                m.iter()
+                    .map(|(k, v)| format!("{k} {:.3}", v.as_f64().unwrap_or(f64::NAN)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default();
         println!(
-            "| {h} | {} | {} | {} | {} | {last:.4} | {seconds:.0} |",
+            "| {h} | {} | {} | {} | {} | {miss} | {last:.4} | {seconds:.0} |",
             n("one"),
             n("and"),
             n("or"),

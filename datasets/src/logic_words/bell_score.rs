@@ -24,8 +24,13 @@ pub const SUCCESS_RMSE: f64 = 0.04;
 /// `Situation::answers`), or none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BellOutcome {
-    Success { answer: usize },
-    Failure,
+    Success {
+        answer: usize,
+    },
+    /// Missed: the RMSE to the closest correct action.
+    Failure {
+        rmse_milli: u32,
+    },
 }
 
 /// The RMSE of the generated joints (`joints`: predictions, 10 per step,
@@ -61,7 +66,12 @@ pub fn score(joints: &[f32], episode: &Episode) -> BellOutcome {
         .min_by(|a, b| a.1.total_cmp(&b.1));
     match best {
         Some((answer, e)) if e < SUCCESS_RMSE => BellOutcome::Success { answer },
-        _ => BellOutcome::Failure,
+        Some((_, e)) => BellOutcome::Failure {
+            rmse_milli: (e * 1000.0).round().min(f64::from(u32::MAX)) as u32,
+        },
+        None => BellOutcome::Failure {
+            rmse_milli: u32::MAX,
+        },
     }
 }
 
@@ -135,7 +145,16 @@ pub fn summarise(tally: &BTreeMap<Situation, Vec<BellOutcome>>) -> serde_json::V
     let mut learned: BTreeMap<&str, usize> = BTreeMap::new();
     let mut rate: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
     let mut choices: BTreeMap<&str, BTreeMap<String, usize>> = BTreeMap::new();
+    let mut missed: BTreeMap<&str, Vec<u32>> = BTreeMap::new();
     for (situation, outcomes) in tally {
+        for o in outcomes {
+            if let BellOutcome::Failure { rmse_milli } = o {
+                missed
+                    .entry(situation.kind().key())
+                    .or_default()
+                    .push(*rmse_milli);
+            }
+        }
         let kind = situation.kind().key();
         let ok = outcomes
             .iter()
@@ -150,7 +169,7 @@ pub fn summarise(tally: &BTreeMap<Situation, Vec<BellOutcome>>) -> serde_json::V
             for o in outcomes {
                 let key = match o {
                     BellOutcome::Success { answer } => format!("choice_{}", numbers[*answer]),
-                    BellOutcome::Failure => "failure".into(),
+                    BellOutcome::Failure { .. } => "failure".into(),
                 };
                 *counts.entry(key).or_default() += 1;
             }
@@ -166,7 +185,16 @@ pub fn summarise(tally: &BTreeMap<Situation, Vec<BellOutcome>>) -> serde_json::V
             )
         })
         .collect();
+    // How far the misses were: the median RMSE to the closest answer, per type.
+    let median_miss: BTreeMap<&str, f64> = missed
+        .into_iter()
+        .map(|(k, mut v)| {
+            v.sort_unstable();
+            (k, f64::from(v[v.len() / 2]) / 1000.0)
+        })
+        .collect();
     json!({
+        "median_miss_rmse": median_miss,
         "appropriately_learned": learned,
         "trial_success": rate.iter().map(|(k, (ok, all))| (*k, *ok as f64 / (*all).max(1) as f64)).collect::<BTreeMap<_, _>>(),
         "ambiguous_choice": shares,
@@ -219,7 +247,7 @@ mod tests {
         assert!(
             seq.episodes
                 .iter()
-                .all(|e| score(&still, e) == BellOutcome::Failure)
+                .all(|e| matches!(score(&still, e), BellOutcome::Failure { .. }))
         );
     }
 }

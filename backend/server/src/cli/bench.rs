@@ -106,6 +106,9 @@ pub(super) enum BenchCommand {
         /// Updates per model (default 3,000).
         #[arg(long)]
         updates: Option<usize>,
+        /// SD of the noise on the training joints (default 0.02, the flag task's; the paper gives none for this one).
+        #[arg(long)]
+        noise: Option<f64>,
         /// Also write the report as JSON here.
         #[arg(long)]
         json: Option<PathBuf>,
@@ -226,6 +229,7 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             quick,
             hidden,
             updates,
+            noise,
             json,
             seed,
         } => {
@@ -238,6 +242,9 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             }
             if let Some(u) = updates {
                 options.updates = u;
+            }
+            if let Some(sd) = noise {
+                options.noise_sd = sd;
             }
             options.seed = seed;
             tokio::task::spawn_blocking(move || {
