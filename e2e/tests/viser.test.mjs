@@ -22,6 +22,7 @@ async function startViser(server, demoId) {
   let output = '';
   await new Promise((resolve, reject) => {
     const timer = setTimeout(() => {
+      child.kill('SIGTERM');
       reject(new Error(`taskstudio-viser did not start in 60 s:\n${output}`));
     }, 60_000);
     const keep = (chunk) => {

@@ -107,6 +107,7 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
     let mut by_size = serde_json::Map::new();
     let mut last_summary = json!(null);
     let mut train_seconds = 0.0;
+    let largest = options.hidden_sizes.iter().copied().max().unwrap_or(0);
     for &h in &options.hidden_sizes {
         let t0 = std::time::Instant::now();
         let mut last = f64::NAN;
@@ -137,7 +138,9 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
             n("or"),
             n("not")
         );
-        last_summary = summary.clone();
+        if h == largest {
+            last_summary = summary.clone();
+        }
         by_size.insert(h.to_string(), summary);
     }
     println!(
@@ -174,6 +177,8 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         "appropriately_learned": by_size.iter().map(|(h, s)| (h.clone(), s["appropriately_learned"].clone())).collect::<serde_json::Map<_, _>>(),
         "trial_success": by_size.iter().map(|(h, s)| (h.clone(), s["trial_success"].clone())).collect::<serde_json::Map<_, _>>(),
         "ambiguous_choice": last_summary["ambiguous_choice"],
+        // The interface names this `or_choice`, as the flag bench does.
+        "or_choice": last_summary["ambiguous_choice"],
         "train_seconds": train_seconds,
         "seconds": started.elapsed().as_secs_f64(),
     });

@@ -17,6 +17,18 @@ pub fn evaluate(
     all: &[Situation],
     rng: &mut impl rand::Rng,
 ) -> BTreeMap<String, (Situation, Vec<Outcome>)> {
+    evaluate_until(model, trials, all, rng, &|| false)
+}
+
+/// [`evaluate`], stopping early (with what it has) once `stop` says so;
+/// it asks between sequences.
+pub fn evaluate_until(
+    model: &Lstm,
+    trials: usize,
+    all: &[Situation],
+    rng: &mut impl rand::Rng,
+    stop: &dyn Fn() -> bool,
+) -> BTreeMap<String, (Situation, Vec<Outcome>)> {
     let config = SequenceConfig {
         episodes: 10,
         noise_sd: 0.0,
@@ -25,7 +37,7 @@ pub fn evaluate(
     let mut tally: BTreeMap<String, (Situation, Vec<Outcome>)> = BTreeMap::new();
     // Fresh random sequences until every situation has its trials (or a cap), as the authors tallied (design note §4).
     for _ in 0..20_000 {
-        if tally.len() == all.len() && tally.values().all(|(_, o)| o.len() >= trials) {
+        if stop() || (tally.len() == all.len() && tally.values().all(|(_, o)| o.len() >= trials)) {
             break;
         }
         let seq = flag::sequence(rng, &config, all);
@@ -77,8 +89,9 @@ pub fn summarise(tally: &BTreeMap<String, (Situation, Vec<Outcome>)>) -> serde_j
 }
 
 /// The memory cells after the last word of each episode of `sequences`
-/// fresh noise-free closed-loop runs, with the situation heard (for the
-/// PCA of Figs. 6–9).
+/// fresh noise-free closed-loop runs, with the situation the network faced
+/// (its own posture when the sentence ended, as [`flag::score`] reads it),
+/// for the PCA of Figs. 6–9.
 pub fn cells_after_instructions(
     model: &Lstm,
     all: &[Situation],
@@ -95,10 +108,10 @@ pub fn cells_after_instructions(
     for _ in 0..sequences {
         let seq = flag::sequence(rng, &config, all);
         let (inputs, _) = seq.inputs_and_targets();
-        let (_, cells) = closed_loop(model, &inputs, &[0, 1]);
+        let (joints, cells) = closed_loop(model, &inputs, &[0, 1]);
         for e in &seq.episodes {
             if let Some(c) = cells.get(e.last_word_row * h..(e.last_word_row + 1) * h) {
-                out.push((e.situation, c.to_vec()));
+                out.push((flag::score(&joints, e).0, c.to_vec()));
             }
         }
     }

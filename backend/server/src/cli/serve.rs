@@ -29,7 +29,7 @@ pub(super) struct ServeArgs {
     #[arg(long, env = "TASKSTUDIO_MESHCAT_ZMQ")]
     meshcat_zmq: Option<String>,
     /// The project meshcat clients draw into (default: the one whose robot
-    /// page was opened last).
+    /// page a teacher opened last).
     #[arg(long, env = "TASKSTUDIO_MESHCAT_PROJECT")]
     meshcat_project: Option<String>,
     /// Largest media upload, in bytes.
@@ -130,7 +130,12 @@ pub(super) async fn run(args: ServeArgs) -> anyhow::Result<()> {
     let state = AppState::new(db.clone(), config, runner);
     state.jobs.start().await?;
     if let Some(endpoint) = &meshcat_zmq {
-        let base = format!("http://{bound}");
+        // The address a meshcat client is told: the public one, or this machine's.
+        let base = match &state.config.public_url {
+            Some(url) => url.trim_end_matches('/').to_string(),
+            None if bound.ip().is_unspecified() => format!("http://localhost:{}", bound.port()),
+            None => format!("http://{bound}"),
+        };
         crate::meshcat::zmq::bind(endpoint, state.meshcat.clone(), base).await?;
     }
     app::serve(listener, state).await?;

@@ -11,7 +11,8 @@
 //!   `Origin` whose host is not the request's own `Host` (or the public URL)
 //!   are refused with 403. Browsers send `Origin` on every cross-origin POST,
 //!   text/plain forms included; programs that send neither (curl, the CLI)
-//!   are not browsers and pass.
+//!   are not browsers and pass. A WebSocket upgrade is held to the same
+//!   rule: it is a GET, but the socket then acts.
 
 use crate::http::error::ApiError;
 use crate::state::AppState;

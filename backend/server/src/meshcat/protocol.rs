@@ -3,9 +3,9 @@
 //! format of its `ObjectLoader`, `set_transform` with a column-major 4×4
 //! `matrix`, `delete`), and the few shapes the studio draws.
 //!
-//! As in meshcat, a path that holds a transform should not also hold an
-//! object (a new object replaces the node and its children): the studio
-//! moves groups and puts shapes at their leaves.
+//! The studio's robot moves groups (an arm's path) and puts its shapes at
+//! their children (`…/link`, `…/flag`), so a shape's own placement within
+//! its group stays as drawn while the group turns.
 
 use bytes::Bytes;
 use serde_json::{Value, json};

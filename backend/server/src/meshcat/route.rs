@@ -34,7 +34,6 @@ async fn scene_socket(
         ))
     })?;
     let scene = app.meshcat.scene(&id);
-    app.meshcat.viewed(&id);
     Ok(upgrade
         .on_upgrade(move |socket| serve_viewer(socket, scene))
         .into_response())

@@ -56,8 +56,9 @@ impl Scene {
     /// Stores a command (`kind` one of [`COMMANDS`]) and sends it to every viewer.
     pub fn apply(&self, kind: &str, path: &str, data: Bytes) -> Result<(), String> {
         let key = segments(path);
+        // Sent while the tree is locked, so viewers see commands in the tree's order.
+        let mut tree = self.tree.lock().expect("not poisoned");
         {
-            let mut tree = self.tree.lock().expect("not poisoned");
             match kind {
                 "delete" => tree.retain(|k, _| !k.starts_with(&key)),
                 "set_object" => {
@@ -76,7 +77,15 @@ impl Scene {
         }
         // No viewer is not an error: the tree keeps the command for the next.
         let _ = self.sender.send(data);
+        drop(tree);
         Ok(())
+    }
+
+    /// Whether the node at `path` has properties set.
+    pub fn has_properties(&self, path: &str) -> bool {
+        let tree = self.tree.lock().expect("not poisoned");
+        tree.get(&segments(path))
+            .is_some_and(|n| !n.properties.is_empty())
     }
 
     /// Plays `frames` (each a set of commands) one every `step`, in place
@@ -145,7 +154,7 @@ impl Scene {
 pub struct MeshcatHub {
     scenes: Mutex<HashMap<String, Arc<Scene>>>,
     /// Where meshcat clients draw: the project set at start, else the one
-    /// whose scene a viewer opened last.
+    /// whose robot a teacher drew last (a Teacher's act, not a viewer's).
     client_project: Mutex<Option<String>>,
     fixed_client_project: bool,
 }
@@ -165,7 +174,7 @@ impl MeshcatHub {
         scenes.entry(project_id.to_string()).or_default().clone()
     }
 
-    /// A viewer opened `project_id`'s scene.
+    /// A teacher drew `project_id`'s robot: meshcat clients draw there now.
     pub fn viewed(&self, project_id: &str) {
         if !self.fixed_client_project {
             *self.client_project.lock().expect("not poisoned") = Some(project_id.to_string());

@@ -7,7 +7,8 @@
 //! - `wait` → `ok` once a viewer has the scene open;
 //! - `[command, path, msgpack]` with a command of `scene::COMMANDS` →
 //!   stored in and sent to the scene of the project clients draw into
-//!   (`MeshcatHub::client_project`), then `ok`;
+//!   (`MeshcatHub::client_project`: `--meshcat-project`, or the project
+//!   whose robot a teacher drew last), then `ok`;
 //! - anything else → `error: …`.
 
 use crate::meshcat::MeshcatHub;

@@ -41,7 +41,12 @@ export function RobotPage({ projectId }: { projectId: string }) {
 
   // The robot stands in the scene holding the chosen flags (a viewer's 403 is only a missing robot).
   useEffect(() => {
-    rnnApi.poseRobot(projectId, flags).catch(() => undefined);
+    rnnApi.poseRobot(projectId, flags).then(
+      () => {
+        setGeneration((g) => g + 1);
+      },
+      () => undefined,
+    );
   }, [projectId, flags]);
 
   // The readout follows the scene: one step every step_ms.
@@ -200,7 +205,7 @@ export function RobotPage({ projectId }: { projectId: string }) {
       {robot?.meshcat_zmq ? (
         <p className="muted" data-testid="meshcat-endpoint">
           meshcat clients draw here: <code>meshcat.Visualizer(zmq_url="{robot.meshcat_zmq}")</code>
-          {robot.clients_draw_here ? '' : ' (once this page is open)'}
+          {robot.clients_draw_here ? '' : ' (once a teacher opens this page)'}
         </p>
       ) : null}
       </div>

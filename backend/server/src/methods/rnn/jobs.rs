@@ -19,7 +19,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::PathBuf;
-use taskstudio_datasets::logic_words::evaluate::{cells_after_instructions, evaluate, summarise};
+use taskstudio_datasets::logic_words::evaluate::{
+    cells_after_instructions, evaluate_until, summarise,
+};
 use taskstudio_datasets::logic_words::flag::{self, SequenceConfig, Situation, SituationType};
 use taskstudio_datasets::logic_words::instruct::training_batch;
 use taskstudio_learn::rnn::{Adam, Cell, Lstm, ModelFile, train_step};
@@ -207,7 +209,9 @@ fn situations(plan: &Plan) -> Vec<Situation> {
 
 /// `CHUNK` updates (fewer at the end) from chunk number `chunk`'s own seed.
 fn train_chunk(plan: &Plan, model: &mut Lstm, adam: &mut Adam, chunk: usize, n: usize) -> f64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(plan.seed ^ (chunk as u64).wrapping_mul(0x9e37_79b9));
+    // Mixed with the chunk's number + 1: chunk 0 must not replay the weights' draws.
+    let mut rng =
+        ChaCha8Rng::seed_from_u64(plan.seed ^ (chunk as u64 + 1).wrapping_mul(0x9e37_79b9));
     let config = SequenceConfig {
         episodes: plan.episodes,
         noise_sd: plan.noise_sd,
@@ -249,11 +253,19 @@ fn cell_pca(model: &Lstm, plan: &Plan, rng: &mut ChaCha8Rng) -> CellPca {
 }
 
 pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
+    let path = checkpoint_path(ctx);
+    let outcome = train_and_store(ctx, &path).await;
+    // Only a crash leaves a checkpoint to resume from: a job that ended,
+    // however it ended, is not run again.
+    let _ = std::fs::remove_file(&path);
+    outcome
+}
+
+async fn train_and_store(ctx: &JobContext, path: &std::path::Path) -> Result<JobSuccess, JobError> {
     let c: TrainConfig = settings::read(&ctx.job.config).map_err(failed)?;
     let plan = Plan::from(&c);
     let project = ctx.job.project_id.clone().unwrap_or_default();
-    let path = checkpoint_path(ctx);
-    let (mut model, mut adam, mut loss, resumed_from) = match read_checkpoint(&path, &plan) {
+    let (mut model, mut adam, mut loss, resumed_from) = match read_checkpoint(path, &plan) {
         Some((c, lstm)) => {
             ctx.log(&format!("resumed from the checkpoint at update {}", c.done))
                 .await;
@@ -296,7 +308,7 @@ pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
             adam: adam.clone(),
             loss: loss.clone(),
         };
-        let at = path.clone();
+        let at = path.to_path_buf();
         tokio::task::spawn_blocking(move || write_checkpoint(&at, &checkpoint))
             .await
             .map_err(failed)?
@@ -310,9 +322,11 @@ pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
     let train_seconds = started.elapsed().as_secs_f64();
     ctx.progress(0.9, "scoring closed-loop runs").await;
     let p = plan.clone();
+    let watch = ctx.clone();
     let (model, scores, pca) = tokio::task::spawn_blocking(move || {
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed.wrapping_add(1));
-        let tally = evaluate(&model, p.trials, &situations(&p), &mut rng);
+        let stop = || watch.should_stop();
+        let tally = evaluate_until(&model, p.trials, &situations(&p), &mut rng, &stop);
         let pca = cell_pca(&model, &p, &mut rng);
         (model, summarise(&tally), pca)
     })
@@ -348,7 +362,6 @@ pub async fn train_rnn(ctx: &JobContext) -> Result<JobSuccess, JobError> {
         )
         .await?;
     tx.commit().await?;
-    let _ = std::fs::remove_file(&path);
     let one = scores["trial_success"]["one"].as_f64().unwrap_or(0.0);
     JobSuccess::new(
         format!(

@@ -14,6 +14,9 @@ use taskstudio_datasets::logic_words::flag::Flags;
 /// Where the robot's parts live in the scene.
 pub const ROOT: &str = "/meshcat/robot";
 
+/// meshcat's default camera.
+const CAMERA: &str = "/Cameras/default/rotated/<object>";
+
 /// Arm pitch per unit of joint value (0.8 → about 80°).
 pub const RADIANS_PER_UNIT: f64 = 1.75;
 
@@ -69,16 +72,15 @@ pub fn draw(scene: &Scene, flags: Flags, joints: [f64; 2]) {
     for (path, object) in parts {
         apply(scene, set_object(&path, object));
     }
-    // In front of the robot and a little to its left, looking at it. meshcat's
-    // camera sits in a y-up frame: meshcat's (x, y, z) is its (x, z, −y).
-    apply(
-        scene,
-        set_property(
-            "/Cameras/default/rotated/<object>",
-            "position",
-            serde_json::json!([2.2, 1.1, -0.9]),
-        ),
-    );
+    // In front of the robot and a little to its left, looking at it, once
+    // (the teacher may have moved it since). meshcat's camera sits in a y-up
+    // frame: meshcat's (x, y, z) is its (x, z, −y).
+    if !scene.has_properties(CAMERA) {
+        apply(
+            scene,
+            set_property(CAMERA, "position", serde_json::json!([2.2, 1.1, -0.9])),
+        );
+    }
     for (side, colour) in [flags.left, flags.right].into_iter().enumerate() {
         let group = arm(side);
         let link = mesh(

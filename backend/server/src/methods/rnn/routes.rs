@@ -33,6 +33,9 @@ pub fn router() -> OpenApiRouter<AppState> {
 /// One time step of the run, in milliseconds, as the scene plays it.
 pub const STEP_MS: u64 = 100;
 
+/// The most words an instruction may have (the task's longest has 5).
+const MAX_WORDS: usize = 12;
+
 /// What the robot page shows before a run.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct RobotView {
@@ -143,6 +146,8 @@ async fn pose_robot(
     let scene = app.meshcat.scene(&id);
     scene.stop_animation();
     robot::draw(&scene, flags, joints.unwrap_or(DOWN));
+    // Drawing the robot is a teacher's act (Teacher role): meshcat clients draw here now.
+    app.meshcat.viewed(&id);
     Ok(StatusCode::NO_CONTENT)
 }
 
@@ -216,10 +221,21 @@ async fn run_robot(
     ApiJson(run): ApiJson<RobotRun>,
 ) -> ApiResult<Json<RobotRunView>> {
     app.store.project(&id).await?;
+    // The longest instruction of the task has 5 words; a few more are heard, not thousands.
+    if run.instruction.chars().count() > 300 {
+        return Err(
+            ApiError::bad_request("the instruction is longer than 300 characters")
+                .with_field("instruction"),
+        );
+    }
     let words = parse_words(&run.instruction)
         .map_err(|e| ApiError::bad_request(e.to_string()).with_field("instruction"))?;
-    if words.is_empty() {
-        return Err(ApiError::bad_request("the instruction has no words").with_field("instruction"));
+    if words.is_empty() || words.len() > MAX_WORDS {
+        return Err(ApiError::bad_request(format!(
+            "the instruction has {} words; it takes 1 to {MAX_WORDS}",
+            words.len()
+        ))
+        .with_field("instruction"));
     }
     let flags = parse_flags(run.flags.as_deref())?;
     let start = run
@@ -245,7 +261,9 @@ async fn run_robot(
     }
     let (rows, last_word_step) = instruction_rows(flags, &words, start, after);
     let inputs: Vec<f32> = rows.iter().flatten().map(|&v| v as f32).collect();
-    let (predicted, _) = closed_loop(&lstm, &inputs, &[0, 1]);
+    let (predicted, _) =
+        crate::http::blocking::off_runtime(move || Ok(closed_loop(&lstm, &inputs, &[0, 1])))
+            .await?;
     let mut joints = vec![start];
     joints.extend(
         predicted
