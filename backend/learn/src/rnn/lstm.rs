@@ -3,6 +3,7 @@
 //! t·B + s), one step at a time for closed-loop generation, and the
 //! backward pass through the whole sequence.
 
+use super::activations;
 use super::gemm::{gemm, gemm_at_b};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -75,10 +76,6 @@ impl Trace {
         let n = self.batch * hidden;
         &self.c[(t + 1) * n..(t + 2) * n]
     }
-}
-
-fn sigmoid(x: f32) -> f32 {
-    1.0 / (1.0 + (-x).exp())
 }
 
 /// A sample of N(0, sd²) (Box–Muller).
@@ -185,33 +182,37 @@ impl Lstm {
         let peep = self.peephole();
         for s in 0..batch {
             let z = &mut gates[s * 4 * h_n..(s + 1) * 4 * h_n];
-            let (cp, cs) = (
-                &c_prev[s * h_n..(s + 1) * h_n],
-                &mut c[s * h_n..(s + 1) * h_n],
-            );
+            let cp = &c_prev[s * h_n..(s + 1) * h_n];
+            let cs = &mut c[s * h_n..(s + 1) * h_n];
             let (hs, ts) = (
                 &mut h[s * h_n..(s + 1) * h_n],
                 &mut tanh_c[s * h_n..(s + 1) * h_n],
             );
+            let (zi, rest) = z.split_at_mut(h_n);
+            let (zf, rest) = rest.split_at_mut(h_n);
+            let (zg, zo) = rest.split_at_mut(h_n);
+            if peep {
+                for k in 0..h_n {
+                    zi[k] += self.p_i[k] * cp[k];
+                    zf[k] += self.p_f[k] * cp[k];
+                }
+            }
+            activations::sigmoid(zi);
+            activations::sigmoid(zf);
+            activations::tanh(zg);
             for k in 0..h_n {
-                let (pi, pf, po) = if peep {
-                    (self.p_i[k], self.p_f[k], self.p_o[k])
-                } else {
-                    (0.0, 0.0, 0.0)
-                };
-                let i = sigmoid(z[k] + pi * cp[k]);
-                let f = sigmoid(z[h_n + k] + pf * cp[k]);
-                let g = z[2 * h_n + k].tanh();
-                let cell = f * cp[k] + i * g;
-                let o = sigmoid(z[3 * h_n + k] + po * cell);
-                let t = cell.tanh();
-                z[k] = i;
-                z[h_n + k] = f;
-                z[2 * h_n + k] = g;
-                z[3 * h_n + k] = o;
-                cs[k] = cell;
-                ts[k] = t;
-                hs[k] = o * t;
+                cs[k] = zf[k] * cp[k] + zi[k] * zg[k];
+            }
+            if peep {
+                for k in 0..h_n {
+                    zo[k] += self.p_o[k] * cs[k];
+                }
+            }
+            activations::sigmoid(zo);
+            ts.copy_from_slice(cs);
+            activations::tanh(ts);
+            for k in 0..h_n {
+                hs[k] = zo[k] * ts[k];
             }
         }
         let mut y = Vec::with_capacity(batch * o_n);
@@ -219,7 +220,7 @@ impl Lstm {
             y.extend_from_slice(&self.b_out);
         }
         gemm(batch, h_n, o_n, h, &self.w_out, true, 1.0, &mut y);
-        y.iter_mut().for_each(|v| *v = v.tanh());
+        activations::tanh(&mut y);
         y
     }
 

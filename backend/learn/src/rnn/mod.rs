@@ -23,8 +23,10 @@
 //! ```
 //!
 //! (plain cell: p = 0). Arithmetic is `f32`; the matrix products go through
-//! `ndarray` (matrixmultiply's SGEMM).
+//! `ndarray` (matrixmultiply's SGEMM), the activations through `wide`'s SIMD
+//! `exp` and `tanh`.
 
+mod activations;
 pub mod adam;
 pub mod format;
 mod gemm;
