@@ -4,7 +4,9 @@
 //! meshcat's own server answers it:
 //!
 //! - `url` → the address of the robot page where the scene is shown;
-//! - `wait` → `ok` once a viewer has the scene open;
+//! - `wait` → `ok` once a viewer has the scene open, or an error after
+//!   [`WAIT_LIMIT`] (meshcat's own server waits for ever; the socket answers
+//!   no one else meanwhile);
 //! - `[command, path, msgpack]` with a command of `scene::COMMANDS` →
 //!   stored in and sent to the scene of the project clients draw into
 //!   (`MeshcatHub::client_project`: `--meshcat-project`, or the project
@@ -16,6 +18,9 @@ use crate::meshcat::scene::COMMANDS;
 use std::sync::Arc;
 use std::time::Duration;
 use zeromq::{RepSocket, Socket, SocketRecv, SocketSend, ZmqMessage};
+
+/// How long `wait` waits for a viewer before it answers with an error.
+pub const WAIT_LIMIT: Duration = Duration::from_secs(120);
 
 /// Binds `endpoint` (`tcp://127.0.0.1:6000`) and answers clients until
 /// the server stops. `page_base` is the studio's address (`http://…`).
@@ -39,7 +44,7 @@ pub async fn bind(
                     continue;
                 }
             };
-            let reply = answer(&hub, &page_base, request).await;
+            let reply = answer(&hub, &page_base, request, WAIT_LIMIT).await;
             if let Err(e) = socket.send(ZmqMessage::from(reply)).await {
                 tracing::warn!("meshcat ZeroMQ endpoint: cannot reply: {e}");
             }
@@ -47,7 +52,12 @@ pub async fn bind(
     }))
 }
 
-async fn answer(hub: &MeshcatHub, page_base: &str, request: ZmqMessage) -> String {
+async fn answer(
+    hub: &MeshcatHub,
+    page_base: &str,
+    request: ZmqMessage,
+    wait_limit: Duration,
+) -> String {
     let frames = request.into_vec();
     let command = frames
         .first()
@@ -60,11 +70,18 @@ async fn answer(hub: &MeshcatHub, page_base: &str, request: ZmqMessage) -> Strin
         },
         "wait" => {
             // meshcat's server answers once a browser has the scene open.
+            let deadline = tokio::time::Instant::now() + wait_limit;
             loop {
                 if let Some(p) = hub.client_project()
                     && hub.scene(&p).viewers() > 0
                 {
                     return "ok".into();
+                }
+                if tokio::time::Instant::now() >= deadline {
+                    return format!(
+                        "error: no browser opened the scene within {} s; open the project's robot page",
+                        wait_limit.as_secs()
+                    );
                 }
                 tokio::time::sleep(Duration::from_millis(100)).await;
             }
@@ -83,5 +100,38 @@ async fn answer(hub: &MeshcatHub, page_base: &str, request: ZmqMessage) -> Strin
             }
         }
         other => format!("error: unrecognized command {other:?}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request(frames: &[&[u8]]) -> ZmqMessage {
+        let mut m = ZmqMessage::from(frames[0].to_vec());
+        for f in &frames[1..] {
+            m.push_back(f.to_vec().into());
+        }
+        m
+    }
+
+    #[tokio::test]
+    async fn wait_gives_up_without_a_viewer_and_commands_need_a_project() {
+        let hub = MeshcatHub::new(None);
+        let limit = Duration::from_millis(250);
+        let reply = answer(&hub, "http://s", request(&[b"wait"]), limit).await;
+        assert!(reply.starts_with("error: no browser"), "{reply}");
+        let reply = answer(&hub, "http://s", request(&[b"url"]), limit).await;
+        assert_eq!(reply, "http://s/");
+        let set = request(&[b"set_transform", b"/meshcat/a", b"\x80"]);
+        let reply = answer(&hub, "http://s", set, limit).await;
+        assert!(reply.contains("open one first"), "{reply}");
+        // With a project and a viewer there, wait answers at once.
+        let hub = MeshcatHub::new(Some("p".into()));
+        let _viewer = hub.scene("p").subscribe();
+        assert_eq!(
+            answer(&hub, "http://s", request(&[b"wait"]), limit).await,
+            "ok"
+        );
     }
 }
