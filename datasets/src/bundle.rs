@@ -5,6 +5,7 @@
 //! manifest.json            {"format": "taskstudio-bundle", "version": 1, "project": {...}, "demonstrations": [...]}
 //! media/<sha256>.<ext>     video and audio files named by the manifest
 //! streams/<demo>/<name>.csv  one CSV per stream (header t_ms,<dims…>)
+//! streams/<demo>/<name>.scene  a recorded stream's meshcat scene (see [`crate::scene`])
 //! ```
 //!
 //! Either a directory or a `.tar` of one. [`read`] checks everything — JSON,
@@ -83,6 +84,10 @@ pub struct StreamEntry {
     pub name: String,
     pub kind: String,
     pub path: String,
+    /// The meshcat scene kept with a stream recorded from one (see
+    /// [`crate::scene`]): a file of length-prefixed msgpack commands.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<String>,
 }
 
 fn typed() -> String {
@@ -290,6 +295,8 @@ pub struct Bundle {
     pub manifest: Manifest,
     /// The parsed streams, `streams[d][s]` for `manifest.demonstrations[d].streams[s]`.
     pub streams: Vec<Vec<ParsedStream>>,
+    /// Their scenes, where the manifest names one, indexed as `streams`.
+    pub scenes: Vec<Vec<Option<Vec<u8>>>>,
 }
 
 impl Bundle {
@@ -381,7 +388,7 @@ pub fn read(path: &Path) -> Result<Bundle, BundleError> {
         root: &root,
         problems: Problems::default(),
     };
-    let streams = checker.check(&manifest);
+    let (streams, scenes) = checker.check(&manifest);
     if !checker.problems.is_empty() {
         return Err(checker.problems.into_error());
     }
@@ -390,6 +397,7 @@ pub fn read(path: &Path) -> Result<Bundle, BundleError> {
         _unpacked: unpacked,
         manifest,
         streams,
+        scenes,
     })
 }
 
@@ -502,7 +510,9 @@ impl Checker<'_> {
         }
     }
 
-    fn check(&mut self, m: &Manifest) -> Vec<Vec<ParsedStream>> {
+    /// Every stream's samples and scene (when it has one), by demonstration.
+    #[allow(clippy::type_complexity)]
+    fn check(&mut self, m: &Manifest) -> (Vec<Vec<ParsedStream>>, Vec<Vec<Option<Vec<u8>>>>) {
         if m.format != FORMAT {
             self.problem(
                 "manifest.json format",
@@ -523,6 +533,7 @@ impl Checker<'_> {
         }
         let mut ids = HashSet::new();
         let mut all_streams = Vec::new();
+        let mut all_scenes = Vec::new();
         for (d, demo) in m.demonstrations.iter().enumerate() {
             let at = format!("demonstrations[{d}]");
             if !ids.insert(demo.id.clone()) {
@@ -546,6 +557,7 @@ impl Checker<'_> {
                 }
             }
             let mut parsed = Vec::new();
+            let mut scenes = Vec::new();
             let mut stream_lengths = std::collections::HashMap::new();
             for (s, stream) in demo.streams.iter().enumerate() {
                 let sat = format!("{at}.streams[{s}]");
@@ -565,6 +577,7 @@ impl Checker<'_> {
                     Ok(p) => {
                         stream_lengths.insert(stream.name.clone(), p.samples.len() as i64);
                         parsed.push(p);
+                        scenes.push(self.scene(&sat, stream.scene.as_deref()));
                     }
                     Err(e) => self.problems.push(Problem {
                         location: stream.path.clone(),
@@ -575,6 +588,7 @@ impl Checker<'_> {
                 }
             }
             all_streams.push(parsed);
+            all_scenes.push(scenes);
             let mut utterance_ids = HashSet::new();
             for (u, utt) in demo.utterances.iter().enumerate() {
                 let uat = format!("{at}.utterances[{u}]");
@@ -636,7 +650,27 @@ impl Checker<'_> {
                 self.span(&lat, ("start", "end"), label.start, label.end);
             }
         }
-        all_streams
+        (all_streams, all_scenes)
+    }
+
+    /// A stream's scene file, read and checked to hold whole commands.
+    fn scene(&mut self, at: &str, relative: Option<&str>) -> Option<Vec<u8>> {
+        let file = self.file(&format!("{at}.scene"), relative?)?;
+        let bytes = match std::fs::read(&file) {
+            Ok(b) => b,
+            Err(e) => {
+                self.problem(relative.unwrap_or_default(), format!("cannot read: {e}"));
+                return None;
+            }
+        };
+        if crate::scene::unpack_commands(&bytes).is_none() {
+            self.problem(
+                relative.unwrap_or_default(),
+                "is cut short: its commands' lengths run past its end",
+            );
+            return None;
+        }
+        Some(bytes)
     }
 }
 
@@ -819,6 +853,29 @@ mod tests {
         let b = read(dir.path()).unwrap();
         assert_eq!(b.streams[0][0].samples.len(), 2);
         assert_eq!(b.manifest.demonstrations[0].labels[0].unit, "ms");
+    }
+
+    #[test]
+    fn a_stream_s_scene_reads_whole_and_a_cut_or_missing_one_is_reported() {
+        let stream = |scene: &str| {
+            manifest(serde_json::json!([{"id": "d1", "name": "demo", "streams": [
+                {"name": "meshcat", "kind": "meshcat_poses", "path": "s.csv", "scene": scene}]}]))
+        };
+        let whole = String::from_utf8(crate::scene::pack_commands(&[b"ab"])).unwrap();
+        let csv = "t_ms,a\n0,1\n";
+        let dir = bundle_dir(&stream("s.scene"), &[("s.csv", csv), ("s.scene", &whole)]);
+        let b = read(dir.path()).unwrap();
+        assert_eq!(b.scenes[0][0].as_deref(), Some(whole.as_bytes()));
+        let cut = &whole[..whole.len() - 1];
+        let dir = bundle_dir(&stream("s.scene"), &[("s.csv", csv), ("s.scene", cut)]);
+        let text = read(dir.path()).unwrap_err().to_string();
+        assert!(text.contains("s.scene: is cut short"), "{text}");
+        let dir = bundle_dir(&stream("gone.scene"), &[("s.csv", csv)]);
+        let text = read(dir.path()).unwrap_err().to_string();
+        assert!(
+            text.contains("streams[0].scene: \"gone.scene\" is missing"),
+            "{text}"
+        );
     }
 
     #[test]

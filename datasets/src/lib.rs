@@ -34,6 +34,7 @@ pub mod logic_words;
 pub mod openbottle;
 mod random;
 pub mod sample;
+pub mod scene;
 pub mod streams;
 pub mod transcripts;
 pub mod video;

@@ -173,7 +173,55 @@ impl Store {
     }
 }
 
+impl Store {
+    /// The meshcat scene stored with a stream, if it has one (see
+    /// [`WriteTx::put_stream_scene`]).
+    pub async fn stream_scene(
+        &self,
+        demonstration_id: &str,
+        name: &str,
+    ) -> Result<Option<Vec<u8>>> {
+        let mut conn = self.read.acquire().await?;
+        live_demonstration(&mut conn, demonstration_id).await?;
+        let row: Option<(Option<Vec<u8>>,)> =
+            sqlx::query_as("SELECT scene FROM stream WHERE demonstration_id = ? AND name = ?")
+                .bind(demonstration_id)
+                .bind(name)
+                .fetch_optional(&mut *conn)
+                .await?;
+        let row = row.ok_or_else(|| {
+            StorageError::not_found("stream", &format!("{demonstration_id}/{name}"))
+        })?;
+        Ok(row.0)
+    }
+}
+
 impl WriteTx {
+    /// Stores the meshcat scene a stream poses (the commands that drew its
+    /// objects, length-prefixed msgpack), after [`WriteTx::put_stream`] in
+    /// the same transaction: the stream's event covers both.
+    pub async fn put_stream_scene(
+        &mut self,
+        demonstration_id: &str,
+        name: &str,
+        scene: &[u8],
+    ) -> Result<()> {
+        let done =
+            sqlx::query("UPDATE stream SET scene = ? WHERE demonstration_id = ? AND name = ?")
+                .bind(scene)
+                .bind(demonstration_id)
+                .bind(name)
+                .execute(&mut *self.tx)
+                .await?;
+        if done.rows_affected() == 0 {
+            return Err(StorageError::not_found(
+                "stream",
+                &format!("{demonstration_id}/{name}"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Creates or replaces a stream; bumps the demonstration's revision.
     pub async fn put_stream(
         &mut self,
@@ -204,7 +252,7 @@ impl WriteTx {
              ON CONFLICT (demonstration_id, name) DO UPDATE SET kind = excluded.kind, dim = excluded.dim,
                n_samples = excluded.n_samples, schema = excluded.schema, t_ms = excluded.t_ms,
                samples = excluded.samples, start_ms = excluded.start_ms, end_ms = excluded.end_ms,
-               updated_at = excluded.updated_at",
+               scene = NULL, updated_at = excluded.updated_at",
         )
         .bind(demonstration_id)
         .bind(name)

@@ -125,6 +125,7 @@ fn generated_bundle(dir: &std::path::Path, seed: u64, n: usize) -> Manifest {
                 name: "states".into(),
                 kind: "states".into(),
                 path,
+                scene: None,
             }],
             utterances,
             alignments,

@@ -140,11 +140,13 @@ fn entry(writer: &BundleWriter, clip: &Clip) -> std::io::Result<DemonstrationEnt
                 name: "detectors".into(),
                 kind: "detectors".into(),
                 path: stream_path,
+                scene: None,
             },
             StreamEntry {
                 name: OBJECT_COLOUR_STREAM.into(),
                 kind: "histogram".into(),
                 path: colour_path,
+                scene: None,
             },
         ],
         utterances: vec![UtteranceEntry {

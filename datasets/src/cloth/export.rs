@@ -181,6 +181,7 @@ fn entry(
             name: "states".into(),
             kind: "states".into(),
             path: stream_path,
+            scene: None,
         }],
         utterances,
         alignments,

@@ -111,11 +111,13 @@ fn entry(writer: &BundleWriter, demo: &GloveDemo) -> std::io::Result<Demonstrati
                 name: POSE_STREAM.into(),
                 kind: POSE_STREAM.into(),
                 path: pose_path,
+                scene: None,
             },
             StreamEntry {
                 name: FORCE_STREAM.into(),
                 kind: FORCE_STREAM.into(),
                 path: force_path,
+                scene: None,
             },
         ],
         utterances: Vec::new(),

@@ -467,6 +467,7 @@ pub fn to_bundle(
                     name: stream,
                     kind: "features".into(),
                     path,
+                    scene: None,
                 });
             }
             let utterances = runs(&task, &times, frame_ms)

@@ -157,6 +157,11 @@ pub async fn import(store: &Store, path: &Path, actor: &str) -> Result<ImportRep
             )
             .await
             .map_err(|e| rejected(&format!("{at}.streams[{s}]"), e))?;
+            if let Some(scene) = &b.scenes[d][s] {
+                tx.put_stream_scene(&created.id, &entry.name, scene)
+                    .await
+                    .map_err(|e| rejected(&format!("{at}.streams[{s}].scene"), e))?;
+            }
         }
         let new_utterances = demo
             .utterances
@@ -305,10 +310,19 @@ pub async fn export_selection(
                 &path,
                 write_csv(summary.schema.as_deref(), &samples).as_bytes(),
             )?;
+            let scene = match store.stream_scene(&demo.id, &summary.name).await? {
+                Some(bytes) => {
+                    let scene_path = format!("streams/d{d}/{}.scene", summary.name);
+                    writer.write_file(&scene_path, &bytes)?;
+                    Some(scene_path)
+                }
+                None => None,
+            };
             streams.push(StreamEntry {
                 name: summary.name,
                 kind: summary.kind,
                 path,
+                scene,
             });
         }
         let utterances = all(|p| async move {

@@ -6,6 +6,9 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
 use tokio::sync::broadcast;
 
+use super::record::Recorder;
+use super::replay::transform_matrix;
+
 /// The commands meshcat clients may send (meshcat-python's list).
 pub const COMMANDS: &[&str] = &[
     "set_object",
@@ -32,6 +35,36 @@ pub struct Scene {
     sender: broadcast::Sender<Bytes>,
     /// The studio's own animation playing in this scene, if any.
     animation: Mutex<Option<tokio::task::JoinHandle<()>>>,
+    /// The recording under way, if any (locked after the tree).
+    recording: Mutex<Option<Recorder>>,
+}
+
+/// What a recording under way has kept.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordingState {
+    pub demonstration_id: String,
+    pub stream: String,
+    pub started_at: chrono::DateTime<chrono::Utc>,
+    pub elapsed_ms: i64,
+    pub transforms: usize,
+    pub dropped: usize,
+}
+
+impl RecordingState {
+    fn of(r: &Recorder) -> Self {
+        RecordingState {
+            demonstration_id: r.demonstration_id.clone(),
+            stream: r.stream.clone(),
+            started_at: r.started_at,
+            elapsed_ms: r.elapsed_ms(),
+            transforms: r.transforms(),
+            dropped: r.dropped,
+        }
+    }
+}
+
+fn joined(segments: &[String]) -> String {
+    format!("/{}", segments.join("/"))
 }
 
 /// `/meshcat/robot//arm/` → `["meshcat", "robot", "arm"]`.
@@ -48,6 +81,7 @@ impl Default for Scene {
             tree: Mutex::default(),
             sender: broadcast::channel(1024).0,
             animation: Mutex::default(),
+            recording: Mutex::default(),
         }
     }
 }
@@ -69,7 +103,12 @@ impl Scene {
                     node.object = Some(data.clone());
                     node.properties.clear();
                 }
-                "set_transform" => tree.entry(key).or_default().transform = Some(data.clone()),
+                "set_transform" => {
+                    if let Some(recorder) = self.recording.lock().expect("not poisoned").as_mut() {
+                        recorder.transform(&joined(&key), transform_matrix(&data));
+                    }
+                    tree.entry(key).or_default().transform = Some(data.clone());
+                }
                 "set_property" => tree.entry(key).or_default().properties.push(data.clone()),
                 "set_animation" => tree.entry(key).or_default().animation = Some(data.clone()),
                 other => return Err(format!("unknown meshcat command {other:?}")),
@@ -119,15 +158,61 @@ impl Scene {
 
     /// Every stored command, parents first: what a new viewer is sent.
     pub fn snapshot(&self) -> Vec<Bytes> {
+        self.commands(true)
+    }
+
+    fn commands(&self, with_animations: bool) -> Vec<Bytes> {
         let tree = self.tree.lock().expect("not poisoned");
         let mut out = Vec::new();
         for node in tree.values() {
             out.extend(node.object.iter().cloned());
             out.extend(node.properties.iter().cloned());
             out.extend(node.transform.iter().cloned());
-            out.extend(node.animation.iter().cloned());
+            if with_animations {
+                out.extend(node.animation.iter().cloned());
+            }
         }
         out
+    }
+
+    /// Starts recording the scene's transforms for `stream` of a
+    /// demonstration; the recording under way, if one is, stays.
+    pub fn start_recording(
+        &self,
+        demonstration_id: &str,
+        stream: &str,
+    ) -> Result<(), RecordingState> {
+        let tree = self.tree.lock().expect("not poisoned");
+        let mut recording = self.recording.lock().expect("not poisoned");
+        if let Some(r) = recording.as_ref() {
+            return Err(RecordingState::of(r));
+        }
+        let initial = tree
+            .iter()
+            .filter_map(|(k, n)| Some((joined(k), transform_matrix(n.transform.as_ref()?)?)))
+            .collect();
+        *recording = Some(Recorder::new(
+            demonstration_id.to_string(),
+            stream.to_string(),
+            initial,
+        ));
+        Ok(())
+    }
+
+    /// The recording under way, if any.
+    pub fn recording(&self) -> Option<RecordingState> {
+        self.recording
+            .lock()
+            .expect("not poisoned")
+            .as_ref()
+            .map(RecordingState::of)
+    }
+
+    /// Ends the recording under way: it, and the scene's commands now
+    /// (without animations, which the replay makes anew).
+    pub fn stop_recording(&self) -> Option<(Recorder, Vec<Bytes>)> {
+        let recorder = self.recording.lock().expect("not poisoned").take()?;
+        Some((recorder, self.commands(false)))
     }
 
     /// The paths that hold an object.
@@ -135,7 +220,7 @@ impl Scene {
         let tree = self.tree.lock().expect("not poisoned");
         tree.iter()
             .filter(|(_, n)| n.object.is_some())
-            .map(|(k, _)| format!("/{}", k.join("/")))
+            .map(|(k, _)| joined(k))
             .collect()
     }
 
@@ -212,6 +297,31 @@ mod tests {
         assert!(scene.apply("capture_image", "/", b("")).is_err());
         scene.apply("delete", "/", b("-")).unwrap();
         assert!(scene.snapshot().is_empty());
+    }
+
+    #[test]
+    fn a_recording_keeps_the_transforms_the_scene_takes_and_the_scene_without_animations() {
+        use crate::meshcat::protocol::{set_transform, translation};
+        let scene = Scene::default();
+        let (kind, path, data) = set_transform("/meshcat/a", &translation([0.0, 0.0, 1.0]));
+        scene.apply(kind, &path, data).unwrap();
+        scene.start_recording("d1", "meshcat").unwrap();
+        let busy = scene.start_recording("d2", "other").unwrap_err();
+        assert_eq!(busy.demonstration_id, "d1");
+        let (kind, path, data) = set_transform("/meshcat//a/", &translation([2.0, 0.0, 0.0]));
+        scene.apply(kind, &path, data).unwrap();
+        scene
+            .apply("set_animation", "", Bytes::from_static(b"anim"))
+            .unwrap();
+        assert_eq!(scene.recording().unwrap().transforms, 1);
+        let (recorder, commands) = scene.stop_recording().unwrap();
+        assert!(scene.recording().is_none());
+        assert!(!commands.iter().any(|c| c.as_ref() == b"anim"));
+        let recorded = recorder.finish(&commands).unwrap();
+        assert_eq!(recorded.schema[0], "/meshcat/a[0]");
+        // Sample 0 is the pose when the recording started.
+        assert_eq!(recorded.samples.values[14], 1.0);
+        assert_eq!(recorded.samples.values[16 + 12], 2.0);
     }
 
     #[test]

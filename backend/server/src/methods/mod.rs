@@ -40,6 +40,7 @@ pub(crate) fn routes() -> utoipa_axum::router::OpenApiRouter<crate::state::AppSt
         .merge(scfg::routes::router())
         .merge(taog::routes::router())
         .merge(rnn::routes::router())
+        .merge(rnn::replay::router())
 }
 
 /// Every method's route rules (see `auth::policy`). A new method adds its line.

@@ -46,6 +46,7 @@ pub fn api(state: &AppState) -> (axum::Router<AppState>, utoipa::openapi::OpenAp
         .merge(frame_grammar::router())
         .merge(models::router())
         .merge(parses::router())
+        .merge(crate::meshcat::recording::router())
         .merge(crate::methods::routes())
         .layer(axum::extract::DefaultBodyLimit::max(
             state.config.max_body_bytes,

@@ -44,6 +44,8 @@ function show(view: RobotView) {
   vi.spyOn(api, 'getProject').mockResolvedValue({ id: 'p1', name: 'Flags' } as Project);
   vi.spyOn(rnnApi, 'getRobot').mockResolvedValue(view);
   const pose = vi.spyOn(rnnApi, 'poseRobot').mockResolvedValue(undefined);
+  vi.spyOn(api, 'listAllDemonstrations').mockResolvedValue([]);
+  vi.spyOn(rnnApi, 'getRecording').mockRejectedValue(new ApiError(404, { detail: 'the scene is not recording' } as never, 'Not Found'));
   render(
     <MemoryRouter>
       <RobotPage projectId="p1" />

@@ -13,6 +13,7 @@ import { isFinished, useJob } from '../../shared/hooks/useJob';
 import { jointsAt, rnnApi, type RobotRunView } from './api';
 import { CellMap, type CellPca } from './CellMap';
 import { JointTraces } from './JointTraces';
+import { MeshcatRecording } from './MeshcatRecording';
 import './robot.css';
 
 /** The test-sized run: one-objective instructions learn in well under a minute. */
@@ -208,6 +209,7 @@ export function RobotPage({ projectId }: { projectId: string }) {
           {robot.clients_draw_here ? '' : ' (once a teacher opens this page)'}
         </p>
       ) : null}
+      <MeshcatRecording projectId={projectId} />
       </div>
       <iframe
         className="robot-scene"

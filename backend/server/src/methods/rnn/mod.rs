@@ -8,6 +8,8 @@
 //! - [`studio`]: the `rnn` model body; [`model`]: its export (`json`);
 //! - [`routes`]: the robot page's routes (`/projects/{id}/robot`, `…/pose`,
 //!   `…/run`); [`robot`]: the flag robot drawn in the project's meshcat scene;
+//! - [`replay`]: `GET /demonstrations/{id}/scene`, a demonstration's joints
+//!   (or a recorded meshcat stream) replayed in meshcat's viewer;
 //! - [`cli`]: `taskstudio rnn situations`, `rnn forward`, `rnn export`.
 //!
 //! The bell task trains only in the bench so far.
@@ -15,6 +17,7 @@
 pub mod cli;
 pub(crate) mod jobs;
 pub mod model;
+pub(crate) mod replay;
 pub mod robot;
 pub(crate) mod routes;
 pub mod studio;
@@ -41,4 +44,28 @@ pub(crate) const RULES: &[Rule] = &[
     rule("POST", "/projects/{id}/robot/pose", Teacher, Path(Project)),
     rule("POST", "/projects/{id}/robot/run", Teacher, Path(Project)),
     rule("GET", "/projects/{id}/scene", Viewer, Path(Project)),
+    rule(
+        "POST",
+        "/projects/{id}/scene/recording",
+        Teacher,
+        Path(Project),
+    ),
+    rule(
+        "GET",
+        "/projects/{id}/scene/recording",
+        Viewer,
+        Path(Project),
+    ),
+    rule(
+        "DELETE",
+        "/projects/{id}/scene/recording",
+        Teacher,
+        Path(Project),
+    ),
+    rule(
+        "GET",
+        "/demonstrations/{id}/scene",
+        Viewer,
+        Path(Demonstration),
+    ),
 ];

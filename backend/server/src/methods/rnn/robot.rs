@@ -6,7 +6,7 @@
 
 use crate::meshcat::Scene;
 use crate::meshcat::protocol::{
-    Command, Shape, mesh, rotation_y, set_object, set_property, set_transform, translation,
+    Command, Matrix, Shape, mesh, rotation_y, set_object, set_property, set_transform, translation,
 };
 use taskstudio_datasets::logic_words::Colour;
 use taskstudio_datasets::logic_words::flag::Flags;
@@ -109,20 +109,29 @@ pub fn draw(scene: &Scene, flags: Flags, joints: [f64; 2]) {
     pose(scene, joints);
 }
 
+/// The path of an arm's group and its transform at joint value `j`
+/// (`side` 0 left, 1 right).
+pub fn arm_pose(side: usize, j: f64) -> (String, Matrix) {
+    let y = if side == 0 {
+        SHOULDER_SIDE
+    } else {
+        -SHOULDER_SIDE
+    };
+    // A negative turn about y lifts the arm's +x toward +z.
+    (
+        arm(side),
+        rotation_y(-j * RADIANS_PER_UNIT, [0.0, y, SHOULDER_HEIGHT]),
+    )
+}
+
 /// The commands that move the arms to `joints` (left, right).
 pub fn pose_commands(joints: [f64; 2]) -> Vec<Command> {
     joints
         .into_iter()
         .enumerate()
         .map(|(side, j)| {
-            let y = if side == 0 {
-                SHOULDER_SIDE
-            } else {
-                -SHOULDER_SIDE
-            };
-            // A negative turn about y lifts the arm's +x toward +z.
-            let m = rotation_y(-j * RADIANS_PER_UNIT, [0.0, y, SHOULDER_HEIGHT]);
-            set_transform(&arm(side), &m)
+            let (path, m) = arm_pose(side, j);
+            set_transform(&path, &m)
         })
         .collect()
 }

@@ -1,0 +1,141 @@
+// A demonstration with a joints stream (the flag robot) or a stream recorded
+// from a meshcat client, replayed in meshcat's viewer at the page's time: the
+// viewer holds the motion as a paused animation and this view seeks it
+// whenever the time moves. Without a video, its own Play and slider move the
+// page's time (Space plays or pauses).
+import { useCallback, useEffect, useRef, useState } from 'react';
+import { api, type Demonstration } from '../../api/client';
+import { useLoaded } from '../../shared/hooks/useLoaded';
+import { isTypingTarget } from '../../shared/keyboard';
+import { ErrorMessage } from '../../shared/ErrorMessage';
+import { replayStream, valuesAt } from './replay';
+
+function secondsText(ms: number): string {
+  return (ms / 1000).toFixed(1);
+}
+
+interface Props {
+  demo: Demonstration;
+  currentMs: number;
+  onSeek: (ms: number) => void;
+  /** Play, the slider and Space (where no video owns the page's time). */
+  controls: boolean;
+}
+
+export function SceneReplay({ demo, currentMs, onSeek, controls }: Props) {
+  const frame = useRef<HTMLIFrameElement>(null);
+  const stream = replayStream(demo);
+  const endMs = stream?.end_ms ?? 0;
+  const [ready, setReady] = useState(false);
+  const [playing, setPlaying] = useState(false);
+  const position = useRef(currentMs);
+  const isJoints = stream?.name === 'joints' && stream.kind !== 'meshcat_poses';
+  const { data: joints, error } = useLoaded(isJoints ? () => api.getStream(demo.id, 'joints') : null, [demo.id, isJoints, stream?.n_samples]);
+
+  // The viewer says when its animation has come; from then on it follows the time.
+  useEffect(() => {
+    const onMessage = (event: MessageEvent<{ source?: string; state?: string }>) => {
+      if (event.source !== frame.current?.contentWindow || event.data.source !== 'meshcat-embed') return;
+      if (event.data.state === 'replay-ready') setReady(true);
+    };
+    window.addEventListener('message', onMessage);
+    return () => {
+      window.removeEventListener('message', onMessage);
+    };
+  }, []);
+  useEffect(() => {
+    if (!ready) return;
+    frame.current?.contentWindow?.postMessage({ source: 'taskstudio', seekMs: currentMs }, window.location.origin);
+  }, [ready, currentMs]);
+
+  const togglePlay = useCallback(() => {
+    if (!playing) position.current = currentMs >= endMs ? 0 : currentMs;
+    setPlaying(!playing);
+  }, [playing, currentMs, endMs]);
+
+  useEffect(() => {
+    if (!playing) return;
+    let handle = 0;
+    let last: number | null = null;
+    const tick = (now: number) => {
+      position.current += last === null ? 0 : now - last;
+      last = now;
+      if (position.current >= endMs) {
+        onSeek(endMs);
+        setPlaying(false);
+        return;
+      }
+      onSeek(position.current);
+      handle = requestAnimationFrame(tick);
+    };
+    handle = requestAnimationFrame(tick);
+    return () => {
+      cancelAnimationFrame(handle);
+    };
+  }, [playing, endMs, onSeek]);
+
+  useEffect(() => {
+    if (!controls) return;
+    const onKey = (e: KeyboardEvent) => {
+      if (e.key !== ' ' || e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || isTypingTarget(e.target)) return;
+      e.preventDefault();
+      togglePlay();
+    };
+    window.addEventListener('keydown', onKey);
+    return () => {
+      window.removeEventListener('keydown', onKey);
+    };
+  }, [controls, togglePlay]);
+
+  if (!stream) return null;
+  const row = joints ? valuesAt(joints, currentMs) : [];
+  return (
+    <section className="card scene-replay" data-testid="scene-replay" aria-labelledby="scene-replay-heading">
+      <h2 id="scene-replay-heading">3D replay</h2>
+      <ErrorMessage error={error} context="Loading the joints" />
+      {controls ? (
+        <div className="scene-replay-controls">
+          <button type="button" data-testid="replay-play" aria-pressed={playing} onClick={togglePlay}>
+            {playing ? 'Pause' : 'Play'}
+          </button>
+          <input
+            type="range"
+            min={0}
+            max={Math.max(endMs, 1)}
+            step={1}
+            value={Math.min(currentMs, endMs)}
+            aria-label="Replay time"
+            data-testid="replay-time"
+            onChange={(e) => {
+              const ms = Number(e.target.value);
+              position.current = ms;
+              onSeek(ms);
+            }}
+          />
+          <span className="muted">
+            {secondsText(currentMs)} / {secondsText(endMs)} s · Space plays or pauses
+          </span>
+        </div>
+      ) : null}
+      <p className="muted robot-joints" data-testid="replay-readout">
+        {joints ? (
+          <>
+            left <output data-testid="replay-left">{(row[0] ?? 0).toFixed(2)}</output> right{' '}
+            <output data-testid="replay-right">{(row[1] ?? 0).toFixed(2)}</output>
+          </>
+        ) : stream.kind === 'meshcat_poses' ? (
+          <>
+            Recorded from a meshcat client: {stream.dim / 16} moving {stream.dim === 16 ? 'part' : 'parts'}, {stream.n_samples} samples.
+          </>
+        ) : null}
+      </p>
+      <iframe
+        ref={frame}
+        className="robot-scene"
+        title="3D replay (meshcat)"
+        src={`/meshcat-embed.html?demonstration=${encodeURIComponent(demo.id)}`}
+        data-testid="replay-frame"
+      />
+    </section>
+  );
+}
