@@ -1,7 +1,8 @@
 //! `kill -9` of the real binary during an upload, during a bundle import and
 //! while a job runs: after a restart the database passes `PRAGMA
 //! integrity_check`, nothing of the interrupted work is visible, earlier data
-//! is intact, and the interrupted job runs again to its end.
+//! is intact, and the interrupted job runs again to its end (a train-rnn job
+//! from its last checkpoint, to the weights an uninterrupted run reaches).
 
 #[path = "common/media.rs"]
 mod media;
@@ -81,6 +82,12 @@ impl Server {
 
 async fn json(r: reqwest::Response) -> serde_json::Value {
     r.json().await.unwrap()
+}
+
+/// POSTs `body` to `url` and reads the JSON answer.
+async fn post_json(url: String, body: &serde_json::Value) -> serde_json::Value {
+    let r = reqwest::Client::new().post(url).json(body).send().await;
+    json(r.unwrap()).await
 }
 
 async fn check_database(data: &Path) -> Store {
@@ -285,13 +292,9 @@ async fn kill_9_while_a_job_runs_loses_no_job() {
     let data = dir.path().join("data");
     let mut server = Server::start_with(&data, Some("job.running")).await;
     let client = reqwest::Client::new();
-    let project = json(
-        client
-            .post(format!("{}/api/v1/projects", server.base))
-            .json(&serde_json::json!({"name": "jobs"}))
-            .send()
-            .await
-            .unwrap(),
+    let project = post_json(
+        format!("{}/api/v1/projects", server.base),
+        &serde_json::json!({"name": "jobs"}),
     )
     .await;
     let demo = json(
@@ -392,5 +395,97 @@ async fn kill_9_while_a_job_runs_loses_no_job() {
             );
         }
     }
+    server.stop();
+}
+
+/// Polls job `id` until it leaves the queue and the workers.
+async fn finished(base: &str, id: &str) -> serde_json::Value {
+    let deadline = Instant::now() + Duration::from_secs(240);
+    loop {
+        let j = json(
+            reqwest::get(format!("{base}/api/v1/jobs/{id}"))
+                .await
+                .unwrap(),
+        )
+        .await;
+        if j["status"] != "queued" && j["status"] != "running" {
+            return j;
+        }
+        assert!(Instant::now() < deadline, "job {id} did not finish: {j}");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+}
+
+#[tokio::test]
+async fn kill_9_while_the_lstm_trains_resumes_from_its_checkpoint_to_the_same_weights() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    let server = Server::start(&data).await;
+    let project = post_json(
+        format!("{}/api/v1/projects", server.base),
+        &serde_json::json!({"name": "robot"}),
+    )
+    .await;
+    let pid = project["id"].as_str().unwrap().to_string();
+    let train = serde_json::json!({"kind": "train-rnn", "project_id": pid, "config":
+        {"situations": "one", "hidden_size": 24, "updates": 1500, "batch": 8, "episodes": 2, "trials": 1}});
+    let post = |base: String| {
+        let train = train.clone();
+        async move {
+            let job = post_json(format!("{base}/api/v1/jobs"), &train).await;
+            job["id"].as_str().unwrap().to_string()
+        }
+    };
+    let id = post(server.base.clone()).await;
+
+    // The first checkpoint comes after 50 of the 1,500 updates: kill the server then.
+    let checkpoint = data
+        .join("cache/rnn-checkpoints")
+        .join(format!("{id}.json"));
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while !checkpoint.exists() {
+        assert!(Instant::now() < deadline, "no checkpoint was written");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    server.kill9();
+    let store = check_database(&data).await;
+    let job = store.job(&id).await.unwrap();
+    assert_eq!(
+        job.status,
+        taskstudio_storage::JobStatus::Running,
+        "killed mid-run"
+    );
+    store.close().await;
+
+    let server = Server::start(&data).await;
+    let resumed = finished(&server.base, &id).await;
+    assert_eq!(resumed["status"], "succeeded", "{resumed}");
+    let from = resumed["result"]["resumed_from"].as_u64().unwrap();
+    assert!(
+        from > 0 && from < 1500 && from % 50 == 0,
+        "resumed at a checkpoint: {resumed}"
+    );
+    assert!(
+        resumed["log"]
+            .as_str()
+            .unwrap()
+            .contains(&format!("resumed from the checkpoint at update {from}")),
+        "{resumed}"
+    );
+    assert!(!checkpoint.exists(), "the ended job removed its checkpoint");
+
+    // The same settings, never interrupted, end with the same weights.
+    let again = finished(&server.base, &post(server.base.clone()).await).await;
+    assert_eq!(again["status"], "succeeded", "{again}");
+    assert_eq!(again["result"]["resumed_from"], 0);
+    let weights = |model: &serde_json::Value| {
+        let url = format!(
+            "{}/api/v1/models/{}/export?format=json",
+            server.base,
+            model["result"]["model_id"].as_str().unwrap()
+        );
+        async move { reqwest::get(url).await.unwrap().text().await.unwrap() }
+    };
+    assert_eq!(weights(&resumed).await, weights(&again).await);
     server.stop();
 }
