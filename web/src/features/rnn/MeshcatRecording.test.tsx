@@ -1,5 +1,5 @@
 // @vitest-environment jsdom
-import { cleanup, fireEvent, render, screen, waitFor } from '@testing-library/react';
+import { act, cleanup, fireEvent, render, screen, waitFor } from '@testing-library/react';
 import { MemoryRouter } from 'react-router-dom';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { api, ApiError, type Demonstration } from '../../api/client';
@@ -18,6 +18,7 @@ const recording: RecordingView = {
 afterEach(() => {
   cleanup();
   vi.restoreAllMocks();
+  vi.useRealTimers();
 });
 
 function show() {
@@ -76,5 +77,16 @@ describe('MeshcatRecording', () => {
     await waitFor(() => {
       expect(screen.queryByTestId('recording-status')).toBeNull();
     });
+  });
+
+  it('notices a recording started elsewhere within five seconds', async () => {
+    vi.useFakeTimers({ shouldAdvanceTime: true });
+    const look = show();
+    await screen.findByTestId('recording-start');
+    look.mockResolvedValue(recording);
+    await act(async () => {
+      await vi.advanceTimersByTimeAsync(5100);
+    });
+    expect((await screen.findByTestId('recording-status')).textContent).toContain('Recording into wave');
   });
 });

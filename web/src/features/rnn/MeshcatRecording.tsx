@@ -34,7 +34,8 @@ export function MeshcatRecording({ projectId }: { projectId: string }) {
     };
   }, [projectId, stored]);
 
-  // Where the recording stands, now and every second while it runs.
+  // Where the recording stands: every second while it runs, every five
+  // otherwise (one started from another tab or over the API shows up).
   const running = recording !== null;
   useEffect(() => {
     let live = true;
@@ -51,10 +52,7 @@ export function MeshcatRecording({ projectId }: { projectId: string }) {
       );
     };
     look();
-    if (!running) return () => {
-      live = false;
-    };
-    const id = window.setInterval(look, 1000);
+    const id = window.setInterval(look, running ? 1000 : 5000);
     return () => {
       live = false;
       window.clearInterval(id);
