@@ -420,7 +420,7 @@ async fn finished(base: &str, id: &str) -> serde_json::Value {
 async fn kill_9_while_the_lstm_trains_resumes_from_its_checkpoint_to_the_same_weights() {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    let server = Server::start(&data).await;
+    let mut server = Server::start_with(&data, Some("rnn.checkpoint")).await;
     let project = post_json(
         format!("{}/api/v1/projects", server.base),
         &serde_json::json!({"name": "robot"}),
@@ -438,15 +438,21 @@ async fn kill_9_while_the_lstm_trains_resumes_from_its_checkpoint_to_the_same_we
     };
     let id = post(server.base.clone()).await;
 
-    // The first checkpoint comes after 50 of the 1,500 updates: kill the server then.
+    // The job stalls right after its first checkpoint (50 of 1,500 updates): kill it there.
+    let stderr = server.child.stderr.take().unwrap();
+    let reached = tokio::task::spawn_blocking(move || {
+        BufReader::new(stderr).lines().any(|l| {
+            l.map(|l| l.contains("failpoint rnn.checkpoint reached"))
+                .unwrap_or(false)
+        })
+    })
+    .await
+    .unwrap();
+    assert!(reached, "no checkpoint was written");
     let checkpoint = data
         .join("cache/rnn-checkpoints")
         .join(format!("{id}.json"));
-    let deadline = Instant::now() + Duration::from_secs(120);
-    while !checkpoint.exists() {
-        assert!(Instant::now() < deadline, "no checkpoint was written");
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
+    assert!(checkpoint.exists());
     server.kill9();
     let store = check_database(&data).await;
     let job = store.job(&id).await.unwrap();
@@ -461,10 +467,7 @@ async fn kill_9_while_the_lstm_trains_resumes_from_its_checkpoint_to_the_same_we
     let resumed = finished(&server.base, &id).await;
     assert_eq!(resumed["status"], "succeeded", "{resumed}");
     let from = resumed["result"]["resumed_from"].as_u64().unwrap();
-    assert!(
-        from > 0 && from < 1500 && from % 50 == 0,
-        "resumed at a checkpoint: {resumed}"
-    );
+    assert_eq!(from, 50, "resumed at the first checkpoint: {resumed}");
     assert!(
         resumed["log"]
             .as_str()

@@ -24,10 +24,15 @@ pub const FRAME_MS: i64 = 10;
 /// The most paths one recording follows, transforms it keeps, and values
 /// (samples × 16 × paths) its stream may hold; later transforms, and ones
 /// whose matrix is unreadable or not finite, are counted as dropped. Ten
-/// paths moving at 100 Hz reach the value limit after about 8 minutes.
+/// paths moving at 100 Hz reach the transform limit after about 200 s.
 pub const MAX_PATHS: usize = 256;
 pub const MAX_TRANSFORMS: usize = 200_000;
 pub const MAX_VALUES: usize = 8_000_000;
+
+/// Whether the stream can store the matrix (as f32, finite).
+fn storable(m: &Matrix) -> bool {
+    m.iter().all(|v| v.is_finite() && v.abs() < 1e30)
+}
 
 /// A recording under way.
 #[derive(Debug)]
@@ -61,8 +66,10 @@ impl Recorder {
     pub fn new(
         demonstration_id: String,
         stream: String,
-        initial: BTreeMap<String, Matrix>,
+        mut initial: BTreeMap<String, Matrix>,
     ) -> Self {
+        // A path whose pose cannot be stored starts at its first recorded one.
+        initial.retain(|_, m| storable(m));
         Recorder {
             demonstration_id,
             stream,
@@ -83,9 +90,7 @@ impl Recorder {
 
     /// Keeps a transform of `path` (`None`: its matrix could not be read).
     pub fn transform(&mut self, path: &str, matrix: Option<Matrix>) {
-        // f32 is what the stream stores.
-        let Some(matrix) = matrix.filter(|m| m.iter().all(|v| v.is_finite() && v.abs() < 1e30))
-        else {
+        let Some(matrix) = matrix.filter(storable) else {
             self.dropped += 1;
             return;
         };
@@ -241,6 +246,18 @@ mod tests {
         r.started -= std::time::Duration::from_secs(1);
         r.transform("/p", Some(IDENTITY));
         assert_eq!((r.transforms(), r.dropped), (1, 1));
+    }
+
+    #[test]
+    fn a_starting_pose_the_stream_cannot_store_gives_way_to_the_first_recorded_one() {
+        let mut bad = IDENTITY;
+        bad[12] = f64::INFINITY;
+        let initial = BTreeMap::from([("/a".to_string(), bad)]);
+        let mut r = Recorder::new("d".into(), "meshcat".into(), initial);
+        r.transform("/a", Some(translation([1.0, 0.0, 0.0])));
+        let rec = r.finish(&[]).unwrap();
+        assert!(rec.samples.values.iter().all(|v| v.is_finite()));
+        assert_eq!(rec.samples.values[12], 1.0);
     }
 
     #[test]

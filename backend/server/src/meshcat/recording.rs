@@ -42,7 +42,8 @@ pub struct RecordingView {
     elapsed_ms: i64,
     /// Transforms kept so far.
     transforms: usize,
-    /// Transforms past the limits (256 paths, 200,000 transforms), not kept.
+    /// Transforms not kept: past the limits (256 paths, 200,000 transforms,
+    /// 8 million stored values) or with a matrix unreadable or not finite.
     dropped: usize,
 }
 
@@ -95,14 +96,13 @@ async fn start_recording(
         .with_field("demonstration_id"));
     }
     let scene = app.meshcat.scene(&id);
-    if let Err(busy) = scene.start_recording(&demo.id, &stream) {
-        return Err(ApiError::conflict(format!(
+    let state = scene.start_recording(&demo.id, &stream).map_err(|busy| {
+        ApiError::conflict(format!(
             "the scene is already recording into demonstration {} (stream {}); stop that first",
             busy.demonstration_id, busy.stream
-        )));
-    }
+        ))
+    })?;
     app.meshcat.viewed(&id);
-    let state = scene.recording().expect("just started");
     Ok((StatusCode::CREATED, Json(state.into())))
 }
 
@@ -137,9 +137,9 @@ async fn stop_recording(
         .ok_or_else(|| ApiError::not_found("the scene is not recording"))?;
     // A demonstration deleted meanwhile can hold nothing: say so, and end the recording.
     if let Err(e) = app.store.demonstration(&running.demonstration_id).await {
-        scene.stop_recording();
         let e = ApiError::from(e);
         if e.status() == StatusCode::NOT_FOUND {
+            scene.stop_recording(running.started_at);
             return Err(ApiError::not_found(format!(
                 "demonstration {} is gone, so the recording was dropped",
                 running.demonstration_id
@@ -147,8 +147,9 @@ async fn stop_recording(
         }
         return Err(e);
     }
+    // Another request may have stopped it (and started another) meanwhile.
     let (recorder, commands) = scene
-        .stop_recording()
+        .stop_recording(running.started_at)
         .ok_or_else(|| ApiError::not_found("the scene is not recording"))?;
     let (demo, stream) = (recorder.demonstration_id.clone(), recorder.stream.clone());
     let recorded = crate::http::blocking::off_runtime(move || Ok(recorder.finish(&commands)))

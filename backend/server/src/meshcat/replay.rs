@@ -77,8 +77,9 @@ pub fn animation(t_ms: &[i64], poses: &[PathPoses]) -> Command {
             // of equal poses, so the viewer's linear interpolation holds it
             // still between them.
             let m = &p.matrices;
-            let kept: Vec<usize> = (0..m.len().min(t_ms.len()))
-                .filter(|&k| k == 0 || k + 1 == m.len() || m[k] != m[k - 1] || m[k] != m[k + 1])
+            let n = m.len().min(t_ms.len());
+            let kept: Vec<usize> = (0..n)
+                .filter(|&k| k == 0 || k + 1 == n || m[k] != m[k - 1] || m[k] != m[k + 1])
                 .collect();
             let keys = |value: &dyn Fn(&Matrix) -> Vec<f64>| -> Vec<Value> {
                 kept.iter()

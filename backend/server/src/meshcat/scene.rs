@@ -181,7 +181,7 @@ impl Scene {
         &self,
         demonstration_id: &str,
         stream: &str,
-    ) -> Result<(), RecordingState> {
+    ) -> Result<RecordingState, RecordingState> {
         let tree = self.tree.lock().expect("not poisoned");
         let mut recording = self.recording.lock().expect("not poisoned");
         if let Some(r) = recording.as_ref() {
@@ -196,7 +196,10 @@ impl Scene {
             stream.to_string(),
             initial,
         ));
-        Ok(())
+        Ok(recording
+            .as_ref()
+            .map(RecordingState::of)
+            .expect("just set"))
     }
 
     /// The recording under way, if any.
@@ -208,10 +211,20 @@ impl Scene {
             .map(RecordingState::of)
     }
 
-    /// Ends the recording under way: it, and the scene's commands now
-    /// (without animations, which the replay makes anew).
-    pub fn stop_recording(&self) -> Option<(Recorder, Vec<Bytes>)> {
-        let recorder = self.recording.lock().expect("not poisoned").take()?;
+    /// Ends the recording under way, if it is the one that started at
+    /// `started_at`: it, and the scene's commands now (without animations,
+    /// which the replay makes anew).
+    pub fn stop_recording(
+        &self,
+        started_at: chrono::DateTime<chrono::Utc>,
+    ) -> Option<(Recorder, Vec<Bytes>)> {
+        let recorder = {
+            let mut recording = self.recording.lock().expect("not poisoned");
+            if recording.as_ref()?.started_at != started_at {
+                return None;
+            }
+            recording.take()?
+        };
         Some((recorder, self.commands(false)))
     }
 
@@ -314,7 +327,13 @@ mod tests {
             .apply("set_animation", "", Bytes::from_static(b"anim"))
             .unwrap();
         assert_eq!(scene.recording().unwrap().transforms, 1);
-        let (recorder, commands) = scene.stop_recording().unwrap();
+        let started = scene.recording().unwrap().started_at;
+        assert!(
+            scene
+                .stop_recording(started - chrono::Duration::seconds(1))
+                .is_none()
+        );
+        let (recorder, commands) = scene.stop_recording(started).unwrap();
         assert!(scene.recording().is_none());
         assert!(!commands.iter().any(|c| c.as_ref() == b"anim"));
         let recorded = recorder.finish(&commands).unwrap();

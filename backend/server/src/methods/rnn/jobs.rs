@@ -313,6 +313,7 @@ async fn train_and_store(ctx: &JobContext, path: &std::path::Path) -> Result<Job
             .await
             .map_err(failed)?
             .map_err(|e| failed(format!("cannot write the checkpoint: {e}")))?;
+        crate::failpoint::hit("rnn.checkpoint").await;
         ctx.progress(
             0.9 * done as f64 / plan.updates as f64,
             &format!("update {done} of {}, loss {last:.4}", plan.updates),
