@@ -1,4 +1,4 @@
-// Starts a real taskstudio server for one test file, on a free port with a fresh data directory.
+// Starts a real taskstudio server for one test file, on a free port with its own data directory (a copy of a first start).
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import net from 'node:net';
@@ -26,19 +26,52 @@ export function freePort() {
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 /**
- * Spawns `taskstudio serve` and waits until GET /healthz answers 200 (up to 60 s).
+ * Spawns `taskstudio serve` on a data directory holding what a first start
+ * leaves (the samples) and waits until GET /healthz answers 200 (up to 60 s).
  * Returns { baseUrl, dataDir, logs(), stop() }; stop() sends SIGTERM and waits for the exit.
  * `args` are more of `serve`'s options.
  */
-export async function startServer({ timeoutMs = 60_000, args: more = [] } = {}) {
+export async function startServer({ timeoutMs = 60_000, args = [] } = {}) {
   if (!fs.existsSync(serverBin)) {
     throw new Error(`no server binary at ${serverBin} (build it with cargo, or set TASKSTUDIO_BIN)`);
   }
   if (!fs.existsSync(path.join(webDir, 'index.html'))) {
     throw new Error(`no built UI at ${webDir} (run npm run build in web/, or set TASKSTUDIO_WEB_DIR)`);
   }
-  const port = await freePort();
+  const template = await firstStartTemplate(timeoutMs);
   const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-e2e-'));
+  fs.cpSync(template, dataDir, { recursive: true });
+  return spawnServer(dataDir, args, timeoutMs);
+}
+
+const templatePrefix = 'taskstudio-e2e-first-start-';
+
+/**
+ * A data directory as the server's first start leaves it, made once per server
+ * binary (its size and time) and copied for every test file: writing the
+ * samples renders and probes some fifty clips with ffmpeg and espeak-ng, about
+ * 25 s a start in a debug build. The first file of a run makes it through the
+ * real first start; templates of older binaries are removed then.
+ */
+async function firstStartTemplate(timeoutMs) {
+  const { size, mtimeMs } = fs.statSync(serverBin);
+  const name = `${templatePrefix}${size}-${Math.floor(mtimeMs)}`;
+  const dir = path.join(os.tmpdir(), name);
+  if (fs.existsSync(path.join(dir, 'taskstudio.db'))) return dir;
+  for (const old of fs.readdirSync(os.tmpdir())) {
+    if (old.startsWith(templatePrefix)) fs.rmSync(path.join(os.tmpdir(), old), { recursive: true, force: true });
+  }
+  const fresh = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-e2e-'));
+  const server = await spawnServer(fresh, [], timeoutMs);
+  await server.stop({ keepData: true });
+  // The server's own leftovers: a copy starts with an empty scratch folder.
+  fs.rmSync(path.join(fresh, 'scratch'), { recursive: true, force: true });
+  fs.renameSync(fresh, dir);
+  return dir;
+}
+
+async function spawnServer(dataDir, more, timeoutMs) {
+  const port = await freePort();
   const args = ['serve', '--addr', `127.0.0.1:${port}`, '--data-dir', dataDir, '--web-dir', webDir, ...more];
   const child = spawn(serverBin, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
   let output = '';

@@ -2,25 +2,11 @@
 // joints stream poses the flag robot; and what a meshcat-python client draws
 // while the robot page records becomes a demonstration that replays it.
 import assert from 'node:assert/strict';
-import { execFile } from 'node:child_process';
-import fs from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
 import { test } from 'node:test';
-import { promisify } from 'node:util';
-import { apiJson, freePort } from '../lib/server.mjs';
-import { useStudio } from '../lib/studio.mjs';
+import { apiJson } from '../lib/server.mjs';
+import { runMeshcatClient, useMeshcatStudio } from '../lib/meshcat.mjs';
 
-let zmqUrl = '';
-const studio = useStudio({
-  serverArgs: async () => {
-    zmqUrl = `tcp://127.0.0.1:${String(await freePort())}`;
-    return ['--meshcat-zmq', zmqUrl];
-  },
-});
-
-// The Python with meshcat 0.3.2 (`make robot-venv`).
-const python = process.env.TASKSTUDIO_ROBOT_PYTHON ?? path.resolve(import.meta.dirname, '../../target/robot-venv/bin/python');
+const studio = useMeshcatStudio();
 
 /** The replay's frame, once meshcat's viewer there has loaded the replay's animation. */
 async function replayFrame(page) {
@@ -89,7 +75,6 @@ test("a demonstration's joints stream poses the robot in meshcat's view at the p
 
 test("a meshcat-python client's motion, recorded from the robot page, replays on its demonstration's page", { timeout: 120_000 }, () =>
   studio.run(async ({ server, browser }) => {
-    assert.ok(fs.existsSync(python), `no Python with meshcat at ${python} (make robot-venv)`);
     const project = await apiJson(server, 'POST', '/api/v1/projects', { name: 'meshcat recording' });
     const page = await browser.ctx.newPage();
     try {
@@ -97,9 +82,7 @@ test("a meshcat-python client's motion, recorded from the robot page, replays on
       await page.getByTestId('recording-start').click();
       await page.getByTestId('recording-status').getByText(/Recording into meshcat recording/).waitFor();
       // The client draws a box, then lifts it from z 0 to z 1 in ten steps of 50 ms.
-      const script = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'meshcat-')), 'lift.py');
-      fs.writeFileSync(
-        script,
+      const stdout = await runMeshcatClient(
         [
           'import sys, time',
           'import meshcat, meshcat.geometry as g, meshcat.transformations as tf',
@@ -109,10 +92,9 @@ test("a meshcat-python client's motion, recorded from the robot page, replays on
           '    vis["box"].set_transform(tf.translation_matrix([0.3, 0.0, k / 10]))',
           '    time.sleep(0.05)',
           'print("sent")',
-          '',
-        ].join('\n'),
+        ],
+        studio.zmqUrl,
       );
-      const { stdout } = await promisify(execFile)(python, [script, zmqUrl], { timeout: 60_000 });
       assert.match(stdout, /sent/);
       await page.getByTestId('recording-status').getByText(/11 transforms/).waitFor({ timeout: 10_000 });
       await page.getByTestId('recording-stop').click();

@@ -4,25 +4,11 @@
 // word is refused with its name; and a meshcat-python client
 // (`meshcat.Visualizer(zmq_url=…)`) draws into the page's scene.
 import assert from 'node:assert/strict';
-import { execFile } from 'node:child_process';
-import fs from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
 import { test } from 'node:test';
-import { promisify } from 'node:util';
-import { apiJson, freePort } from '../lib/server.mjs';
-import { useStudio } from '../lib/studio.mjs';
+import { apiJson } from '../lib/server.mjs';
+import { runMeshcatClient, useMeshcatStudio } from '../lib/meshcat.mjs';
 
-let zmqUrl = '';
-const studio = useStudio({
-  serverArgs: async () => {
-    zmqUrl = `tcp://127.0.0.1:${String(await freePort())}`;
-    return ['--meshcat-zmq', zmqUrl];
-  },
-});
-
-// The Python with meshcat 0.3.2 (`make robot-venv`).
-const python = process.env.TASKSTUDIO_ROBOT_PYTHON ?? path.resolve(import.meta.dirname, '../../target/robot-venv/bin/python');
+const studio = useMeshcatStudio();
 
 /** The scene's frame, once meshcat's viewer there has its WebSocket open. */
 async function sceneFrame(page) {
@@ -102,16 +88,13 @@ for (const size of [
 
 test('a meshcat-python client sets an object and a transform, and the robot page shows them', { timeout: 120_000 }, () =>
   studio.run(async ({ server, browser }) => {
-    assert.ok(fs.existsSync(python), `no Python with meshcat at ${python} (make robot-venv)`);
     const project = await apiJson(server, 'POST', '/api/v1/projects', { name: 'meshcat client' });
     const page = await browser.ctx.newPage();
     try {
       await page.goto(`${server.baseUrl}/projects/${encodeURIComponent(project.id)}/robot`);
       const frame = await sceneFrame(page);
-      await page.getByTestId('meshcat-endpoint').getByText(zmqUrl).waitFor();
-      const script = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'meshcat-')), 'client.py');
-      fs.writeFileSync(
-        script,
+      await page.getByTestId('meshcat-endpoint').getByText(studio.zmqUrl).waitFor();
+      const stdout = await runMeshcatClient(
         [
           'import sys',
           'import meshcat, meshcat.geometry as g, meshcat.transformations as tf',
@@ -119,10 +102,9 @@ test('a meshcat-python client sets an object and a transform, and the robot page
           'vis["box"].set_object(g.Box([0.2, 0.3, 0.4]), g.MeshLambertMaterial(color=0xff8800))',
           'vis["box"].set_transform(tf.translation_matrix([0.5, -0.25, 1.5]))',
           'print("sent")',
-          '',
-        ].join('\n'),
+        ],
+        studio.zmqUrl,
       );
-      const { stdout } = await promisify(execFile)(python, [script, zmqUrl], { timeout: 60_000 });
       assert.match(stdout, /sent/);
       assert.match(stdout, new RegExp(`/projects/${project.id}/robot`), 'the client is told where the scene is shown');
       // meshcat's viewer keeps each node's object as a group holding the mesh.

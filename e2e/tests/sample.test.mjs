@@ -1,4 +1,4 @@
-// A fresh data directory: the server loads its sample project on first start and the UI lists it.
+// The samples of a first start: the server loads its sample projects into an empty data directory (the run's first file does it for all; see lib/server.mjs) and the UI lists them.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { apiJson } from '../lib/server.mjs';

@@ -8,10 +8,9 @@ import path from 'node:path';
 import { test } from 'node:test';
 import { apiJson, freePort } from '../lib/server.mjs';
 import { useStudio } from '../lib/studio.mjs';
+import { robotPython as python } from '../lib/meshcat.mjs';
 
 const studio = useStudio();
-// The Python with viser and the companion (`make robot-venv`).
-const python = process.env.TASKSTUDIO_ROBOT_PYTHON ?? path.resolve(import.meta.dirname, '../../target/robot-venv/bin/python');
 
 /** Starts the companion on `demoId`; resolves once it says where it shows it. */
 async function startViser(server, demoId) {

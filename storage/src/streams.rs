@@ -156,18 +156,13 @@ impl Store {
         name: &str,
     ) -> Result<(StreamSummary, Samples)> {
         let mut conn = self.read.acquire().await?;
-        live_demonstration(&mut conn, demonstration_id).await?;
-        let row: Option<StreamRow> = sqlx::query_as(
-            "SELECT demonstration_id, name, kind, dim, n_samples, schema, start_ms, end_ms, t_ms, samples
-             FROM stream WHERE demonstration_id = ? AND name = ?",
+        let row: StreamRow = live_stream_row(
+            &mut conn,
+            demonstration_id,
+            name,
+            "demonstration_id, name, kind, dim, n_samples, schema, start_ms, end_ms, t_ms, samples",
         )
-        .bind(demonstration_id)
-        .bind(name)
-        .fetch_optional(&mut *conn)
         .await?;
-        let row = row.ok_or_else(|| {
-            StorageError::not_found("stream", &format!("{demonstration_id}/{name}"))
-        })?;
         let samples = unpack(row.summary.dim as usize, &row.t_ms, &row.samples);
         Ok((row.summary.into(), samples))
     }
@@ -182,18 +177,31 @@ impl Store {
         name: &str,
     ) -> Result<Option<Vec<u8>>> {
         let mut conn = self.read.acquire().await?;
-        live_demonstration(&mut conn, demonstration_id).await?;
-        let row: Option<(Option<Vec<u8>>,)> =
-            sqlx::query_as("SELECT scene FROM stream WHERE demonstration_id = ? AND name = ?")
-                .bind(demonstration_id)
-                .bind(name)
-                .fetch_optional(&mut *conn)
-                .await?;
-        let row = row.ok_or_else(|| {
-            StorageError::not_found("stream", &format!("{demonstration_id}/{name}"))
-        })?;
+        let row: (Option<Vec<u8>>,) =
+            live_stream_row(&mut conn, demonstration_id, name, "scene").await?;
         Ok(row.0)
     }
+}
+
+/// The `columns` of one stream of a live demonstration: not found when the
+/// demonstration (or its project) is deleted or has no stream of that name.
+async fn live_stream_row<T>(
+    conn: &mut SqliteConnection,
+    demonstration_id: &str,
+    name: &str,
+    columns: &'static str,
+) -> Result<T>
+where
+    T: for<'r> sqlx::FromRow<'r, sqlx::sqlite::SqliteRow> + Send + Unpin,
+{
+    live_demonstration(conn, demonstration_id).await?;
+    let sql = format!("SELECT {columns} FROM stream WHERE demonstration_id = ? AND name = ?");
+    let row: Option<T> = sqlx::query_as(&sql)
+        .bind(demonstration_id)
+        .bind(name)
+        .fetch_optional(&mut *conn)
+        .await?;
+    row.ok_or_else(|| StorageError::not_found("stream", &format!("{demonstration_id}/{name}")))
 }
 
 impl WriteTx {

@@ -3,10 +3,10 @@
 // viewer holds the motion as a paused animation and this view seeks it
 // whenever the time moves. Without a video, its own Play and slider move the
 // page's time (Space plays or pauses).
-import { useCallback, useEffect, useRef, useState } from 'react';
+import { useEffect, useRef, useState } from 'react';
 import { api, type Demonstration } from '../../api/client';
 import { useLoaded } from '../../shared/hooks/useLoaded';
-import { isTypingTarget } from '../../shared/keyboard';
+import { usePlayback } from '../../shared/hooks/usePlayback';
 import { ErrorMessage } from '../../shared/ErrorMessage';
 import { replayStream, valuesAt } from './replay';
 
@@ -27,8 +27,7 @@ export function SceneReplay({ demo, currentMs, onSeek, controls }: Props) {
   const stream = replayStream(demo);
   const endMs = stream?.end_ms ?? 0;
   const [ready, setReady] = useState(false);
-  const [playing, setPlaying] = useState(false);
-  const position = useRef(currentMs);
+  const { playing, togglePlay, seek } = usePlayback({ currentMs, endMs, onSeek, spaceKey: controls });
   const isJoints = stream?.name === 'joints' && stream.kind !== 'meshcat_poses';
   const { data: joints, error } = useLoaded(isJoints ? () => api.getStream(demo.id, 'joints') : null, [demo.id, isJoints, stream?.n_samples]);
 
@@ -47,45 +46,6 @@ export function SceneReplay({ demo, currentMs, onSeek, controls }: Props) {
     if (!ready) return;
     frame.current?.contentWindow?.postMessage({ source: 'taskstudio', seekMs: currentMs }, window.location.origin);
   }, [ready, currentMs]);
-
-  const togglePlay = useCallback(() => {
-    if (!playing) position.current = currentMs >= endMs ? 0 : currentMs;
-    setPlaying(!playing);
-  }, [playing, currentMs, endMs]);
-
-  useEffect(() => {
-    if (!playing) return;
-    let handle = 0;
-    let last: number | null = null;
-    const tick = (now: number) => {
-      position.current += last === null ? 0 : now - last;
-      last = now;
-      if (position.current >= endMs) {
-        onSeek(endMs);
-        setPlaying(false);
-        return;
-      }
-      onSeek(position.current);
-      handle = requestAnimationFrame(tick);
-    };
-    handle = requestAnimationFrame(tick);
-    return () => {
-      cancelAnimationFrame(handle);
-    };
-  }, [playing, endMs, onSeek]);
-
-  useEffect(() => {
-    if (!controls) return;
-    const onKey = (e: KeyboardEvent) => {
-      if (e.key !== ' ' || e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || isTypingTarget(e.target)) return;
-      e.preventDefault();
-      togglePlay();
-    };
-    window.addEventListener('keydown', onKey);
-    return () => {
-      window.removeEventListener('keydown', onKey);
-    };
-  }, [controls, togglePlay]);
 
   if (!stream) return null;
   const row = joints ? valuesAt(joints, currentMs) : [];
@@ -107,9 +67,7 @@ export function SceneReplay({ demo, currentMs, onSeek, controls }: Props) {
             aria-label="Replay time"
             data-testid="replay-time"
             onChange={(e) => {
-              const ms = Number(e.target.value);
-              position.current = ms;
-              onSeek(ms);
+              seek(Number(e.target.value));
             }}
           />
           <span className="muted">

@@ -2,12 +2,12 @@
 // inferred and ground-truth label tiers the teacher can correct, and the 3D
 // hand following the pose — all on one time axis, with a play button that
 // moves the page's current time (Space toggles it).
-import { useCallback, useEffect, useMemo, useRef, useState } from 'react';
+import { useCallback, useMemo, useRef, useState } from 'react';
 import { api, ApiError, type Label } from '../../api/client';
 import { ErrorMessage } from '../../shared/ErrorMessage';
-import { isTypingTarget } from '../../shared/keyboard';
 import { axisEnd, eventIndex, GLOVE_TIERS, seconds, tickStep, tierLabels, xOf, type Axis } from './glove';
 import { useElementWidth } from '../../shared/hooks/useElementWidth';
+import { usePlayback } from '../../shared/hooks/usePlayback';
 import { HandScene } from './HandScene';
 import { HeatMap } from './HeatMap';
 import { LabelTier } from './LabelTier';
@@ -53,10 +53,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
   const [reloads, setReloads] = useState(0);
   const [selectedId, setSelectedId] = useState<string | null>(null);
   const [status, setStatus] = useState('');
-  const [playing, setPlaying] = useState(false);
   const ruler = useRef<HTMLDivElement>(null);
-  // Where playback is: the page's time when it starts, then advanced frame by frame.
-  const position = useRef(currentMs);
 
   useLoaded(() => taogApi.getGlove(demonstrationId), [demonstrationId], {
     onLoaded: setData,
@@ -84,54 +81,7 @@ export function GloveView({ demonstrationId, currentMs, onSeek, labelsVersion = 
   const endMs = data ? axisEnd(data.t_ms) : 1000;
   const axis = useMemo<Axis>(() => ({ endMs, widthPx: width }), [endMs, width]);
 
-  const seek = useCallback(
-    (ms: number) => {
-      position.current = ms;
-      onSeek(ms);
-    },
-    [onSeek],
-  );
-
-  const togglePlay = useCallback(() => {
-    if (!playing) position.current = currentMs >= endMs ? 0 : currentMs;
-    setPlaying(!playing);
-  }, [playing, currentMs, endMs]);
-
-  useEffect(() => {
-    if (!playing) return;
-    let frame = 0;
-    let last: number | null = null;
-    const tick = (now: number) => {
-      const dt = last === null ? 0 : now - last;
-      last = now;
-      const next = position.current + dt;
-      if (next >= endMs) {
-        seek(endMs);
-        setPlaying(false);
-        return;
-      }
-      seek(next);
-      frame = requestAnimationFrame(tick);
-    };
-    frame = requestAnimationFrame(tick);
-    return () => {
-      cancelAnimationFrame(frame);
-    };
-  }, [playing, endMs, seek]);
-
-  // Space plays and pauses, unless a control (or another view) takes the key.
-  useEffect(() => {
-    if (!data || !spaceKey) return;
-    const onKey = (e: KeyboardEvent) => {
-      if (e.key !== ' ' || e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || isTypingTarget(e.target)) return;
-      e.preventDefault();
-      togglePlay();
-    };
-    window.addEventListener('keydown', onKey);
-    return () => {
-      window.removeEventListener('keydown', onKey);
-    };
-  }, [data, togglePlay, spaceKey]);
+  const { playing, togglePlay, seek } = usePlayback({ currentMs, endMs, onSeek, spaceKey: spaceKey && !!data });
 
   const tiers = GLOVE_TIERS.map((tier) => ({ tier, labels: tierLabels(labels, tier) })).filter((t) => t.labels.length > 0);
   const others = useMemo(
