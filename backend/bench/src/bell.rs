@@ -11,14 +11,22 @@
 //! robot and are not public, so ours are cosine bumps (`datasets`), and the
 //! numbers are not comparable (design note §5). `--quick` trains 100 units
 //! for 3,000 updates of 32 fresh sequences of 6 episodes, joint noise 0.02.
+//! With `--json`, Fig. 14's PCA plots of the largest model's memory cells
+//! are written beside the report.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 use std::path::Path;
-use taskstudio_datasets::logic_words::bell::{self, SequenceConfig, Situation};
-use taskstudio_datasets::logic_words::bell_score::{evaluate, summarise};
-use taskstudio_learn::rnn::{Adam, Batch, Cell, Lstm, Sequence, train_step};
+use taskstudio_datasets::logic_words::Colour;
+use taskstudio_datasets::logic_words::bell::{
+    self, Adverb, Bells, Objective, SequenceConfig, Situation, Verb,
+};
+use taskstudio_datasets::logic_words::bell_score::{
+    BellOutcome, action_name, cells_after_instructions, evaluate, summarise,
+};
+use taskstudio_datasets::logic_words::instruct::bell_training_batch;
+use taskstudio_learn::rnn::{Adam, Cell, Lstm, train_step};
 
 #[derive(Debug, Clone)]
 pub struct BellOptions {
@@ -54,17 +62,6 @@ impl BellOptions {
     }
 }
 
-/// `n` fresh bell sequences as one batch.
-fn batch(rng: &mut ChaCha8Rng, config: &SequenceConfig, allowed: &[Situation], n: usize) -> Batch {
-    let sequences: Vec<Sequence> = (0..n)
-        .map(|_| {
-            let (inputs, targets) = bell::sequence(rng, config, allowed).inputs_and_targets();
-            Sequence { inputs, targets }
-        })
-        .collect();
-    Batch::new(&sequences, bell::STEP_SIZE, 2 * bell::ARM_JOINTS)
-}
-
 /// Trains one model; `progress(update, loss)` every 100 updates.
 pub fn train(
     options: &BellOptions,
@@ -83,7 +80,7 @@ pub fn train(
         ..SequenceConfig::default()
     };
     for update in 1..=options.updates {
-        let b = batch(&mut rng, &config, allowed, options.batch);
+        let b = bell_training_batch(&mut rng, &config, allowed, options.batch);
         let loss = train_step(&mut model, &mut adam, &b);
         if update % 100 == 0 || update == options.updates {
             progress(update, loss);
@@ -108,6 +105,7 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
     let mut last_summary = json!(null);
     let mut train_seconds = 0.0;
     let largest = options.hidden_sizes.iter().copied().max().unwrap_or(0);
+    let mut largest_model = None;
     for &h in &options.hidden_sizes {
         let t0 = std::time::Instant::now();
         let mut last = f64::NAN;
@@ -140,6 +138,7 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
         );
         if h == largest {
             last_summary = summary.clone();
+            largest_model = Some(model);
         }
         by_size.insert(h.to_string(), summary);
     }
@@ -184,6 +183,84 @@ pub fn run(options: &BellOptions, json_out: Option<&Path>) -> anyhow::Result<ser
     });
     if let Some(path) = json_out {
         std::fs::write(path, serde_json::to_string_pretty(&report)?)?;
+        if let Some(model) = &largest_model {
+            for plot in pca_plots(model, options.seed, path)? {
+                println!("wrote {}", plot.display());
+            }
+        }
     }
     Ok(report)
+}
+
+/// The bells red, green, blue from left to right (Fig. 14's right panel).
+const RGB: Bells = Bells([Colour::Red, Colour::Green, Colour::Blue]);
+
+/// Fig. 14 as two SVG scatters beside `json_path`, the bells RGB: the
+/// memory cells after "hit (one colour, or two joined by or) slowly",
+/// coloured by the objective; and after "hit red or blue slowly" in many
+/// contexts, coloured by the action the robot then took (the paper's arch,
+/// HIT-L / HIT-R, unstable at the top).
+fn pca_plots(model: &Lstm, seed: u64, json_path: &Path) -> anyhow::Result<Vec<std::path::PathBuf>> {
+    let rgb: Vec<Situation> = bell::situations()
+        .into_iter()
+        .filter(|s| s.bells == RGB)
+        .collect();
+    let hit_slowly = |s: &Situation| {
+        s.instruction.verb == Verb::Hit
+            && s.instruction.adverb == Adverb::Slowly
+            && matches!(
+                s.instruction.objective,
+                Objective::One(_) | Objective::Or(..)
+            )
+    };
+    let objective: Vec<Situation> = rgb.iter().copied().filter(hit_slowly).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_add(2));
+    let left = cells_after_instructions(model, &objective, 40, &mut rng, &|_| true);
+    let or_red_blue = |s: &Situation| {
+        hit_slowly(s) && s.instruction.objective == Objective::Or(Colour::Red, Colour::Blue)
+    };
+    // One episode in 72 is the instruction: some 1,000 runs give ~100 contexts.
+    let right = cells_after_instructions(model, &rgb, 1_000, &mut rng, &or_red_blue);
+    let mut written = Vec::new();
+    for (suffix, title, states, by_action) in [
+        (
+            "pca-objective",
+            "Memory cells after \"hit (objective) slowly\", bells RGB, by objective",
+            &left,
+            false,
+        ),
+        (
+            "pca-or",
+            "Memory cells after \"hit red or blue slowly\" in many contexts, by the action taken",
+            &right,
+            true,
+        ),
+    ] {
+        let rows: Vec<Vec<f32>> = states.iter().map(|s| s.cells.clone()).collect();
+        if rows.len() < 2 {
+            continue;
+        }
+        let pcs = taskstudio_learn::rnn::pca::components(&rows);
+        let points: Vec<([f64; 2], String)> = states
+            .iter()
+            .map(|s| {
+                let group = if by_action {
+                    match s.outcome {
+                        BellOutcome::Success { answer } => {
+                            action_name(&s.situation.answers()[answer])
+                        }
+                        BellOutcome::Failure { .. } => "unstable (missed)".to_string(),
+                    }
+                } else {
+                    let w = s.situation.instruction.words();
+                    w[1..w.len() - 1].join(" ")
+                };
+                (pcs.project(&s.cells), group)
+            })
+            .collect();
+        let path = json_path.with_extension(format!("{suffix}.svg"));
+        std::fs::write(&path, crate::pca::scatter_svg(title, &points))?;
+        written.push(path);
+    }
+    Ok(written)
 }

@@ -17,8 +17,12 @@ async fn project(s: &TestServer, name: &str) -> String {
 
 /// A model trained for a few updates: enough to run, not to be right.
 async fn train(s: &TestServer, project: &str) -> Value {
-    let config = json!({"situations": "one", "hidden_size": 8, "updates": 120, "batch": 4,
-        "episodes": 2, "trials": 1});
+    train_task(s, project, "flag").await
+}
+
+async fn train_task(s: &TestServer, project: &str, task: &str) -> Value {
+    let config = json!({"task": task, "situations": "one", "hidden_size": 8, "updates": 120,
+        "batch": 4, "episodes": 2, "trials": 1});
     let r = s
         .post(
             "/api/v1/jobs",
@@ -166,6 +170,117 @@ async fn the_robot_refuses_unknown_words_other_kinds_and_bad_flags() {
         r.header("content-type").as_deref(),
         Some("application/problem+json")
     );
+}
+
+#[tokio::test]
+async fn a_bell_model_runs_before_its_bells_and_each_task_keeps_its_own_model() {
+    let s = TestServer::start().await;
+    let p = project(&s, "bells").await;
+    let flag_job = train(&s, &p).await;
+    let job = train_task(&s, &p, "bell").await;
+    let bell_id = job["model_id"].as_str().unwrap().to_string();
+    let model = s.get(&format!("/api/v1/models/{bell_id}")).await.json();
+    assert_eq!(model["body"]["task"], "bell");
+    assert_eq!(model["body"]["vocabulary"][0], "hit");
+    let points = model["body"]["pca"]["points"].as_array().unwrap();
+    assert!(
+        points[0]["action"].is_string()
+            && points[0]["arrangement"]
+                .as_str()
+                .unwrap()
+                .split('-')
+                .count()
+                == 3
+    );
+    let robot = s.get(&format!("/api/v1/projects/{p}/robot")).await.json();
+    assert_eq!(robot["task"], "bell", "the newest model's task");
+    assert_eq!(robot["arrangements"].as_array().unwrap().len(), 6);
+    let tasks = robot["tasks"].as_array().unwrap();
+    assert_eq!(tasks[0]["model"]["id"], flag_job["model_id"]);
+    assert_eq!(tasks[1]["model"]["id"], bell_id.as_str());
+    assert!(
+        tasks[1]["vocabulary"]
+            .as_array()
+            .unwrap()
+            .contains(&json!("slowly"))
+    );
+
+    let run = |body: Value| {
+        let s = &s;
+        let p = p.clone();
+        async move {
+            s.post(&format!("/api/v1/projects/{p}/robot/run"), body)
+                .await
+        }
+    };
+    let r = run(json!({"instruction": "hit not green quickly", "bells": "red-green-blue"})).await;
+    assert_eq!(r.status, 200, "{}", r.text());
+    let out = r.json();
+    assert_eq!(
+        (out["task"].as_str(), out["model_id"].as_str()),
+        (Some("bell"), Some(bell_id.as_str()))
+    );
+    assert_eq!(out["bells"], "red-green-blue");
+    assert!(out.get("flags").is_none());
+    assert_eq!(out["action_steps"], 16);
+    // Three steps of waiting, four words, thirty after; ten joints a step, from home.
+    assert_eq!(out["last_word_step"], 6);
+    let joints = out["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 3 + 4 + 30);
+    assert_eq!(joints[0], json!(vec![0.0; 10]));
+    assert!(joints.iter().all(|j| j.as_array().unwrap().len() == 10));
+    // The flag model still runs as the flag task's.
+    let r = run(json!({"instruction": "red up true"})).await;
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert_eq!(r.json()["model_id"], flag_job["model_id"]);
+    assert_eq!(r.json()["joints"][0], json!([-0.8, -0.8]));
+
+    // Each task hears its own words, and takes its own robot's settings.
+    let r = run(json!({"instruction": "red up true", "task": "bell"})).await;
+    assert_eq!(r.status, 400, "{}", r.text());
+    let detail = r.json()["detail"].as_str().unwrap().to_string();
+    assert!(
+        detail.contains("\"up\"") && detail.contains("bell task's words are: hit, point"),
+        "{detail}"
+    );
+    for (body, field) in [
+        (
+            json!({"instruction": "hit red slowly", "bells": "red-green-blue", "flags": "red-blue"}),
+            "flags",
+        ),
+        (
+            json!({"instruction": "hit red slowly", "task": "bell", "start": {"left": 0.0, "right": 0.0}}),
+            "start",
+        ),
+        (
+            json!({"instruction": "hit red slowly", "bells": "red-red-blue"}),
+            "bells",
+        ),
+        (
+            json!({"instruction": "red up true", "bells": "red-green-blue", "task": "flag"}),
+            "bells",
+        ),
+        (
+            json!({"instruction": "hit red slowly", "model_id": flag_job["model_id"], "task": "bell"}),
+            "task",
+        ),
+    ] {
+        let r = run(body.clone()).await;
+        assert_eq!(r.status, 400, "{body}: {}", r.text());
+        assert_eq!(r.json()["field"], field, "{body}");
+    }
+    // Drawing the bell robot: 204; it takes no flags.
+    let pose = |body: Value| {
+        let s = &s;
+        let p = p.clone();
+        async move {
+            s.post(&format!("/api/v1/projects/{p}/robot/pose"), body)
+                .await
+        }
+    };
+    assert_eq!(pose(json!({"bells": "blue-red-green"})).await.status, 204);
+    let r = pose(json!({"bells": "blue-red-green", "flags": "red-blue"})).await;
+    assert_eq!((r.status, r.json()["field"].as_str()), (400, Some("flags")));
 }
 
 /// An AoG model of the sample (learned by its job); its id.

@@ -119,11 +119,23 @@ pub fn evaluate(
     all: &[Situation],
     rng: &mut impl rand::Rng,
 ) -> BTreeMap<Situation, Vec<BellOutcome>> {
+    evaluate_until(model, trials, all, rng, &|| false)
+}
+
+/// [`evaluate`], giving up with what it has once `stop()` says so (a
+/// cancelled job); `stop` is asked before each sequence.
+pub fn evaluate_until(
+    model: &Lstm,
+    trials: usize,
+    all: &[Situation],
+    rng: &mut impl rand::Rng,
+    stop: &dyn Fn() -> bool,
+) -> BTreeMap<Situation, Vec<BellOutcome>> {
     let config = SequenceConfig::default();
     let joints: Vec<usize> = (0..2 * ARM_JOINTS).collect();
     let mut tally: BTreeMap<Situation, Vec<BellOutcome>> = BTreeMap::new();
     for _ in 0..20_000 {
-        if tally.len() == all.len() && tally.values().all(|o| o.len() >= trials) {
+        if stop() || (tally.len() == all.len() && tally.values().all(|o| o.len() >= trials)) {
             break;
         }
         let seq = bell::sequence(rng, &config, all);
@@ -137,6 +149,63 @@ pub fn evaluate(
         }
     }
     tally
+}
+
+/// The memory cells after an episode's last word, the situation heard and
+/// how the run then went.
+#[derive(Debug, Clone)]
+pub struct CellState {
+    pub situation: Situation,
+    pub cells: Vec<f32>,
+    pub outcome: BellOutcome,
+}
+
+/// The states after the instructions of `sequences` fresh noise-free
+/// closed-loop runs over `all`, of the episodes `keep` wants, for the PCA
+/// of Fig. 14.
+pub fn cells_after_instructions(
+    model: &Lstm,
+    all: &[Situation],
+    sequences: usize,
+    rng: &mut impl rand::Rng,
+    keep: &dyn Fn(&Situation) -> bool,
+) -> Vec<CellState> {
+    let config = SequenceConfig::default();
+    let joints: Vec<usize> = (0..2 * ARM_JOINTS).collect();
+    let h = model.hidden_size;
+    let mut out = Vec::new();
+    for _ in 0..sequences {
+        let seq = bell::sequence(rng, &config, all);
+        let (inputs, _) = seq.inputs_and_targets();
+        let (generated, cells) = closed_loop(model, &inputs, &joints);
+        for e in seq.episodes.iter().filter(|e| keep(&e.situation)) {
+            if let Some(c) = cells.get(e.last_word_row * h..(e.last_word_row + 1) * h) {
+                out.push(CellState {
+                    situation: e.situation,
+                    cells: c.to_vec(),
+                    outcome: score(&generated, e),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// An action in words, e.g. `left hand → left bell`.
+pub fn action_name(action: &Action) -> String {
+    action
+        .iter()
+        .map(|(hand, place)| {
+            let hand = if *hand == Hand::Left { "left" } else { "right" };
+            let place = match place {
+                Place::Left => "left",
+                Place::Centre => "centre",
+                Place::Right => "right",
+            };
+            format!("{hand} hand → {place} bell")
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Situations learned (> 7 of 10) per type, trial success per type, and
@@ -222,6 +291,45 @@ mod tests {
             }
         }
         assert_eq!(n, BTreeMap::from([("a", 24), ("b", 48), ("c", 96)]));
+    }
+
+    #[test]
+    fn the_cells_are_read_after_each_episodes_last_word_and_a_stop_ends_scoring() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let model = Lstm::new(
+            taskstudio_learn::rnn::Cell::Peephole,
+            bell::STEP_SIZE,
+            6,
+            2 * ARM_JOINTS,
+            &mut rng,
+        );
+        let all = bell::situations();
+        let states = cells_after_instructions(&model, &all, 2, &mut rng, &|_| true);
+        // Two default sequences of 8 episodes, one state of 6 cells each.
+        assert_eq!(states.len(), 16);
+        assert!(
+            states
+                .iter()
+                .all(|s| s.cells.len() == 6 && all.contains(&s.situation))
+        );
+        // An untrained network misses.
+        assert!(
+            states
+                .iter()
+                .all(|s| matches!(s.outcome, BellOutcome::Failure { .. }))
+        );
+        let hits = |s: &Situation| s.instruction.verb == bell::Verb::Hit;
+        let kept = cells_after_instructions(&model, &all, 2, &mut rng, &hits);
+        assert!(kept.len() < 16 && kept.iter().all(|s| hits(&s.situation)));
+        assert_eq!(
+            action_name(&vec![
+                (Hand::Left, Place::Left),
+                (Hand::Right, Place::Centre)
+            ]),
+            "left hand → left bell, right hand → centre bell"
+        );
+        assert!(evaluate_until(&model, 10, &all, &mut rng, &|| true).is_empty());
+        assert!(!evaluate_until(&model, 1, &all[..4], &mut rng, &|| false).is_empty());
     }
 
     #[test]

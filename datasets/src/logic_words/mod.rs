@@ -8,7 +8,7 @@
 //!   576 situations in four types.
 //! - [`split`]: the generalisation splits of Table 1 (25 % and 50 % held out).
 //! - [`instruct`]: a typed instruction checked and laid out for a run, and
-//!   training batches of fresh flag sequences.
+//!   training batches of fresh sequences of either task.
 //! - [`evaluate`]: a flag model scored as §3.3 scores it; [`bell_score`]: a
 //!   bell model scored as §4.3 does, with Table 2's choices.
 //! - [`bell`]: the bell task (§4): three bells, two five-joint arms, 432
@@ -24,6 +24,53 @@ pub mod evaluate;
 pub mod flag;
 pub mod instruct;
 pub mod split;
+
+/// The paper's two tasks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Task {
+    Flag,
+    Bell,
+}
+
+impl Task {
+    pub const ALL: [Task; 2] = [Task::Flag, Task::Bell];
+
+    /// Its name in settings and model bodies: `flag`, `bell`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Task::Flag => "flag",
+            Task::Bell => "bell",
+        }
+    }
+
+    pub fn from_key(key: &str) -> Option<Task> {
+        Task::ALL.into_iter().find(|t| t.key() == key)
+    }
+
+    /// Its vocabulary, in the order of the word vector (§3.2, §4.2).
+    pub fn words(self) -> &'static [&'static str] {
+        match self {
+            Task::Flag => &flag::WORDS,
+            Task::Bell => &bell::WORDS,
+        }
+    }
+
+    /// The length of a time step's vector.
+    pub fn step_size(self) -> usize {
+        match self {
+            Task::Flag => flag::STEP_SIZE,
+            Task::Bell => bell::STEP_SIZE,
+        }
+    }
+
+    /// The joints, the network's outputs: 2 shoulders, or two arms of five.
+    pub fn joints(self) -> usize {
+        match self {
+            Task::Flag => 2,
+            Task::Bell => 2 * bell::ARM_JOINTS,
+        }
+    }
+}
 
 /// Red, green and blue, in the order the paper's vectors use them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -40,6 +40,30 @@ pub fn rotation_x(angle: f64, t: [f64; 3]) -> Matrix {
     ]
 }
 
+/// A rotation by `angle` about the z axis, then a translation.
+pub fn rotation_z(angle: f64, t: [f64; 3]) -> Matrix {
+    let (s, c) = angle.sin_cos();
+    [
+        c, s, 0.0, 0.0, -s, c, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, t[0], t[1], t[2], 1.0,
+    ]
+}
+
+/// `a · b` (column-major, as three.js keeps them): `b` applied first.
+pub fn multiply(a: &Matrix, b: &Matrix) -> Matrix {
+    let mut m = [0.0; 16];
+    for col in 0..4 {
+        for row in 0..4 {
+            m[col * 4 + row] = (0..4).map(|k| a[k * 4 + row] * b[col * 4 + k]).sum();
+        }
+    }
+    m
+}
+
+/// Where `m` takes the point `p`.
+pub fn apply_to_point(m: &Matrix, p: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|row| m[row] * p[0] + m[4 + row] * p[1] + m[8 + row] * p[2] + m[12 + row])
+}
+
 fn pack(command: &Value) -> Bytes {
     // A map of strings, numbers and lists always packs.
     Bytes::from(rmp_serde::to_vec_named(command).expect("JSON values pack as msgpack"))
@@ -103,6 +127,28 @@ pub fn mesh(id: &str, shape: &Shape, colour: u32, matrix: &Matrix) -> Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rotations_compose_as_three_js_multiplies_them() {
+        let close = |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+        let quarter = std::f64::consts::FRAC_PI_2;
+        // A quarter turn about z takes x to y; about x takes y to z.
+        assert!(close(
+            apply_to_point(&rotation_z(quarter, [0.0; 3]), [1.0, 0.0, 0.0]),
+            [0.0, 1.0, 0.0]
+        ));
+        assert!(close(
+            apply_to_point(&rotation_x(quarter, [0.0; 3]), [0.0, 1.0, 0.0]),
+            [0.0, 0.0, 1.0]
+        ));
+        // The right factor goes first: turn about z, then move by (0, 0, 2).
+        let m = multiply(
+            &translation([0.0, 0.0, 2.0]),
+            &rotation_z(quarter, [0.0; 3]),
+        );
+        assert!(close(apply_to_point(&m, [1.0, 0.0, 0.0]), [0.0, 1.0, 2.0]));
+        assert_eq!(multiply(&IDENTITY, &m), m);
+    }
 
     #[test]
     fn commands_are_msgpack_maps_with_type_and_path() {

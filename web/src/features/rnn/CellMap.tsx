@@ -1,19 +1,36 @@
 // The model's memory cells after each instruction of fresh runs, on their
-// first two principal components (the paper's Figs. 6–9), coloured by a part
-// of the instruction the teacher picks: how the network sorts what it heard.
+// first two principal components (the paper's Figs. 6–9 for the flag task,
+// 14 for the bell task), coloured by a part of the instruction the teacher
+// picks: how the network sorts what it heard.
 import { useState } from 'react';
 import type { Schemas } from '../../api/client';
 
 export type CellPca = Schemas['CellPca'];
 type Point = CellPca['points'][number];
 
-const verbOf = (p: Point) => p.words.split(' ').slice(-2).join(' ');
+interface Part {
+  value: string;
+  label: string;
+  of: (p: Point) => string;
+}
 
-const PARTS: { value: string; label: string; of: (p: Point) => string }[] = [
+const words = (p: Point) => p.words.split(' ');
+const verbOf = (p: Point) => words(p).slice(-2).join(' ');
+
+// Flag instructions: objective, verb, truth value (§3.1).
+const FLAG_PARTS: Part[] = [
   { value: 'verb', label: 'verb and truth value', of: verbOf },
   { value: 'kind', label: 'instruction type', of: (p) => p.kind },
-  { value: 'objective', label: 'objective', of: (p) => p.words.split(' ').slice(0, -2).join(' ') },
+  { value: 'objective', label: 'objective', of: (p) => words(p).slice(0, -2).join(' ') },
   { value: 'posture', label: 'posture heard in', of: (p) => p.posture },
+];
+
+// Bell instructions: verb, objective, adverb (§4.1); and what the arms then did.
+const BELL_PARTS: Part[] = [
+  { value: 'verb', label: 'verb and adverb', of: (p) => `${words(p)[0] ?? ''} ${words(p).at(-1) ?? ''}` },
+  { value: 'kind', label: 'instruction type', of: (p) => p.kind },
+  { value: 'objective', label: 'objective', of: (p) => words(p).slice(1, -1).join(' ') },
+  { value: 'action', label: 'action taken', of: (p) => p.action ?? '' },
 ];
 
 const COLOURS = ['#d62728', '#1f77b4', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
@@ -23,7 +40,9 @@ const PAD = 16;
 
 export function CellMap({ pca }: { pca: CellPca }) {
   const [part, setPart] = useState('verb');
-  const of = PARTS.find((p) => p.value === part)?.of ?? verbOf;
+  // Bell points say which action followed; flag points do not.
+  const parts = pca.points.some((p) => p.action != null) ? BELL_PARTS : FLAG_PARTS;
+  const of = parts.find((p) => p.value === part)?.of ?? verbOf;
   const groups = [...new Set(pca.points.map(of))].sort();
   const xs = pca.points.map((p) => p.x);
   const ys = pca.points.map((p) => p.y);
@@ -43,7 +62,7 @@ export function CellMap({ pca }: { pca: CellPca }) {
           }}
           data-testid="cell-map-part"
         >
-          {PARTS.map((p) => (
+          {parts.map((p) => (
             <option key={p.value} value={p.value}>
               {p.label}
             </option>
@@ -53,7 +72,7 @@ export function CellMap({ pca }: { pca: CellPca }) {
       <svg viewBox={`0 0 ${String(W)} ${String(H)}`} role="img" aria-label="Memory cells on their first two principal components" data-testid="cell-map">
         {pca.points.map((p, k) => (
           <circle key={k} cx={sx(p.x)} cy={sy(p.y)} r={3} fill={colour(of(p))} fillOpacity={0.75}>
-            <title>{`${p.words} (${p.flags}, ${p.posture})`}</title>
+            <title>{`${p.words} (${p.arrangement}, ${p.action ?? p.posture})`}</title>
           </circle>
         ))}
       </svg>

@@ -18,16 +18,25 @@ const model: ModelSummary = {
   created_at: '2026-12-21T10:00:00Z',
 };
 
-const robot = (m: ModelSummary | null): RobotView => ({
-  model: m,
-  vocabulary: ['red', 'green', 'blue', 'up', 'down', 'true', 'false', 'and', 'or'],
-  arrangements: ['red-green', 'red-blue'],
+const FLAG_WORDS = ['red', 'green', 'blue', 'up', 'down', 'true', 'false', 'and', 'or'];
+const BELL_WORDS = ['hit', 'point', 'red', 'green', 'blue', 'slowly', 'quickly', 'and', 'or', 'not'];
+
+const robot = (m: ModelSummary | null, bell: ModelSummary | null = null): RobotView => ({
+  model: bell ?? m,
+  task: bell ? 'bell' : 'flag',
+  vocabulary: bell ? BELL_WORDS : FLAG_WORDS,
+  arrangements: bell ? ['red-green-blue', 'blue-red-green'] : ['red-green', 'red-blue'],
+  tasks: [
+    { task: 'flag', model: m, vocabulary: FLAG_WORDS, arrangements: ['red-green', 'red-blue'] },
+    { task: 'bell', model: bell, vocabulary: BELL_WORDS, arrangements: ['red-green-blue', 'blue-red-green'] },
+  ],
   meshcat_zmq: 'tcp://127.0.0.1:6000',
   clients_draw_here: true,
 });
 
 const run: RobotRunView = {
   model_id: 'm1',
+  task: 'flag',
   words: ['red', 'up', 'true'],
   flags: 'red-blue',
   step_ms: 100,
@@ -66,11 +75,11 @@ describe('RobotPage', () => {
     await screen.findByText('No model yet: train one.');
     expect(screen.getByTestId('robot-run')).toHaveProperty('disabled', true);
     // The robot is drawn holding the default flags.
-    expect(pose).toHaveBeenCalledWith('p1', 'red-blue');
+    expect(pose).toHaveBeenCalledWith('p1', { flags: 'red-blue' });
     const create = vi.spyOn(api, 'createJob').mockRejectedValue(new Error('queue full'));
     fireEvent.click(screen.getByTestId('robot-train'));
     await screen.findByText(/queue full/);
-    expect(create.mock.calls[0]?.[0]).toMatchObject({ kind: 'train-rnn', project_id: 'p1', config: { situations: 'one' } });
+    expect(create.mock.calls[0]?.[0]).toMatchObject({ kind: 'train-rnn', project_id: 'p1', config: { task: 'flag', situations: 'one' } });
   });
 
   it('runs an instruction and steps the joint readout through the motion', async () => {
@@ -81,7 +90,7 @@ describe('RobotPage', () => {
     fireEvent.change(screen.getByTestId('robot-instruction'), { target: { value: 'red up true' } });
     fireEvent.click(screen.getByTestId('robot-run'));
     await waitFor(() => {
-      expect(runRobot).toHaveBeenCalledWith('p1', 'red up true', 'red-blue', undefined);
+      expect(runRobot).toHaveBeenCalledWith('p1', { instruction: 'red up true', task: 'flag', flags: 'red-blue', start: undefined });
     });
     expect(screen.getByTestId('joint-left').textContent).toBe('-0.80');
     await act(async () => {
@@ -91,6 +100,52 @@ describe('RobotPage', () => {
     expect(screen.getByTestId('joint-right').textContent).toBe('-0.80');
     expect(screen.getByTestId('joint-traces')).toBeTruthy();
     expect(screen.getByTestId('meshcat-endpoint').textContent).toContain('tcp://127.0.0.1:6000');
+  });
+
+  it("opens on the newest model's task: the bell robot, its bells, ten joints, and training the bell task", async () => {
+    const bellModel = { ...model, id: 'm2', version: 1, config: { task: 'bell' } };
+    const pose = show(robot(model, bellModel));
+    await screen.findByText(/Version 1/);
+    expect(screen.getByTestId('robot-task-bell')).toHaveProperty('checked', true);
+    await waitFor(() => {
+      expect(pose).toHaveBeenCalledWith('p1', { bells: 'red-green-blue' });
+    });
+    expect(screen.getByText(/Words: hit, point/)).toBeTruthy();
+    const bellRun: RobotRunView = {
+      model_id: 'm2',
+      task: 'bell',
+      words: ['hit', 'red', 'quickly'],
+      bells: 'red-green-blue',
+      step_ms: 100,
+      last_word_step: 5,
+      action_steps: 16,
+      joints: [Array<number>(10).fill(0), [0.3, 0.1, -0.2, 0.1, 0.2, 0, 0, 0, 0, 0]],
+    };
+    const runRobot = vi.spyOn(rnnApi, 'runRobot').mockResolvedValue(bellRun);
+    vi.useFakeTimers({ shouldAdvanceTime: true });
+    fireEvent.click(screen.getByTestId('robot-run'));
+    await waitFor(() => {
+      expect(runRobot).toHaveBeenCalledWith('p1', { instruction: 'hit red quickly', task: 'bell', bells: 'red-green-blue' });
+    });
+    await act(async () => {
+      await vi.advanceTimersByTimeAsync(150);
+    });
+    expect(screen.getByTestId('bell-left-0').textContent).toBe('0.30');
+    expect(screen.getByTestId('bell-right-0').textContent).toBe('0.00');
+    expect(screen.getByTestId('joint-traces-action')).toBeTruthy();
+    // Ten traces, one per joint.
+    expect(screen.getByTestId('joint-traces').querySelectorAll('polyline')).toHaveLength(10);
+    const create = vi.spyOn(api, 'createJob').mockRejectedValue(new Error('queue full'));
+    fireEvent.click(screen.getByTestId('robot-train'));
+    await screen.findByText(/queue full/);
+    expect(create.mock.calls[0]?.[0]).toMatchObject({ config: { task: 'bell', situations: 'one' } });
+    // Back to the flags: the flag robot and its model.
+    fireEvent.click(screen.getByTestId('robot-task-flag'));
+    await waitFor(() => {
+      expect(pose).toHaveBeenLastCalledWith('p1', { flags: 'red-blue' });
+    });
+    expect(await screen.findByText(/Version 2/)).toBeTruthy();
+    expect(screen.getByTestId('joint-left').textContent).toBe('-0.80');
   });
 
   it('shows the server refusing an unknown word', async () => {
@@ -108,6 +163,7 @@ describe('RobotPage', () => {
 describe('jointsAt', () => {
   it('holds the last step past the end', () => {
     expect(jointsAt(run, 2)).toEqual([0, -0.8]);
+    expect(jointsAt({ ...run, joints: [] }, 0)).toEqual([]);
     expect(jointsAt(run, 99)).toEqual([0.8, -0.8]);
   });
 });

@@ -1,8 +1,9 @@
 // A project's robot (/projects/:id/robot): the logic-words LSTM of the flag
-// task. Train it (a train-rnn job), pick the flags, type an instruction
-// ("red and blue up true") and watch the arms move in meshcat's 3D view, with
-// the joint values and their traces below. meshcat clients (meshcat-python,
-// Drake) may draw into the same scene over the server's ZeroMQ endpoint.
+// or the bell task. Pick the task, train it (a train-rnn job), pick the flags
+// or bells, type an instruction ("red and blue up true", "hit not green
+// slowly") and watch the arms move in meshcat's 3D view, with the joint
+// values and their traces below. meshcat clients (meshcat-python, Drake) may
+// draw into the same scene over the server's ZeroMQ endpoint.
 import { useCallback, useEffect, useState, type SyntheticEvent } from 'react';
 import { Link } from 'react-router-dom';
 import { api } from '../../api/client';
@@ -10,14 +11,38 @@ import { ErrorMessage } from '../../shared/ErrorMessage';
 import { JobProgress } from '../../shared/JobProgress';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { isFinished, useJob } from '../../shared/hooks/useJob';
-import { jointsAt, rnnApi, type RobotRunView } from './api';
+import { BELL_JOINTS, jointsAt, rnnApi, type RobotRunView } from './api';
 import { CellMap, type CellPca } from './CellMap';
 import { JointTraces } from './JointTraces';
 import { MeshcatRecording } from './MeshcatRecording';
 import './robot.css';
 
-/** The test-sized run: one-objective instructions learn in well under a minute. */
-const QUICK = { situations: 'one', hidden_size: 48, updates: 3000, batch: 32, episodes: 3, lr: 0.02, beta1: 0.9, trials: 3 };
+type Task = 'flag' | 'bell';
+
+/** What the page says and sets per task. */
+const TASKS: Record<Task, { label: string; about: string; arrangement: string; arrangementLabel: string; example: string; quick: object; full: string }> = {
+  flag: {
+    label: 'Flags',
+    about:
+      'a robot holds a flag in each hand and hears an instruction of colours, a verb and a truth value, joined by “and” or “or”.',
+    arrangement: 'red-blue',
+    arrangementLabel: 'Flags (left-right)',
+    example: 'red up true',
+    // The test-sized run: one-objective instructions learn in well under a minute.
+    quick: { task: 'flag', situations: 'one', hidden_size: 48, updates: 3000, batch: 32, episodes: 3, lr: 0.02, beta1: 0.9, trials: 3 },
+    full: 'Every instruction type (64 units, 5,000 updates: minutes; otherwise one-colour instructions in under a minute)',
+  },
+  bell: {
+    label: 'Bells',
+    about:
+      'three bells stand before a robot, which hears a verb (hit, point), an objective (a colour, two joined by “and” or “or”, or “not” and a colour) and an adverb (slowly, quickly). Its arm motions are synthesised: the paper’s were recorded on a real robot.',
+    arrangement: 'red-green-blue',
+    arrangementLabel: 'Bells (left-centre-right)',
+    example: 'hit red quickly',
+    quick: { task: 'bell', situations: 'one', hidden_size: 64, updates: 2000, batch: 16, episodes: 4, lr: 0.01, beta1: 0.9, trials: 3 },
+    full: 'Every instruction type (100 units, 3,000 updates: several minutes; otherwise one-colour instructions in under two minutes)',
+  },
+};
 
 interface Scores {
   trial_success?: Record<string, number>;
@@ -29,8 +54,13 @@ export function RobotPage({ projectId }: { projectId: string }) {
   const { data: project } = useLoaded(() => api.getProject(projectId), [projectId]);
   const { data: robot, error: loadError } = useLoaded(() => rnnApi.getRobot(projectId), [projectId, generation]);
   const [error, setError] = useState<unknown>(null);
-  const [flags, setFlags] = useState('red-blue');
-  const [instruction, setInstruction] = useState('red up true');
+  const [chosenTask, setTask] = useState<Task | null>(null);
+  // Until the teacher picks one, the task of the project's newest model.
+  const task: Task = chosenTask ?? (robot?.task === 'bell' ? 'bell' : 'flag');
+  const [arrangements, setArrangements] = useState<Record<Task, string>>({ flag: TASKS.flag.arrangement, bell: TASKS.bell.arrangement });
+  const arrangement = arrangements[task];
+  const [instructions, setInstructions] = useState<Record<Task, string>>({ flag: TASKS.flag.example, bell: TASKS.bell.example });
+  const instruction = instructions[task];
   const [run, setRun] = useState<RobotRunView | null>(null);
   const [step, setStep] = useState(0);
   const [jobId, setJobId] = useState<string | null>(null);
@@ -40,15 +70,16 @@ export function RobotPage({ projectId }: { projectId: string }) {
   });
   const training = jobId !== null && !isFinished(job);
 
-  // The robot stands in the scene holding the chosen flags (a viewer's 403 is only a missing robot).
+  // The robot stands in the scene holding the chosen flags, or before the
+  // chosen bells (a viewer's 403 is only a missing robot).
   useEffect(() => {
-    rnnApi.poseRobot(projectId, flags).then(
+    rnnApi.poseRobot(projectId, task === 'bell' ? { bells: arrangement } : { flags: arrangement }).then(
       () => {
         setGeneration((g) => g + 1);
       },
       () => undefined,
     );
-  }, [projectId, flags]);
+  }, [projectId, task, arrangement]);
 
   // The readout follows the scene: one step every step_ms.
   useEffect(() => {
@@ -71,9 +102,13 @@ export function RobotPage({ projectId }: { projectId: string }) {
     e.preventDefault();
     setError(null);
     try {
-      const last = run ? jointsAt(run, run.joints.length - 1) : undefined;
-      const start = last ? { left: clamp(last[0]), right: clamp(last[1]) } : undefined;
-      const next = await rnnApi.runRobot(projectId, instruction, flags, start);
+      // The flag arms go on from where the last run left them; the bell arms start at home.
+      const last = run?.task === 'flag' && task === 'flag' ? jointsAt(run, run.joints.length - 1) : undefined;
+      const start = last ? { left: clamp(last[0] ?? -0.8), right: clamp(last[1] ?? -0.8) } : undefined;
+      const next = await rnnApi.runRobot(
+        projectId,
+        task === 'bell' ? { instruction, task, bells: arrangement } : { instruction, task, flags: arrangement, start },
+      );
       setStep(0);
       setRun(next);
     } catch (err) {
@@ -84,18 +119,21 @@ export function RobotPage({ projectId }: { projectId: string }) {
   const train = useCallback(async () => {
     setError(null);
     try {
-      const j = await api.createJob({ kind: 'train-rnn', project_id: projectId, config: full ? {} : QUICK });
+      const j = await api.createJob({ kind: 'train-rnn', project_id: projectId, config: full ? { task } : TASKS[task].quick });
       setJobId(j.id);
     } catch (err) {
       setError(err);
     }
-  }, [projectId, full]);
+  }, [projectId, full, task]);
 
-  const model = robot?.model ?? null;
+  const view = robot?.tasks.find((t) => t.task === task);
+  const model = view?.model ?? null;
   const { data: fullModel } = useLoaded(() => (model ? api.getModel(model.id) : Promise.resolve(null)), [model?.id]);
   const pca = ((fullModel?.body as { pca?: CellPca } | undefined)?.pca ?? null);
   const scores = (model?.metrics ?? {}) as Scores;
-  const joints = run ? jointsAt(run, step) : null;
+  const shown = run?.task === task ? run : null;
+  const joints = shown ? jointsAt(shown, step) : null;
+  const about = TASKS[task];
   return (
     <div className="page robot-page">
       <nav className="breadcrumbs" aria-label="Breadcrumbs">
@@ -104,8 +142,7 @@ export function RobotPage({ projectId }: { projectId: string }) {
       </nav>
       <h1>Robot: logic words</h1>
       <p className="muted">
-        The flag task of Yamada et al. (2017): a robot holds a flag in each hand and hears an instruction of colours, a verb and
-        a truth value, joined by <em>and</em> or <em>or</em>. One LSTM learns to turn the words, what it sees and its posture into
+        The {task} task of Yamada et al. (2017): {about.about} One LSTM learns to turn the words, what it sees and its posture into
         arm motion.
       </p>
       <ErrorMessage error={loadError ?? error} context="Robot" />
@@ -113,6 +150,23 @@ export function RobotPage({ projectId }: { projectId: string }) {
       <div className="robot-controls">
       <section className="card" aria-labelledby="robot-model-heading">
         <h2 id="robot-model-heading">Model</h2>
+        <div className="form-row" role="radiogroup" aria-label="Task">
+          {(['flag', 'bell'] as const).map((t) => (
+            <label key={t}>
+              <input
+                type="radio"
+                name="robot-task"
+                value={t}
+                checked={task === t}
+                onChange={() => {
+                  setTask(t);
+                }}
+                data-testid={`robot-task-${t}`}
+              />{' '}
+              {TASKS[t].label}
+            </label>
+          ))}
+        </div>
         {model ? (
           <p data-testid="robot-model">
             Version {model.version}: loss {scores.final_loss?.toFixed(4) ?? '?'}
@@ -137,7 +191,7 @@ export function RobotPage({ projectId }: { projectId: string }) {
                 setFull(e.target.checked);
               }}
             />{' '}
-            Every instruction type (64 units, 5,000 updates: minutes; otherwise one-colour instructions in under a minute)
+            {about.full}
           </label>{' '}
           <button type="button" onClick={() => void train()} disabled={training} data-testid="robot-train">
             Train
@@ -149,18 +203,19 @@ export function RobotPage({ projectId }: { projectId: string }) {
         <h2 id="robot-run-heading">Instruct</h2>
         <form className="form-row" onSubmit={(e) => void onRun(e)}>
           <label>
-            Flags (left-right){' '}
+            {about.arrangementLabel}{' '}
             <select
-              value={flags}
+              value={arrangement}
               onChange={(e) => {
-                setFlags(e.target.value);
+                const chosen = e.target.value;
+                setArrangements((a) => ({ ...a, [task]: chosen }));
                 setRun(null);
               }}
-              data-testid="robot-flags"
+              data-testid={task === 'bell' ? 'robot-bells' : 'robot-flags'}
             >
-              {(robot?.arrangements ?? ['red-blue']).map((a) => (
+              {(view?.arrangements ?? [about.arrangement]).map((a) => (
                 <option key={a} value={a}>
-                  {a.replace('-', ' · ')}
+                  {a.replaceAll('-', ' · ')}
                 </option>
               ))}
             </select>
@@ -172,9 +227,10 @@ export function RobotPage({ projectId }: { projectId: string }) {
               value={instruction}
               size={32}
               onChange={(e) => {
-                setInstruction(e.target.value);
+                const typed = e.target.value;
+                setInstructions((i) => ({ ...i, [task]: typed }));
               }}
-              placeholder="red and blue up true"
+              placeholder={task === 'bell' ? 'hit not green slowly' : 'red and blue up true'}
               data-testid="robot-instruction"
             />
           </label>{' '}
@@ -182,18 +238,22 @@ export function RobotPage({ projectId }: { projectId: string }) {
             Run
           </button>
         </form>
-        <p className="muted">Words: {(robot?.vocabulary ?? []).join(', ')}</p>
-        <div className="robot-joints" aria-live="polite">
-          <span>
-            Left arm <output data-testid="joint-left">{(joints ? joints[0] : -0.8).toFixed(2)}</output>
-          </span>{' '}
-          <span>
-            Right arm <output data-testid="joint-right">{(joints ? joints[1] : -0.8).toFixed(2)}</output>
-          </span>{' '}
-          <span className="muted">(UP 0.80, DOWN −0.80)</span>
-        </div>
+        <p className="muted">Words: {(view?.vocabulary ?? []).join(', ')}</p>
+        {task === 'bell' ? (
+          <BellReadout joints={joints} />
+        ) : (
+          <div className="robot-joints" aria-live="polite">
+            <span>
+              Left arm <output data-testid="joint-left">{(joints?.[0] ?? -0.8).toFixed(2)}</output>
+            </span>{' '}
+            <span>
+              Right arm <output data-testid="joint-right">{(joints?.[1] ?? -0.8).toFixed(2)}</output>
+            </span>{' '}
+            <span className="muted">(UP 0.80, DOWN −0.80)</span>
+          </div>
+        )}
       </section>
-      {run ? <JointTraces run={run} step={step} /> : null}
+      {shown ? <JointTraces run={shown} step={step} /> : null}
       {pca ? (
         <section className="card" aria-labelledby="robot-cells-heading">
           <h2 id="robot-cells-heading">What the network heard</h2>
@@ -219,6 +279,34 @@ export function RobotPage({ projectId }: { projectId: string }) {
       />
       </div>
     </div>
+  );
+}
+
+/** The bell robot's ten joints at the step shown (home, all 0, before a run). */
+function BellReadout({ joints }: { joints: number[] | null }) {
+  return (
+    <table className="robot-joints bell-joints" aria-live="polite" data-testid="bell-joints">
+      <thead>
+        <tr>
+          <th scope="col">Joint</th>
+          <th scope="col">Left arm</th>
+          <th scope="col">Right arm</th>
+        </tr>
+      </thead>
+      <tbody>
+        {BELL_JOINTS.map((name, k) => (
+          <tr key={name}>
+            <th scope="row">{name}</th>
+            <td>
+              <output data-testid={`bell-left-${String(k)}`}>{(joints?.[k] ?? 0).toFixed(2)}</output>
+            </td>
+            <td>
+              <output data-testid={`bell-right-${String(k)}`}>{(joints?.[k + BELL_JOINTS.length] ?? 0).toFixed(2)}</output>
+            </td>
+          </tr>
+        ))}
+      </tbody>
+    </table>
   );
 }
 

@@ -46,6 +46,18 @@ describe('SceneReplay', () => {
     expect(screen.getByTestId<HTMLIFrameElement>('replay-frame').src).toContain('/meshcat-embed.html?demonstration=d1');
   });
 
+  it("reads a bell demonstration's shoulders from its ten joints", async () => {
+    const ten = { ...joints, dim: 10 };
+    const row = (left: number, right: number) => [left, 0, 0, 0, 0, right, 0, 0, 0, 0];
+    vi.spyOn(api, 'getStream').mockResolvedValue({ t_ms: [0, 1000], values: [row(0, 0), row(0.5, -0.2)] } as StreamData);
+    render(<SceneReplay demo={demo([ten])} currentMs={1000} onSeek={vi.fn()} controls={false} />);
+    await waitFor(() => {
+      expect(screen.getByTestId('replay-left').textContent).toBe('0.50');
+    });
+    expect(screen.getByTestId('replay-right').textContent).toBe('-0.20');
+    expect(screen.getByTestId('replay-readout').textContent).toContain('left shoulder pitch');
+  });
+
   it('without a video its slider and Space move the page time', () => {
     vi.spyOn(api, 'getStream').mockResolvedValue(data);
     const seek = vi.fn();

@@ -1,4 +1,5 @@
-// A demonstration with a joints stream (the flag robot) or a stream recorded
+// A demonstration with a joints stream (the flag robot, or with ten joints
+// the bell robot) or a stream recorded
 // from a meshcat client, replayed in meshcat's viewer at the page's time: the
 // viewer holds the motion as a paused animation and this view seeks it
 // whenever the time moves. Without a video, its own Play and slider move the
@@ -8,6 +9,7 @@ import { api, type Demonstration } from '../../api/client';
 import { useLoaded } from '../../shared/hooks/useLoaded';
 import { usePlayback } from '../../shared/hooks/usePlayback';
 import { ErrorMessage } from '../../shared/ErrorMessage';
+import { BELL_JOINTS } from './api';
 import { replayStream, valuesAt } from './replay';
 
 function secondsText(ms: number): string {
@@ -77,10 +79,18 @@ export function SceneReplay({ demo, currentMs, onSeek, controls }: Props) {
       ) : null}
       <p className="muted robot-joints" data-testid="replay-readout">
         {joints ? (
-          <>
-            left <output data-testid="replay-left">{(row[0] ?? 0).toFixed(2)}</output> right{' '}
-            <output data-testid="replay-right">{(row[1] ?? 0).toFixed(2)}</output>
-          </>
+          stream.dim === 2 * BELL_JOINTS.length ? (
+            // The bell robot: each arm's shoulder pitch (the first of its five joints).
+            <>
+              left {BELL_JOINTS[0]} <output data-testid="replay-left">{(row[0] ?? 0).toFixed(2)}</output> right {BELL_JOINTS[0]}{' '}
+              <output data-testid="replay-right">{(row[BELL_JOINTS.length] ?? 0).toFixed(2)}</output>
+            </>
+          ) : (
+            <>
+              left <output data-testid="replay-left">{(row[0] ?? 0).toFixed(2)}</output> right{' '}
+              <output data-testid="replay-right">{(row[1] ?? 0).toFixed(2)}</output>
+            </>
+          )
         ) : stream.kind === 'meshcat_poses' ? (
           <>
             Recorded from a meshcat client: {stream.dim / 16} moving {stream.dim === 16 ? 'part' : 'parts'}, {stream.n_samples} samples.

@@ -3,6 +3,8 @@
 import { api, route, type Schemas } from '../../api/client';
 
 export type RobotView = Schemas['RobotView'];
+export type RobotTask = Schemas['RobotTask'];
+export type RobotRun = Schemas['RobotRun'];
 export type RobotRunView = Schemas['RobotRunView'];
 export type ArmJoints = Schemas['ArmJoints'];
 export type RecordingView = Schemas['RecordingView'];
@@ -18,17 +20,17 @@ export const rnnRoutes = {
 } as const;
 
 export const rnnApi = {
-  /** The project's newest rnn model (or null), the vocabulary and the flag arrangements. */
+  /** The project's newest rnn model of each task (or null), their vocabularies and arrangements. */
   getRobot(projectId: string): Promise<RobotView> {
     return api.request(rnnRoutes.getRobot, { params: { id: projectId } });
   },
-  /** Draws the robot holding `flags` (left-right) in the project's scene, arms at `joints`. */
-  poseRobot(projectId: string, flags: string, joints?: ArmJoints): Promise<void> {
-    return api.request(rnnRoutes.poseRobot, { params: { id: projectId }, json: { flags, joints } });
+  /** Draws the flag robot holding `flags` (left-right), arms at `joints`; or the bell robot before `bells`. */
+  poseRobot(projectId: string, pose: { flags?: string; joints?: ArmJoints; bells?: string }): Promise<void> {
+    return api.request(rnnRoutes.poseRobot, { params: { id: projectId }, json: pose });
   },
   /** Runs an instruction closed-loop; 400 names an unknown word. */
-  runRobot(projectId: string, instruction: string, flags: string, start?: ArmJoints): Promise<RobotRunView> {
-    return api.request(rnnRoutes.runRobot, { params: { id: projectId }, json: { instruction, flags, start } });
+  runRobot(projectId: string, run: RobotRun): Promise<RobotRunView> {
+    return api.request(rnnRoutes.runRobot, { params: { id: projectId }, json: run });
   },
   /** Starts recording the project's scene (what meshcat clients draw) into a demonstration's stream; 409 while one runs. */
   startRecording(projectId: string, demonstrationId: string, stream?: string): Promise<RecordingView> {
@@ -44,8 +46,10 @@ export const rnnApi = {
   },
 };
 
-/** Both joints at `step` (the last step past the end). */
-export function jointsAt(run: RobotRunView, step: number): [number, number] {
-  const j = run.joints[Math.min(step, run.joints.length - 1)] ?? [];
-  return [j[0] ?? 0, j[1] ?? 0];
+/** Every joint at `step` (the last step past the end): 2 for the flag task, 10 for the bell task. */
+export function jointsAt(run: RobotRunView, step: number): number[] {
+  return run.joints[Math.min(step, run.joints.length - 1)] ?? [];
 }
+
+/** The bell robot's joints per arm (§4.2), in the order of a step's values. */
+export const BELL_JOINTS = ['shoulder pitch', 'shoulder roll', 'elbow roll', 'elbow yaw', 'wrist yaw'];

@@ -7,13 +7,16 @@
 //!   checkpoints that survive a restart, then scoring as §3.3 does;
 //! - [`studio`]: the `rnn` model body; [`model`]: its export (`json`);
 //! - [`routes`]: the robot page's routes (`/projects/{id}/robot`, `…/pose`,
-//!   `…/run`); [`robot`]: the flag robot drawn in the project's meshcat scene;
+//!   `…/run`); [`robot`] and [`bell_robot`]: the flag and bell robots drawn
+//!   in the project's meshcat scene;
 //! - [`replay`]: `GET /demonstrations/{id}/scene`, a demonstration's joints
 //!   (or a recorded meshcat stream) replayed in meshcat's viewer;
 //! - [`cli`]: `taskstudio rnn situations`, `rnn forward`, `rnn export`.
 //!
-//! The bell task trains only in the bench so far.
+//! Both tasks train in the studio and run on the robot page; a model holds
+//! its task in its body (`task`) and its job's settings.
 
+pub mod bell_robot;
 pub mod cli;
 pub(crate) mod jobs;
 pub mod model;
@@ -27,7 +30,7 @@ use crate::jobs::kinds::{JobKind, RunsOn, schema};
 /// Its kinds of job.
 pub(crate) const JOB_KINDS: &[JobKind] = &[JobKind {
     name: "train-rnn",
-    about: "train the logic-words LSTM on fresh flag-task sequences and score it closed-loop",
+    about: "train the logic-words LSTM on fresh flag- or bell-task sequences and score it closed-loop",
     runs_on: RunsOn::Project,
     check: jobs::check_train,
     run: |ctx| Box::pin(jobs::train_rnn(ctx)),

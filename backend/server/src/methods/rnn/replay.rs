@@ -2,20 +2,22 @@
 //! for its page to play in step with its time. A stream recorded from the
 //! project's scene (kind `meshcat_poses`) replays the objects it was
 //! recorded with; a `joints` stream poses the flag robot (holding the flags
-//! of its `vision` stream, if it has one). Either way the motion is one
+//! of its `vision` stream, if it has one), or with ten joints the bell robot
+//! (before the bells of its six-value `vision` stream). Either way the motion is one
 //! `set_animation`, loaded paused, which the page seeks.
 
 use crate::http::error::{ApiError, Problem};
 use crate::meshcat::Scene;
 use crate::meshcat::record::{POSES_KIND, poses_of};
 use crate::meshcat::replay::{PathPoses, animation};
-use crate::methods::rnn::robot;
+use crate::methods::rnn::{bell_robot, robot};
 use crate::state::AppState;
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::extract::{Path, State};
 use axum::response::{IntoResponse, Response};
 use bytes::Bytes;
 use taskstudio_datasets::logic_words::Colour;
+use taskstudio_datasets::logic_words::bell::{self, Bells};
 use taskstudio_datasets::logic_words::flag::Flags;
 use taskstudio_datasets::scene::unpack_commands;
 use taskstudio_learn::Samples;
@@ -102,24 +104,63 @@ pub async fn replay_commands(store: &Store, id: &str) -> Result<Vec<Bytes>, ApiE
     }
     if demo.streams.iter().any(|s| s.name == "joints") {
         let (_, joints) = store.stream(id, "joints").await?;
+        let vision = if demo.streams.iter().any(|s| s.name == "vision") {
+            Some(store.stream(id, "vision").await?.1)
+        } else {
+            None
+        };
+        // Ten joints are the bell task's two arms (§4.2).
+        if joints.dim == 2 * bell::ARM_JOINTS && !joints.is_empty() {
+            let bells = vision
+                .as_ref()
+                .and_then(|v| v.values.get(..6))
+                .and_then(bell_robot::bells_seen)
+                .unwrap_or(DEFAULT_BELLS);
+            return crate::http::blocking::off_runtime(move || {
+                Ok(bell_robot_replay(bells, &joints))
+            })
+            .await;
+        }
         if joints.dim < 2 || joints.is_empty() {
             return Err(ApiError::bad_request(
                 "the joints stream needs both arms' values (2 dimensions) and a sample",
             ));
         }
-        let flags = if demo.streams.iter().any(|s| s.name == "vision") {
-            let (_, vision) = store.stream(id, "vision").await?;
-            flags_seen(&vision)
-        } else {
-            None
-        };
-        let flags = flags.unwrap_or(DEFAULT_FLAGS);
+        let flags = vision
+            .as_ref()
+            .and_then(flags_seen)
+            .unwrap_or(DEFAULT_FLAGS);
         return crate::http::blocking::off_runtime(move || Ok(flag_robot_replay(flags, &joints)))
             .await;
     }
     Err(ApiError::not_found(format!(
         "demonstration {id} has no {POSES_KIND} or joints stream to show in 3D"
     )))
+}
+
+const DEFAULT_BELLS: Bells = Bells([Colour::Red, Colour::Green, Colour::Blue]);
+
+/// The bell robot before `bells`, drawn at the first sample, its six links
+/// animated over the rest.
+fn bell_robot_replay(bells: Bells, joints: &Samples) -> Vec<Bytes> {
+    let at = |k: usize| -> Vec<f64> {
+        joints.values[k * joints.dim..(k + 1) * joints.dim]
+            .iter()
+            .map(|&v| f64::from(v))
+            .collect()
+    };
+    let scene = Scene::default();
+    bell_robot::draw(&scene, bells, &at(0));
+    let per_sample: Vec<Vec<(String, crate::meshcat::protocol::Matrix)>> = (0..joints.len())
+        .map(|k| bell_robot::link_poses(&at(k)))
+        .collect();
+    let poses: Vec<PathPoses> = (0..per_sample[0].len())
+        .map(|link| PathPoses {
+            path: per_sample[0][link].0.clone(),
+            matrices: per_sample.iter().map(|p| p[link].1).collect(),
+        })
+        .collect();
+    with_animation(scene.snapshot(), joints, &poses)
 }
 
 const DEFAULT_FLAGS: Flags = Flags {
@@ -181,6 +222,34 @@ mod tests {
         let f = flags_seen(&vision).unwrap();
         assert_eq!((f.left, f.right), (Colour::Blue, Colour::Red));
         assert!(flags_seen(&Samples::new(2)).is_none());
+    }
+
+    #[test]
+    fn ten_joints_replay_the_bell_robot_link_by_link() {
+        let mut joints = Samples::new(10);
+        joints.push(0, &[0.0; 10]);
+        joints.push(400, &[0.5, 0.3, -0.4, 0.2, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let commands = bell_robot_replay(DEFAULT_BELLS, &joints);
+        let last: serde_json::Value = rmp_serde::from_slice(commands.last().unwrap()).unwrap();
+        assert_eq!(last["type"], "set_animation");
+        let paths: Vec<&str> = last["animations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a["path"].as_str().unwrap())
+            .collect();
+        assert_eq!(paths.len(), 6, "{paths:?}");
+        assert!(paths.contains(&"/meshcat/robot/left_arm/forearm/hand"));
+        let drawn: Vec<String> = commands
+            .iter()
+            .map(|c| rmp_serde::from_slice::<serde_json::Value>(c).unwrap())
+            .filter(|c| c["type"] == "set_object")
+            .map(|c| c["path"].as_str().unwrap().to_string())
+            .collect();
+        assert!(
+            drawn.iter().any(|p| p.ends_with("bells/centre")),
+            "{drawn:?}"
+        );
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! The flag task's robot in the project's meshcat scene: a torso, a head
+//! The flag task's robot in the project's meshcat scene (the bell task's is
+//! [`super::bell_robot`]): a torso, a head
 //! and two arms that pitch at the shoulder, each hand holding its flag
 //! (§3.1: the NAO's shoulder pitch; our shapes and sizes). A joint value
 //! of ±0.8 (UP / DOWN) turns the arm [`RADIANS_PER_UNIT`] × 0.8 above or
@@ -6,7 +7,8 @@
 
 use crate::meshcat::Scene;
 use crate::meshcat::protocol::{
-    Command, Matrix, Shape, mesh, rotation_y, set_object, set_property, set_transform, translation,
+    Command, Matrix, Shape, delete, mesh, rotation_y, set_object, set_property, set_transform,
+    translation,
 };
 use taskstudio_datasets::logic_words::Colour;
 use taskstudio_datasets::logic_words::flag::Flags;
@@ -24,7 +26,7 @@ const SHOULDER_HEIGHT: f64 = 0.6;
 const SHOULDER_SIDE: f64 = 0.24;
 const ARM_LENGTH: f64 = 0.45;
 
-fn rgb(c: Colour) -> u32 {
+pub(super) fn rgb(c: Colour) -> u32 {
     match c {
         Colour::Red => 0xd62728,
         Colour::Green => 0x2ca02c,
@@ -37,15 +39,24 @@ fn arm(side: usize) -> String {
     format!("{ROOT}/{}_arm", ["left", "right"][side])
 }
 
-/// Draws the robot holding `flags`, arms at `joints`.
-pub fn draw(scene: &Scene, flags: Flags, joints: [f64; 2]) {
+/// Draws the torso, head and legs (`width` across the shoulders), and
+/// puts meshcat's camera in front of the robot the first time. A robot of
+/// the other task is taken away first.
+pub(super) fn draw_body(scene: &Scene, width: f64, other_task_part: &str) {
+    if scene
+        .object_paths()
+        .iter()
+        .any(|p| p.starts_with(&format!("{ROOT}/{other_task_part}")))
+    {
+        apply(scene, delete(ROOT));
+    }
     let grey = 0xb0b4b8;
     let parts = [
         (
             format!("{ROOT}/torso"),
             mesh(
                 "torso",
-                &Shape::Box([0.22, 0.36, 0.45]),
+                &Shape::Box([0.22, width, 0.45]),
                 grey,
                 &translation([0.0, 0.0, 0.375]),
             ),
@@ -81,6 +92,11 @@ pub fn draw(scene: &Scene, flags: Flags, joints: [f64; 2]) {
             set_property(CAMERA, "position", serde_json::json!([2.2, 1.1, -0.9])),
         );
     }
+}
+
+/// Draws the robot holding `flags`, arms at `joints`.
+pub fn draw(scene: &Scene, flags: Flags, joints: [f64; 2]) {
+    draw_body(scene, 0.36, super::bell_robot::BELLS);
     for (side, colour) in [flags.left, flags.right].into_iter().enumerate() {
         let group = arm(side);
         let link = mesh(
@@ -143,7 +159,7 @@ pub fn pose(scene: &Scene, joints: [f64; 2]) {
     }
 }
 
-fn apply(scene: &Scene, (kind, path, data): Command) {
+pub(super) fn apply(scene: &Scene, (kind, path, data): Command) {
     // Only the studio's own commands come here, all of known kinds.
     let _ = scene.apply(kind, &path, data);
 }

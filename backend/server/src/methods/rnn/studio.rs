@@ -4,8 +4,9 @@
 
 use crate::http::error::{ApiError, ApiResult};
 use serde::{Deserialize, Serialize};
+use taskstudio_datasets::logic_words::Task;
 use taskstudio_learn::rnn::{Lstm, ModelFile};
-use taskstudio_storage::{Model, PageRequest, Store};
+use taskstudio_storage::{Model, ModelSummary, PageRequest, Store};
 use utoipa::ToSchema;
 
 /// The model kind of a logic-words LSTM.
@@ -15,7 +16,7 @@ pub const RNN_KIND: &str = "rnn";
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 #[schema(as = RnnBody)]
 pub struct RnnBody {
-    /// The task it was trained on: `flag`.
+    /// The task it was trained on: `flag` or `bell`.
     pub task: String,
     /// The words of its input vector, in order.
     pub vocabulary: Vec<String>,
@@ -47,11 +48,19 @@ pub struct CellPoint {
     pub y: f64,
     /// The instruction's words, e.g. `red and blue up true`.
     pub words: String,
-    /// Its type: `one`, `and`, `or_unique`, `or_ambiguous`.
+    /// Its type: `one`, `and`, `or_unique`, `or_ambiguous` (flag);
+    /// `one`, `and`, `or`, `not` (bell).
     pub kind: String,
-    /// The flags, `left-right`, and the posture it was heard in, e.g. `UD`.
-    pub flags: String,
+    /// The flags, `left-right` (flag), or the bells, `left-centre-right`
+    /// (bell). Older models call it `flags`.
+    #[serde(alias = "flags")]
+    pub arrangement: String,
+    /// The posture it was heard in, e.g. `UD` (flag); `home` (bell).
     pub posture: String,
+    /// The bell task's action then taken, e.g. `left hand → left bell`, or
+    /// `missed`; absent for the flag task.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub action: Option<String>,
 }
 
 impl RnnBody {
@@ -69,22 +78,36 @@ impl RnnBody {
     }
 }
 
-/// The project's newest `rnn` model, or 404 saying how to make one.
-pub async fn newest_rnn(store: &Store, project_id: &str) -> ApiResult<Model> {
+/// The task a model was trained on: its job's `task` setting (absent: the flag task).
+pub fn task_of(summary: &ModelSummary) -> Option<Task> {
+    match summary.config.get("task").and_then(|t| t.as_str()) {
+        None => Some(Task::Flag),
+        Some(key) => Task::from_key(key),
+    }
+}
+
+/// The project's newest `rnn` model (of `task`, when given), or 404 saying
+/// how to make one.
+pub async fn newest_rnn(store: &Store, project_id: &str, task: Option<Task>) -> ApiResult<Model> {
     let mut page = PageRequest {
         cursor: None,
         limit: Some(500),
     };
     loop {
         let models = store.models(project_id, &page).await?;
-        if let Some(found) = models.items.iter().find(|m| m.kind == RNN_KIND) {
+        let found = models
+            .items
+            .iter()
+            .find(|m| m.kind == RNN_KIND && (task.is_none() || task_of(m) == task));
+        if let Some(found) = found {
             return Ok(store.model(&found.id).await?);
         }
         match models.next_cursor {
             Some(next) => page.cursor = Some(next),
             None => {
+                let of = task.map_or(String::new(), |t| format!(" of the {} task", t.key()));
                 return Err(ApiError::not_found(format!(
-                    "project {project_id} has no rnn model yet: train one (a train-rnn job)"
+                    "project {project_id} has no rnn model{of} yet: train one (a train-rnn job)"
                 )));
             }
         }
