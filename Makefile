@@ -226,7 +226,8 @@ bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(BENCH_VENV)/.torch $(SPEE
 	$(CARGO_TARGET_DIR)/release/taskstudio bench boxes --json $(CARGO_TARGET_DIR)/bench/boxes.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench openbottle --json $(CARGO_TARGET_DIR)/bench/openbottle.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench glove --json $(CARGO_TARGET_DIR)/bench/glove.json
-	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --json $(CARGO_TARGET_DIR)/bench/flag.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --json $(CARGO_TARGET_DIR)/bench/flag.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --hidden 100 --noise 0 --json $(CARGO_TARGET_DIR)/bench/flag-noise-free.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --removed 25 --json $(CARGO_TARGET_DIR)/bench/flag-25.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --removed 50 --json $(CARGO_TARGET_DIR)/bench/flag-50.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench bell --quick --json $(CARGO_TARGET_DIR)/bench/bell.json

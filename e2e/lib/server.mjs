@@ -1,5 +1,6 @@
 // Starts a real taskstudio server for one test file, on a free port with its own data directory (a copy of a first start).
 import { spawn } from 'node:child_process';
+import crypto from 'node:crypto';
 import fs from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
@@ -41,32 +42,53 @@ export async function startServer({ timeoutMs = 60_000, args = [] } = {}) {
   const template = await firstStartTemplate(timeoutMs);
   const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-e2e-'));
   fs.cpSync(template, dataDir, { recursive: true });
-  return spawnServer(dataDir, args, timeoutMs);
+  fs.rmSync(path.join(dataDir, 'complete'));
+  try {
+    return await spawnServer(dataDir, args, timeoutMs);
+  } catch (e) {
+    fs.rmSync(dataDir, { recursive: true, force: true });
+    throw e;
+  }
 }
 
 const templatePrefix = 'taskstudio-e2e-first-start-';
 
+/** What a first start depends on besides its binary: the tools that render the samples. */
+const FIRST_START_ENV = ['TASKSTUDIO_NO_SAMPLE', 'TASKSTUDIO_FFMPEG', 'TASKSTUDIO_FFPROBE', 'TASKSTUDIO_ESPEAK', 'TASKSTUDIO_DATABASE_URL', 'PATH'];
+
 /**
  * A data directory as the server's first start leaves it, made once per server
- * binary (its size and time) and copied for every test file: writing the
- * samples renders and probes some fifty clips with ffmpeg and espeak-ng, about
- * 25 s a start in a debug build. The first file of a run makes it through the
- * real first start; templates of older binaries are removed then.
+ * binary (its path, size and time, and the environment that finds ffmpeg and
+ * espeak-ng) and copied for every test file: writing the samples renders and
+ * probes some fifty clips, about 25 s a start in a debug build. The file that
+ * finds none makes it through the real first start, removing the templates
+ * of earlier builds of the same binary; a folder `complete` is written into
+ * last marks a finished one. They live in the temporary folder until then.
  */
 async function firstStartTemplate(timeoutMs) {
   const { size, mtimeMs } = fs.statSync(serverBin);
-  const name = `${templatePrefix}${size}-${Math.floor(mtimeMs)}`;
-  const dir = path.join(os.tmpdir(), name);
-  if (fs.existsSync(path.join(dir, 'taskstudio.db'))) return dir;
+  const hash = (text) => crypto.createHash('sha256').update(text).digest('hex').slice(0, 12);
+  const family = `${templatePrefix}${hash(serverBin)}-`;
+  const environment = FIRST_START_ENV.map((k) => `${k}=${process.env[k] ?? ''}`).join('\n');
+  const dir = path.join(os.tmpdir(), `${family}${hash(`${String(size)} ${String(mtimeMs)}\n${environment}`)}`);
+  if (fs.existsSync(path.join(dir, 'complete'))) return dir;
   for (const old of fs.readdirSync(os.tmpdir())) {
-    if (old.startsWith(templatePrefix)) fs.rmSync(path.join(os.tmpdir(), old), { recursive: true, force: true });
+    if (old.startsWith(family) && path.join(os.tmpdir(), old) !== dir) fs.rmSync(path.join(os.tmpdir(), old), { recursive: true, force: true });
   }
   const fresh = fs.mkdtempSync(path.join(os.tmpdir(), 'taskstudio-e2e-'));
-  const server = await spawnServer(fresh, [], timeoutMs);
-  await server.stop({ keepData: true });
-  // The server's own leftovers: a copy starts with an empty scratch folder.
-  fs.rmSync(path.join(fresh, 'scratch'), { recursive: true, force: true });
-  fs.renameSync(fresh, dir);
+  try {
+    const server = await spawnServer(fresh, [], timeoutMs);
+    await server.stop({ keepData: true });
+    // The server's own leftovers: a copy starts with an empty scratch folder.
+    fs.rmSync(path.join(fresh, 'scratch'), { recursive: true, force: true });
+    fs.writeFileSync(path.join(fresh, 'complete'), '');
+    fs.renameSync(fresh, dir);
+  } catch (e) {
+    fs.rmSync(fresh, { recursive: true, force: true });
+    // Another run made it meanwhile: use that one.
+    if (fs.existsSync(path.join(dir, 'complete'))) return dir;
+    throw e;
+  }
   return dir;
 }
 

@@ -1,5 +1,5 @@
-// The setup every browser test file shares: a real server (on a fresh data
-// directory, with the samples) and a headless Chromium, started before the
+// The setup every browser test file shares: a real server (on its own data
+// directory, a copy of a first start with the samples) and a headless Chromium, started before the
 // file's tests and stopped after them. `studio.run(fn)` runs a test body
 // with them, adding the server's log and the pages' errors to a failure.
 import { after, before } from 'node:test';

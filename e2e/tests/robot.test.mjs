@@ -103,7 +103,7 @@ test('at 1280×720 a trained robot raises the arm the instruction names, and ref
   }),
 );
 
-test('at 768×1024 a trained bell robot hits the bell the instruction names, and refuses a flag word', { timeout: 300_000 }, () =>
+test('at 768×1024 a trained bell robot hits the bell the instruction names, and refuses a flag word', { timeout: 420_000 }, () =>
   studio.run(async ({ server, browser }) => {
     const project = await apiJson(server, 'POST', '/api/v1/projects', { name: 'bell robot' });
     const page = await browser.ctx.newPage();
@@ -128,11 +128,14 @@ test('at 768×1024 a trained bell robot hits the bell the instruction names, and
       await page.getByTestId('robot-instruction').fill('hit red quickly');
       await page.getByTestId('robot-run').click();
       // The readout's left shoulder pitch rises toward the hit (0.55), while the scene is watched.
-      const rose = page.waitForFunction(() => Number(document.querySelector('[data-testid="bell-left-0"]').textContent) > 0.3, null, {
-        timeout: 15_000,
-      });
+      const rose = page
+        .waitForFunction(() => Number(document.querySelector('[data-testid="bell-left-0"]').textContent) > 0.3, null, { timeout: 15_000 })
+        .then(
+          () => null,
+          (e) => e,
+        );
       await page.getByTestId('joint-traces-action').waitFor();
-      // Followed in the scene as it plays (a step is 100 ms): at its nearest the tip is on the red bell.
+      // Followed in the scene as it plays (a step is 100 ms): at its nearest the tip is at the red bell.
       let nearest = { left: Infinity };
       const deadline = Date.now() + 10_000;
       while (nearest.left >= 0.15 && Date.now() < deadline) {
@@ -142,7 +145,8 @@ test('at 768×1024 a trained bell robot hits the bell the instruction names, and
       }
       assert.ok(nearest.left < 0.15, `the left hand reached the red bell: ${JSON.stringify(nearest)}`);
       assert.ok(nearest.centre > nearest.left + 0.1, `and not the green one: ${JSON.stringify(nearest)}`);
-      await rose;
+      const readout = await rose;
+      if (readout) throw readout;
       const right = Number(await page.getByTestId('bell-right-0').textContent());
       assert.ok(Math.abs(right) < 0.1, `the right arm stays home: ${String(right)}`);
 

@@ -1,4 +1,4 @@
-// The samples of a first start: the server loads its sample projects into an empty data directory (the run's first file does it for all; see lib/server.mjs) and the UI lists them.
+// The samples of a first start: the server loads its sample projects into an empty data directory (once per binary, for every file; see lib/server.mjs) and the UI lists them.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { apiJson } from '../lib/server.mjs';

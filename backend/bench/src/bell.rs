@@ -225,13 +225,13 @@ fn pca_plots(model: &Lstm, seed: u64, json_path: &Path) -> anyhow::Result<Vec<st
     for (suffix, title, states, by_action) in [
         (
             "pca-objective",
-            "Memory cells after \"hit (objective) slowly\", bells RGB, by objective",
+            "Cells after \"hit (objective) slowly\", bells RGB, by objective",
             &left,
             false,
         ),
         (
             "pca-or",
-            "Memory cells after \"hit red or blue slowly\" in many contexts, by the action taken",
+            "Cells after \"hit red or blue slowly\" in many contexts, by the action taken",
             &right,
             true,
         ),

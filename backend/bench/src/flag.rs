@@ -88,8 +88,8 @@ pub fn run(options: &FlagOptions, json_out: Option<&Path>) -> anyhow::Result<ser
     let mut by_size = serde_json::Map::new();
     let mut or_choice = json!(null);
     println!(
-        "\n## The flag task (Fig. 4): situations appropriately learned (> 7 of 10 trials), {:?} cell, {} updates of {} sequences\n",
-        options.cell, options.updates, options.batch
+        "\n## The flag task (Fig. 4): situations appropriately learned (> 7 of 10 trials), {:?} cell, {} updates of {} sequences, joint noise {}\n",
+        options.cell, options.updates, options.batch, options.noise_sd
     );
     println!(
         "| hidden | one (of 192) | and (of 192) | or, one answer (of 144) | or, two answers (of 48) | final loss | train s |"

@@ -2,13 +2,17 @@
 //! states projected on their first two components (`learn::rnn::pca`),
 //! drawn as an SVG scatter coloured by a part of the instruction.
 
-const COLOURS: [&str; 8] = [
+const COLOURS: [&str; 10] = [
     "#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
 ];
+
+/// The legend's width, right of the points.
+const LEGEND: f64 = 170.0;
 
 /// A scatter of `points` (PC1, PC2) coloured by their group, with a legend.
 pub fn scatter_svg(title: &str, points: &[([f64; 2], String)]) -> String {
-    let (w, h, pad) = (560.0, 420.0, 40.0);
+    let (w, h, pad) = (620.0, 420.0, 40.0);
     let mut groups: Vec<&str> = points.iter().map(|(_, g)| g.as_str()).collect();
     groups.sort();
     groups.dedup();
@@ -28,16 +32,15 @@ pub fn scatter_svg(title: &str, points: &[([f64; 2], String)]) -> String {
         }
     };
     let ((x0, x1), (y0, y1)) = (span(0), span(1));
-    let x = |v: f64| pad + (w - 2.0 * pad - 120.0) * (v - x0) / (x1 - x0);
+    let x = |v: f64| pad + (w - 2.0 * pad - LEGEND) * (v - x0) / (x1 - x0);
     let y = |v: f64| h - pad - (h - 2.0 * pad) * (v - y0) / (y1 - y0);
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
          <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <text x=\"{}\" y=\"20\" text-anchor=\"middle\">{title}</text>\n\
+         <text x=\"10\" y=\"20\">{title}</text>\n\
          <text x=\"{}\" y=\"{}\" text-anchor=\"middle\">PC1</text>\n\
          <text x=\"12\" y=\"{}\" transform=\"rotate(-90 12 {})\" text-anchor=\"middle\">PC2</text>\n",
-        (w - 120.0) / 2.0,
-        (w - 120.0) / 2.0,
+        (w - LEGEND) / 2.0,
         h - 10.0,
         h / 2.0,
         h / 2.0
@@ -55,9 +58,9 @@ pub fn scatter_svg(title: &str, points: &[([f64; 2], String)]) -> String {
         let ly = pad + 18.0 * k as f64;
         svg.push_str(&format!(
             "<circle cx=\"{}\" cy=\"{ly}\" r=\"5\" fill=\"{}\"/><text x=\"{}\" y=\"{}\">{g}</text>\n",
-            w - 120.0,
+            w - LEGEND,
             COLOURS[k % COLOURS.len()],
-            w - 110.0,
+            w - LEGEND + 10.0,
             ly + 4.0
         ));
     }

@@ -173,7 +173,7 @@ async fn the_robot_refuses_unknown_words_other_kinds_and_bad_flags() {
 }
 
 #[tokio::test]
-async fn a_bell_model_runs_before_its_bells_and_each_task_keeps_its_own_model() {
+async fn a_bell_model_runs_from_home_and_each_task_keeps_its_own_model() {
     let s = TestServer::start().await;
     let p = project(&s, "bells").await;
     let flag_job = train(&s, &p).await;
@@ -194,7 +194,13 @@ async fn a_bell_model_runs_before_its_bells_and_each_task_keeps_its_own_model() 
     );
     let robot = s.get(&format!("/api/v1/projects/{p}/robot")).await.json();
     assert_eq!(robot["task"], "bell", "the newest model's task");
-    assert_eq!(robot["arrangements"].as_array().unwrap().len(), 6);
+    let arrangements = robot["arrangements"].as_array().unwrap();
+    assert_eq!(arrangements.len(), 6);
+    assert!(
+        arrangements
+            .iter()
+            .all(|a| a.as_str().unwrap().split('-').count() == 3)
+    );
     let tasks = robot["tasks"].as_array().unwrap();
     assert_eq!(tasks[0]["model"]["id"], flag_job["model_id"]);
     assert_eq!(tasks[1]["model"]["id"], bell_id.as_str());
@@ -213,7 +219,8 @@ async fn a_bell_model_runs_before_its_bells_and_each_task_keeps_its_own_model() 
                 .await
         }
     };
-    let r = run(json!({"instruction": "hit not green quickly", "bells": "red-green-blue"})).await;
+    // The task named, the bells left to their default.
+    let r = run(json!({"instruction": "hit not green quickly", "task": "bell"})).await;
     assert_eq!(r.status, 200, "{}", r.text());
     let out = r.json();
     assert_eq!(

@@ -53,6 +53,16 @@ impl Bells {
         }
     }
 
+    /// Its name, `left-centre-right`, e.g. `red-green-blue`.
+    pub fn name(self) -> String {
+        self.0.map(|c| c.word()).join("-")
+    }
+
+    /// The arrangement whose vision vector is nearest `seen` (6 values).
+    pub fn seen(seen: &[f32]) -> Option<Bells> {
+        super::nearest(Bells::all(), |b| b.vision().to_vec(), seen)
+    }
+
     /// The vision vector (§4.2): per place (left, centre, right) the sine and
     /// cosine of its colour's hue, R 0°, G 120°, B 240°.
     pub fn vision(self) -> [f64; 6] {
@@ -297,6 +307,19 @@ pub fn joints_at(action: &Action, verb: Verb, k: usize, steps: usize) -> [f64; 2
     j
 }
 
+/// One time step's vector (§4.2): the joints, what the robot sees of the
+/// bells and the word heard (0.8 at its place; none for a word not in
+/// [`WORDS`]).
+pub fn row(joints: &[f64; 2 * ARM_JOINTS], bells: Bells, word: Option<&str>) -> [f64; STEP_SIZE] {
+    let mut r = [0.0; STEP_SIZE];
+    r[..2 * ARM_JOINTS].copy_from_slice(joints);
+    r[10..16].copy_from_slice(&bells.vision());
+    if let Some(k) = word.and_then(|w| WORDS.iter().position(|x| *x == w)) {
+        r[16 + k] = 0.8;
+    }
+    r
+}
+
 /// One episode of a bell sequence and the answer it acts out (for an
 /// ambiguous instruction, one at random, §2.3).
 #[derive(Debug, Clone, PartialEq)]
@@ -365,18 +388,8 @@ pub fn sequence(
                 bells: Bells,
                 word: Option<&str>,
                 rng: &mut dyn rand::RngCore| {
-        let mut r = [0.0; STEP_SIZE];
-        for (k, j) in joints.iter().enumerate() {
-            r[k] = j + gaussian(rng, config.noise_sd);
-        }
-        r[10..16].copy_from_slice(&bells.vision());
-        if let Some(w) = word {
-            r[16 + WORDS
-                .iter()
-                .position(|x| *x == w)
-                .expect("a word of the vocabulary")] = 0.8;
-        }
-        rows.push(r);
+        let noisy = joints.map(|j| j + gaussian(rng, config.noise_sd));
+        rows.push(row(&noisy, bells, word));
     };
     for e in 0..config.episodes {
         if e > 0 && rng.random_bool(config.bell_change) {

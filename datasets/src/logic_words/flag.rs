@@ -65,6 +65,16 @@ impl Flags {
         out
     }
 
+    /// Its name, `left-right`, e.g. `red-blue`.
+    pub fn name(self) -> String {
+        format!("{}-{}", self.left.word(), self.right.word())
+    }
+
+    /// The arrangement whose vision vector is nearest `seen` (3 values).
+    pub fn seen(seen: &[f32]) -> Option<Flags> {
+        super::nearest(Flags::all(), |f| f.vision().to_vec(), seen)
+    }
+
     /// The vision vector (§3.2): per colour, +0.8 in the left hand, −0.8 in
     /// the right, 0 when not held.
     pub fn vision(self) -> [f64; 3] {

@@ -81,16 +81,8 @@ pub fn bell_instruction_rows(
     words: &[&str],
     after: usize,
 ) -> (Vec<[f64; bell::STEP_SIZE]>, usize) {
-    let row = |word: Option<&str>| {
-        let mut r = [0.0; bell::STEP_SIZE];
-        r[10..16].copy_from_slice(&bells.vision());
-        if let Some(w) = word
-            && let Some(k) = bell::WORDS.iter().position(|known| *known == w)
-        {
-            r[16 + k] = 0.8;
-        }
-        r
-    };
+    let home = [0.0; 2 * bell::ARM_JOINTS];
+    let row = |word: Option<&str>| bell::row(&home, bells, word);
     let mut rows: Vec<[f64; bell::STEP_SIZE]> = (0..WAIT_STEPS).map(|_| row(None)).collect();
     rows.extend(words.iter().map(|w| row(Some(w))));
     let last_word = rows.len() - 1;

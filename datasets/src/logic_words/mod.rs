@@ -106,6 +106,27 @@ impl Colour {
     }
 }
 
+/// Of `all`, the arrangement whose vision vector is nearest `seen` (squared
+/// distance); none when `seen` has another length.
+pub(crate) fn nearest<T: Copy>(
+    all: Vec<T>,
+    vision: impl Fn(T) -> Vec<f64>,
+    seen: &[f32],
+) -> Option<T> {
+    let distance = |t: T| -> f64 {
+        let v = vision(t);
+        v.iter()
+            .zip(seen)
+            .map(|(a, &b)| (a - f64::from(b)).powi(2))
+            .sum()
+    };
+    if all.first().is_some_and(|&t| vision(t).len() != seen.len()) {
+        return None;
+    }
+    all.into_iter()
+        .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
+}
+
 /// A sample of N(0, sd²) (Box–Muller), for the joint noise; 0 when `sd` is 0.
 pub(crate) fn gaussian(rng: &mut (impl rand::Rng + ?Sized), sd: f64) -> f64 {
     if sd == 0.0 {

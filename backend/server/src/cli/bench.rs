@@ -83,6 +83,10 @@ pub(super) enum BenchCommand {
         /// Updates per model (default 5,000).
         #[arg(long)]
         updates: Option<usize>,
+        /// SD of the training joints' noise (default 0.02, §3.2; 0: Fig. 4's
+        /// noise-free model).
+        #[arg(long)]
+        noise: Option<f64>,
         /// Fig. 10 instead: hold out this percentage of the situations
         /// (25: Table 1's cells; 50) and count the unseen ones learned.
         #[arg(long, value_parser = ["25", "50"])]
@@ -194,6 +198,7 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             quick,
             hidden,
             updates,
+            noise,
             removed,
             json,
             seed,
@@ -207,6 +212,9 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             }
             if let Some(u) = updates {
                 options.updates = u;
+            }
+            if let Some(sd) = noise {
+                options.noise_sd = sd;
             }
             options.seed = seed;
             use taskstudio_datasets::logic_words::split::Removed;

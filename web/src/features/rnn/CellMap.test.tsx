@@ -43,4 +43,10 @@ describe('CellMap', () => {
     expect(legend()).toEqual(['left hand → left bell', 'missed', 'right hand → right bell']);
     expect(screen.getByTestId('cell-map').querySelector('title')?.textContent).toBe('hit red slowly (red-green-blue, left hand → left bell)');
   });
+
+  it("reads older flag models' points, which call the arrangement flags", () => {
+    const old = { x: 0, y: 0, words: 'red up true', kind: 'one', flags: 'blue-red', posture: 'UD' } as unknown as CellPca['points'][number];
+    render(<CellMap pca={{ variance: [1, 1], points: [old] }} />);
+    expect(screen.getByTestId('cell-map').querySelector('title')?.textContent).toBe('red up true (blue-red, UD)');
+  });
 });

@@ -15,6 +15,8 @@ interface Part {
 }
 
 const words = (p: Point) => p.words.split(' ');
+// Models stored before the bell task name the arrangement `flags`.
+const arrangementOf = (p: Point) => (p.arrangement as string | undefined) ?? (p as { flags?: string }).flags ?? '';
 const verbOf = (p: Point) => words(p).slice(-2).join(' ');
 
 // Flag instructions: objective, verb, truth value (§3.1).
@@ -42,7 +44,9 @@ export function CellMap({ pca }: { pca: CellPca }) {
   const [part, setPart] = useState('verb');
   // Bell points say which action followed; flag points do not.
   const parts = pca.points.some((p) => p.action != null) ? BELL_PARTS : FLAG_PARTS;
-  const of = parts.find((p) => p.value === part)?.of ?? verbOf;
+  // A part the other task's model offered falls back to this one's first.
+  const current = parts.find((p) => p.value === part) ?? parts[0];
+  const of = current?.of ?? verbOf;
   const groups = [...new Set(pca.points.map(of))].sort();
   const xs = pca.points.map((p) => p.x);
   const ys = pca.points.map((p) => p.y);
@@ -56,7 +60,7 @@ export function CellMap({ pca }: { pca: CellPca }) {
       <label>
         Colour by{' '}
         <select
-          value={part}
+          value={current?.value ?? part}
           onChange={(e) => {
             setPart(e.target.value);
           }}
@@ -72,7 +76,7 @@ export function CellMap({ pca }: { pca: CellPca }) {
       <svg viewBox={`0 0 ${String(W)} ${String(H)}`} role="img" aria-label="Memory cells on their first two principal components" data-testid="cell-map">
         {pca.points.map((p, k) => (
           <circle key={k} cx={sx(p.x)} cy={sy(p.y)} r={3} fill={colour(of(p))} fillOpacity={0.75}>
-            <title>{`${p.words} (${p.arrangement}, ${p.action ?? p.posture})`}</title>
+            <title>{`${p.words} (${arrangementOf(p)}, ${p.action ?? p.posture})`}</title>
           </circle>
         ))}
       </svg>

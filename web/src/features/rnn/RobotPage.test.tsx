@@ -75,7 +75,9 @@ describe('RobotPage', () => {
     await screen.findByText('No model yet: train one.');
     expect(screen.getByTestId('robot-run')).toHaveProperty('disabled', true);
     // The robot is drawn holding the default flags.
-    expect(pose).toHaveBeenCalledWith('p1', { flags: 'red-blue' });
+    await waitFor(() => {
+      expect(pose).toHaveBeenCalledWith('p1', { flags: 'red-blue' });
+    });
     const create = vi.spyOn(api, 'createJob').mockRejectedValue(new Error('queue full'));
     fireEvent.click(screen.getByTestId('robot-train'));
     await screen.findByText(/queue full/);
@@ -100,6 +102,11 @@ describe('RobotPage', () => {
     expect(screen.getByTestId('joint-right').textContent).toBe('-0.80');
     expect(screen.getByTestId('joint-traces')).toBeTruthy();
     expect(screen.getByTestId('meshcat-endpoint').textContent).toContain('tcp://127.0.0.1:6000');
+    // A run belongs to its task: to the bells and back, the flag arms are DOWN again and the traces gone.
+    fireEvent.click(screen.getByTestId('robot-task-bell'));
+    fireEvent.click(screen.getByTestId('robot-task-flag'));
+    expect(screen.getByTestId('joint-left').textContent).toBe('-0.80');
+    expect(screen.queryByTestId('joint-traces')).toBeNull();
   });
 
   it("opens on the newest model's task: the bell robot, its bells, ten joints, and training the bell task", async () => {
@@ -110,6 +117,8 @@ describe('RobotPage', () => {
     await waitFor(() => {
       expect(pose).toHaveBeenCalledWith('p1', { bells: 'red-green-blue' });
     });
+    // The page waited for the task: the flag robot was never drawn first.
+    expect(pose).not.toHaveBeenCalledWith('p1', { flags: 'red-blue' });
     expect(screen.getByText(/Words: hit, point/)).toBeTruthy();
     const bellRun: RobotRunView = {
       model_id: 'm2',

@@ -4,7 +4,7 @@
 // slowly") and watch the arms move in meshcat's 3D view, with the joint
 // values and their traces below. meshcat clients (meshcat-python, Drake) may
 // draw into the same scene over the server's ZeroMQ endpoint.
-import { useCallback, useEffect, useState, type SyntheticEvent } from 'react';
+import { useCallback, useEffect, useRef, useState, type SyntheticEvent } from 'react';
 import { Link } from 'react-router-dom';
 import { api } from '../../api/client';
 import { ErrorMessage } from '../../shared/ErrorMessage';
@@ -71,15 +71,23 @@ export function RobotPage({ projectId }: { projectId: string }) {
   const training = jobId !== null && !isFinished(job);
 
   // The robot stands in the scene holding the chosen flags, or before the
-  // chosen bells (a viewer's 403 is only a missing robot).
+  // chosen bells (a viewer's 403 is only a missing robot): once the page
+  // knows the task, and one pose after another, so the last one chosen is
+  // the one drawn.
+  const poses = useRef<Promise<unknown>>(Promise.resolve());
+  const known = chosenTask !== null || robot !== null;
   useEffect(() => {
-    rnnApi.poseRobot(projectId, task === 'bell' ? { bells: arrangement } : { flags: arrangement }).then(
-      () => {
-        setGeneration((g) => g + 1);
-      },
-      () => undefined,
-    );
-  }, [projectId, task, arrangement]);
+    if (!known) return;
+    const pose = task === 'bell' ? { bells: arrangement } : { flags: arrangement };
+    poses.current = poses.current
+      .then(() => rnnApi.poseRobot(projectId, pose))
+      .then(
+        () => {
+          setGeneration((g) => g + 1);
+        },
+        () => undefined,
+      );
+  }, [projectId, task, arrangement, known]);
 
   // The readout follows the scene: one step every step_ms.
   useEffect(() => {
@@ -129,7 +137,8 @@ export function RobotPage({ projectId }: { projectId: string }) {
   const view = robot?.tasks.find((t) => t.task === task);
   const model = view?.model ?? null;
   const { data: fullModel } = useLoaded(() => (model ? api.getModel(model.id) : Promise.resolve(null)), [model?.id]);
-  const pca = ((fullModel?.body as { pca?: CellPca } | undefined)?.pca ?? null);
+  // Only the shown task's model: the other's stays loaded until this one comes.
+  const pca = fullModel && fullModel.id === model?.id ? ((fullModel.body as { pca?: CellPca }).pca ?? null) : null;
   const scores = (model?.metrics ?? {}) as Scores;
   const shown = run?.task === task ? run : null;
   const joints = shown ? jointsAt(shown, step) : null;
@@ -159,7 +168,11 @@ export function RobotPage({ projectId }: { projectId: string }) {
                 value={t}
                 checked={task === t}
                 onChange={() => {
+                  // A run, and an error, belong to the task they came from.
                   setTask(t);
+                  setRun(null);
+                  setStep(0);
+                  setError(null);
                 }}
                 data-testid={`robot-task-${t}`}
               />{' '}
@@ -260,7 +273,7 @@ export function RobotPage({ projectId }: { projectId: string }) {
           <p className="muted">
             The memory cells after each instruction of {pca.points.length} fresh runs, on their first two principal components.
           </p>
-          <CellMap pca={pca} />
+          <CellMap key={model?.id} pca={pca} />
         </section>
       ) : null}
       {robot?.meshcat_zmq ? (
@@ -285,7 +298,8 @@ export function RobotPage({ projectId }: { projectId: string }) {
 /** The bell robot's ten joints at the step shown (home, all 0, before a run). */
 function BellReadout({ joints }: { joints: number[] | null }) {
   return (
-    <table className="robot-joints bell-joints" aria-live="polite" data-testid="bell-joints">
+    <table className="robot-joints bell-joints" data-testid="bell-joints">
+      <caption className="muted">The joints at the step shown (0 is home)</caption>
       <thead>
         <tr>
           <th scope="col">Joint</th>

@@ -5,14 +5,16 @@
 //!
 //! The kinematics are ours, like the trajectories they draw (the paper's
 //! come from a real robot): at 0 the arms hang down; a joint value turns its
-//! joint by [`RADIANS_PER_UNIT`] times itself. Pitch lifts the arm forward,
-//! roll swings it out (the left arm toward +y, the right toward −y), elbow
-//! roll bends the forearm forward, elbow yaw turns it inward and wrist yaw
-//! turns the hand. The right arm mirrors the left for the values the bell
-//! sequences give it. The bells stand where a hit of `datasets`' synthesised
-//! trajectories brings the hand down (see the test).
+//! joint by the flag robot's [`RADIANS_PER_UNIT`] times itself. The signs
+//! are the NAO's, mirrored between the arms as the bell sequences give them:
+//! a positive shoulder pitch lifts either arm forward; shoulder roll swings
+//! the left arm out for a positive value and the right arm out for a
+//! negative one; elbow roll bends the forearm forward for a negative value on
+//! the left and a positive one on the right; a positive elbow yaw turns
+//! either forearm inward; wrist yaw turns the hand. The bells stand where a
+//! hit of `datasets`' synthesised trajectories brings the hand (see the test).
 
-use super::robot::{ROOT, apply, draw_body, rgb};
+use super::robot::{RADIANS_PER_UNIT, ROOT, SHOULDER_HEIGHT, apply, draw_body, rgb};
 use crate::meshcat::Scene;
 use crate::meshcat::protocol::{
     Command, Matrix, Shape, mesh, multiply, rotation_x, rotation_y, rotation_z, set_object,
@@ -23,10 +25,6 @@ use taskstudio_datasets::logic_words::bell::{ARM_JOINTS, Bells, Place};
 /// The node holding the bells and their table.
 pub const BELLS: &str = "bells";
 
-/// Joint turn per unit of joint value.
-pub const RADIANS_PER_UNIT: f64 = 1.75;
-
-const SHOULDER_HEIGHT: f64 = 0.6;
 const SHOULDER_SIDE: f64 = 0.12;
 const UPPER_ARM: f64 = 0.22;
 const FOREARM: f64 = 0.2;
@@ -146,23 +144,6 @@ pub fn pose_commands(joints: &[f64]) -> Vec<Command> {
         .collect()
 }
 
-/// The arrangement whose vision vector (§4.2) is nearest `seen` (6 values).
-pub fn bells_seen(seen: &[f32]) -> Option<Bells> {
-    if seen.len() != 6 {
-        return None;
-    }
-    let distance = |b: &Bells| -> f64 {
-        b.vision()
-            .iter()
-            .zip(seen)
-            .map(|(a, &v)| (a - f64::from(v)).powi(2))
-            .sum()
-    };
-    Bells::all()
-        .into_iter()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -245,7 +226,7 @@ mod tests {
         assert_eq!(pose_commands(&[0.1; 10]).len(), 6);
         let seen = Bells([Colour::Blue, Colour::Red, Colour::Green]);
         let vision: Vec<f32> = seen.vision().iter().map(|&v| v as f32).collect();
-        assert_eq!(bells_seen(&vision), Some(seen));
-        assert_eq!(bells_seen(&vision[..3]), None);
+        assert_eq!(Bells::seen(&vision), Some(seen));
+        assert_eq!(Bells::seen(&vision[..3]), None);
     }
 }

@@ -8,13 +8,23 @@ use clap::{Subcommand, ValueEnum};
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use taskstudio_datasets::logic_words::{bell, flag};
+use taskstudio_datasets::logic_words::{self, bell, flag};
 use taskstudio_learn::rnn::{Lstm, ModelFile};
 
+/// The task, as the command line names it (`logic_words::Task`'s keys).
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Task {
     Flag,
     Bell,
+}
+
+impl From<Task> for logic_words::Task {
+    fn from(t: Task) -> Self {
+        match t {
+            Task::Flag => logic_words::Task::Flag,
+            Task::Bell => logic_words::Task::Bell,
+        }
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -56,9 +66,10 @@ pub enum RnnCommand {
 pub async fn run(what: RnnCommand) -> anyhow::Result<()> {
     match what {
         RnnCommand::Situations { task, json } => {
-            let (name, by_type): (&str, BTreeMap<&str, usize>) = match task {
-                Task::Flag => ("flag", flag::count_by_type(&flag::situations())),
-                Task::Bell => ("bell", bell::count_by_type(&bell::situations())),
+            let name = logic_words::Task::from(task).key();
+            let by_type: BTreeMap<&str, usize> = match task {
+                Task::Flag => flag::count_by_type(&flag::situations()),
+                Task::Bell => bell::count_by_type(&bell::situations()),
             };
             let total: usize = by_type.values().sum();
             if json {

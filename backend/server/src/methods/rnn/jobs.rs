@@ -310,13 +310,12 @@ fn cell_pca(model: &Lstm, plan: &Plan, rng: &mut ChaCha8Rng) -> CellPca {
         let rows = states.iter().map(|s| s.cells.clone()).collect();
         return project_cells(rows, |k, [x, y]| {
             let s = &states[k];
-            let bells = s.situation.bells.0.map(|c| c.word()).join("-");
             CellPoint {
                 x,
                 y,
                 words: s.situation.instruction.words().join(" "),
                 kind: s.situation.kind().key().to_string(),
-                arrangement: bells,
+                arrangement: s.situation.bells.name(),
                 posture: "home".into(),
                 action: Some(match s.outcome {
                     bell_score::BellOutcome::Success { answer } => {
@@ -336,7 +335,7 @@ fn cell_pca(model: &Lstm, plan: &Plan, rng: &mut ChaCha8Rng) -> CellPca {
             y,
             words: s.instruction.words().join(" "),
             kind: s.kind().key().to_string(),
-            arrangement: format!("{}-{}", s.flags.left.word(), s.flags.right.word()),
+            arrangement: s.flags.name(),
             posture: s.posture.iter().map(|p| p.initial()).collect(),
             action: None,
         }

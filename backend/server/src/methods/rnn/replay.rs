@@ -113,8 +113,9 @@ pub async fn replay_commands(store: &Store, id: &str) -> Result<Vec<Bytes>, ApiE
         if joints.dim == 2 * bell::ARM_JOINTS && !joints.is_empty() {
             let bells = vision
                 .as_ref()
+                .filter(|v| v.dim == 6)
                 .and_then(|v| v.values.get(..6))
-                .and_then(bell_robot::bells_seen)
+                .and_then(Bells::seen)
                 .unwrap_or(DEFAULT_BELLS);
             return crate::http::blocking::off_runtime(move || {
                 Ok(bell_robot_replay(bells, &joints))
@@ -168,22 +169,12 @@ const DEFAULT_FLAGS: Flags = Flags {
     right: Colour::Blue,
 };
 
-/// The arrangement whose vision vector (§3.2) is nearest the stream's first sample.
+/// The flags whose vision vector (§3.2) is nearest the stream's first sample.
 fn flags_seen(vision: &Samples) -> Option<Flags> {
-    if vision.dim != 3 || vision.is_empty() {
+    if vision.dim != 3 {
         return None;
     }
-    let seen = &vision.values[..3];
-    let distance = |f: &Flags| -> f64 {
-        f.vision()
-            .iter()
-            .zip(seen)
-            .map(|(a, &b)| (a - f64::from(b)).powi(2))
-            .sum()
-    };
-    Flags::all()
-        .into_iter()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+    Flags::seen(vision.values.get(..3)?)
 }
 
 /// The flag robot drawn at the first sample, its arms animated over the rest.

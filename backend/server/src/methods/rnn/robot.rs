@@ -22,7 +22,7 @@ const CAMERA: &str = "/Cameras/default/rotated/<object>";
 /// Arm pitch per unit of joint value (0.8 → about 80°).
 pub const RADIANS_PER_UNIT: f64 = 1.75;
 
-const SHOULDER_HEIGHT: f64 = 0.6;
+pub(super) const SHOULDER_HEIGHT: f64 = 0.6;
 const SHOULDER_SIDE: f64 = 0.24;
 const ARM_LENGTH: f64 = 0.45;
 

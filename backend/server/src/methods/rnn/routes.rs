@@ -7,7 +7,7 @@
 use crate::http::error::{ApiError, ApiResult, Problem};
 use crate::http::extract::ApiJson;
 use crate::meshcat::protocol::Command;
-use crate::methods::rnn::studio::{RNN_KIND, RnnBody, newest_rnn, task_of};
+use crate::methods::rnn::studio::{RNN_KIND, RnnBody, newest_rnn, newest_rnn_summary, task_of};
 use crate::methods::rnn::{bell_robot, robot};
 use crate::state::AppState;
 use axum::Json;
@@ -70,24 +70,16 @@ pub struct RobotTask {
     arrangements: Vec<String>,
 }
 
-fn arrangement_name(f: Flags) -> String {
-    format!("{}-{}", f.left.word(), f.right.word())
-}
-
-fn bells_name(b: Bells) -> String {
-    b.0.map(|c| c.word()).join("-")
-}
-
 fn arrangements(task: Task) -> Vec<String> {
     match task {
-        Task::Flag => Flags::all().into_iter().map(arrangement_name).collect(),
-        Task::Bell => Bells::all().into_iter().map(bells_name).collect(),
+        Task::Flag => Flags::all().into_iter().map(Flags::name).collect(),
+        Task::Bell => Bells::all().into_iter().map(Bells::name).collect(),
     }
 }
 
 /// The newest model of `task`, or none (404 is only a missing model).
-async fn newest_of(app: &AppState, project: &str, task: Option<Task>) -> ApiResult<Option<Model>> {
-    match newest_rnn(&app.store, project, task).await {
+async fn newest_of(app: &AppState, project: &str, task: Task) -> ApiResult<Option<ModelSummary>> {
+    match newest_rnn_summary(&app.store, project, Some(task)).await {
         Ok(m) => Ok(Some(m)),
         Err(e) if e.status() == StatusCode::NOT_FOUND => Ok(None),
         Err(e) => Err(e),
@@ -102,17 +94,21 @@ async fn get_robot(
     Path(id): Path<String>,
 ) -> ApiResult<Json<RobotView>> {
     app.store.project(&id).await?;
-    let model = newest_of(&app, &id, None).await?.map(|m| m.summary);
-    let task = model.as_ref().and_then(task_of).unwrap_or(Task::Flag);
     let mut tasks = Vec::new();
     for t in Task::ALL {
         tasks.push(RobotTask {
             task: t.key().into(),
-            model: newest_of(&app, &id, Some(t)).await?.map(|m| m.summary),
+            model: newest_of(&app, &id, t).await?,
             vocabulary: t.words().iter().map(|w| w.to_string()).collect(),
             arrangements: arrangements(t),
         });
     }
+    // The newest of the tasks' newest models.
+    let model = tasks
+        .iter()
+        .filter_map(|t| t.model.clone())
+        .max_by_key(|m| (m.created_at, m.id.clone()));
+    let task = model.as_ref().and_then(task_of).unwrap_or(Task::Flag);
     Ok(Json(RobotView {
         model,
         task: task.key().into(),
@@ -159,7 +155,9 @@ pub struct RobotPose {
     /// The flag robot's arms (default both DOWN).
     joints: Option<ArmJoints>,
     /// The bell task's bells, `left-centre-right`, e.g. `red-green-blue`: draws the bell robot.
-    #[schema(pattern = "^(red|green|blue)-(red|green|blue)-(red|green|blue)$")]
+    #[schema(
+        pattern = "^(red-green-blue|red-blue-green|green-red-blue|green-blue-red|blue-red-green|blue-green-red)$"
+    )]
     bells: Option<String>,
 }
 
@@ -207,8 +205,9 @@ fn not_for_bells(field: &str) -> ApiError {
     .with_field(field)
 }
 
-/// Draw the robot in the project's scene, holding the flags, arms where
-/// `joints` says; every viewer of the scene sees it.
+/// Draw the robot in the project's scene: the flag robot holding the flags,
+/// arms where `joints` says, or with `bells` the bell robot at home before
+/// them; every viewer of the scene sees it.
 #[utoipa::path(post, path = "/projects/{id}/robot/pose", tag = "rnn", params(("id" = String, Path)),
     request_body = RobotPose,
     responses((status = 204, description = "Drawn"), (status = 400, body = Problem), (status = 404, body = Problem)))]
@@ -259,7 +258,9 @@ pub struct RobotRun {
     #[schema(pattern = "^(red-green|red-blue|green-red|green-blue|blue-red|blue-green)$")]
     flags: Option<String>,
     /// The bells, `left-centre-right` (bell task; default `red-green-blue`).
-    #[schema(pattern = "^(red|green|blue)-(red|green|blue)-(red|green|blue)$")]
+    #[schema(
+        pattern = "^(red-green-blue|red-blue-green|green-red-blue|green-blue-red|blue-red-green|blue-green-red)$"
+    )]
     bells: Option<String>,
     /// Where the flag robot's arms start (default both DOWN; the bell robot starts at home).
     start: Option<ArmJoints>,
@@ -394,7 +395,8 @@ async fn run_robot(
     if !(6..=60).contains(&after) {
         return Err(ApiError::bad_request("steps_after lies in 6 … 60").with_field("steps_after"));
     }
-    // The arrangement and the start, checked before the model is looked for.
+    // The arrangement and the start, checked before the newest model is
+    // looked for (a named one was loaded above: it says the task).
     let setting = match task {
         Task::Flag => {
             if run.bells.is_some() {
@@ -471,7 +473,7 @@ async fn run_robot(
                 .iter()
                 .map(|j| robot::pose_commands([j[0], j[1]]))
                 .collect::<Vec<Vec<Command>>>();
-            (Some(arrangement_name(flags)), None, frames)
+            (Some(flags.name()), None, frames)
         }
         Setting::Bell(bells) => {
             bell_robot::draw(&scene, bells, &start);
@@ -479,7 +481,7 @@ async fn run_robot(
                 .iter()
                 .map(|j| bell_robot::pose_commands(j))
                 .collect();
-            (None, Some(bells_name(bells)), frames)
+            (None, Some(bells.name()), frames)
         }
     };
     scene.animate(frames, Duration::from_millis(STEP_MS));

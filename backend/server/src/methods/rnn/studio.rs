@@ -25,10 +25,11 @@ pub struct RnnBody {
     /// `[update, loss]` pairs, every 50 updates.
     pub loss: Vec<[f64; 2]>,
     /// Per situation type: the share of closed-loop trials that succeeded
-    /// (§3.3), and how many situations were appropriately learned.
+    /// (§3.3, §4.3), and how many situations were appropriately learned;
+    /// for the bell task also the median RMSE of a miss and Table 2's choices.
     pub scores: serde_json::Value,
     /// The memory cells after each instruction of fresh runs, on their first
-    /// two principal components (Figs. 6–9); absent in older models.
+    /// two principal components (Figs. 6–9, 14); absent in older models.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pca: Option<CellPca>,
 }
@@ -52,7 +53,8 @@ pub struct CellPoint {
     /// `one`, `and`, `or`, `not` (bell).
     pub kind: String,
     /// The flags, `left-right` (flag), or the bells, `left-centre-right`
-    /// (bell). Older models call it `flags`.
+    /// (bell). Models stored before the bell task call it `flags`, and
+    /// `GET /models/{id}` returns their bodies as stored.
     #[serde(alias = "flags")]
     pub arrangement: String,
     /// The posture it was heard in, e.g. `UD` (flag); `home` (bell).
@@ -89,6 +91,16 @@ pub fn task_of(summary: &ModelSummary) -> Option<Task> {
 /// The project's newest `rnn` model (of `task`, when given), or 404 saying
 /// how to make one.
 pub async fn newest_rnn(store: &Store, project_id: &str, task: Option<Task>) -> ApiResult<Model> {
+    let summary = newest_rnn_summary(store, project_id, task).await?;
+    Ok(store.model(&summary.id).await?)
+}
+
+/// [`newest_rnn`] without the body (its weights).
+pub async fn newest_rnn_summary(
+    store: &Store,
+    project_id: &str,
+    task: Option<Task>,
+) -> ApiResult<ModelSummary> {
     let mut page = PageRequest {
         cursor: None,
         limit: Some(500),
@@ -97,10 +109,10 @@ pub async fn newest_rnn(store: &Store, project_id: &str, task: Option<Task>) -> 
         let models = store.models(project_id, &page).await?;
         let found = models
             .items
-            .iter()
+            .into_iter()
             .find(|m| m.kind == RNN_KIND && (task.is_none() || task_of(m) == task));
         if let Some(found) = found {
-            return Ok(store.model(&found.id).await?);
+            return Ok(found);
         }
         match models.next_cursor {
             Some(next) => page.cursor = Some(next),
