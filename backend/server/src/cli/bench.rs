@@ -74,7 +74,9 @@ pub(super) enum BenchCommand {
     /// The logic-words paper's flag task: Fig. 4 (situations appropriately
     /// learned per type and hidden size) and the arm chosen for OR.
     Flag {
-        /// The reduced configuration (64 units; minutes, not the paper's days).
+        /// One size, 64 units (minutes). Without it the paper's five sizes,
+        /// with the same reduced training (5,000 updates of 64 fresh
+        /// sequences: about half an hour here; the paper's would take days).
         #[arg(long)]
         quick: bool,
         /// Hidden sizes (default: 64 with --quick, else the paper's 50, 70, 100, 150, 300).
