@@ -303,17 +303,8 @@ pub struct RobotRunView {
     joints: Vec<Vec<f64>>,
 }
 
-/// The model a run uses: the one named (an `rnn` model of this project) or
-/// the newest of `task`.
-async fn model_for(
-    app: &AppState,
-    project: &str,
-    id: Option<&str>,
-    task: Task,
-) -> ApiResult<Model> {
-    let Some(id) = id else {
-        return newest_rnn(&app.store, project, Some(task)).await;
-    };
+/// The model a run names: an `rnn` model of this project.
+async fn named_model(app: &AppState, project: &str, id: &str) -> ApiResult<Model> {
     let model = app.store.model(id).await?;
     if model.summary.project_id != project {
         return Err(ApiError::not_found(format!(
@@ -351,7 +342,7 @@ async fn run_robot(
         );
     }
     let named = match run.model_id.as_deref() {
-        Some(mid) => Some(model_for(&app, &id, Some(mid), Task::Flag).await?),
+        Some(mid) => Some(named_model(&app, &id, mid).await?),
         None => None,
     };
     let asked = run
@@ -426,7 +417,7 @@ async fn run_robot(
     };
     let model = match named {
         Some(m) => m,
-        None => model_for(&app, &id, None, task).await?,
+        None => newest_rnn(&app.store, &id, Some(task)).await?,
     };
     let (_, lstm) = RnnBody::of(&model)?;
     if lstm.input_size != task.step_size() || lstm.output_size != task.joints() {
