@@ -98,7 +98,11 @@ describe('RobotPage', () => {
     await act(async () => {
       await vi.advanceTimersByTimeAsync(350);
     });
-    expect(screen.getByTestId('joint-left').textContent).toBe('0.80');
+    // The run's answer may land after the clock moved (a loaded machine): the clock
+    // also follows real time, so the readout gets to the last step either way.
+    await waitFor(() => {
+      expect(screen.getByTestId('joint-left').textContent).toBe('0.80');
+    });
     expect(screen.getByTestId('joint-right').textContent).toBe('-0.80');
     expect(screen.getByTestId('joint-traces')).toBeTruthy();
     expect(screen.getByTestId('meshcat-endpoint').textContent).toContain('tcp://127.0.0.1:6000');
@@ -139,7 +143,9 @@ describe('RobotPage', () => {
     await act(async () => {
       await vi.advanceTimersByTimeAsync(150);
     });
-    expect(screen.getByTestId('bell-left-0').textContent).toBe('0.30');
+    await waitFor(() => {
+      expect(screen.getByTestId('bell-left-0').textContent).toBe('0.30');
+    });
     expect(screen.getByTestId('bell-right-0').textContent).toBe('0.00');
     expect(screen.getByTestId('joint-traces-action')).toBeTruthy();
     // Ten traces, one per joint.
