@@ -10,6 +10,7 @@
 //! - [`boxes`]: the box-handling study of the SCFG paper (tracked hands and
 //!   objects, the seven low-level detectors, the action grammars, ground truth).
 //! - [`glove`]: the tactile-glove simulator of the T-AOG paper (bottle opening: IMU hand pose, saturating force sensors, force vectors, ground truth).
+//! - [`corridor`]: the corridor world of the learned-symbols paper (maps, LIDAR, teleoperated behaviours, crowd instructions, planning to symbols).
 //! - [`logic_words`]: the flag and bell tasks of the logic-words paper (situations, correct actions).
 //! - [`sample`]: the sample project the server loads on first start (simulated cloth folding).
 //! - [`transcripts`]: WebVTT, SRT, ELAN `.eaf` and Praat TextGrid readers, each
@@ -27,6 +28,7 @@ pub mod audio;
 pub mod boxes;
 pub mod bundle;
 pub mod cloth;
+pub mod corridor;
 pub mod export;
 pub mod glove;
 pub mod imports;

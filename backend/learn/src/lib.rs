@@ -9,8 +9,7 @@
 //! the learners: [`VerbFrame`], the parsed form of an utterance (`FOLD [PART:
 //! left sleeve] [POSITION: middle]`, the semantic-role frames of the AoG paper,
 //! §3), and [`Samples`], the timed numeric sequences every learner reads; and the
-//! learners, one module per method as ARCHITECTURE.md lays out (learned symbols
-//! and recurrent policies are still to come).
+//! learners, one module per method as ARCHITECTURE.md lays out.
 //!
 //! - [`frames`]: Phoenix-style semantic frame grammars that parse teachers'
 //!   utterances into [`VerbFrame`]s, with the cloth task's default grammar.
@@ -22,6 +21,11 @@
 //!   over tokens or per-step detector probabilities, with EM on its chart.
 //! - [`rnn`]: the logic-words paper's recurrent policy: an LSTM layer
 //!   (peephole or plain cells) with a tanh output, full BPTT and Adam.
+//! - [`symbols`]: the learned-symbols paper's skills and symbols: a sticky
+//!   HDP-HMM with AR emissions, DBSCAN, one-class SVMs, the 85 % merge and
+//!   the pipeline that runs them; [`seq2seq`]: its translation from
+//!   instructions to symbol sequences (GRU encoder-decoder with Bahdanau
+//!   attention).
 //! - [`taog`]: the tactile-glove paper's temporal And-Or graphs: Ward, DTAK,
 //!   ACA, event labels across demonstrations, T-AOG induction (Tu et al.),
 //!   annealed inference, jAOG's formats, and the pipeline that runs them.
@@ -41,6 +45,8 @@ pub mod interrupt;
 pub mod parse;
 pub mod rnn;
 pub mod samples;
+pub mod seq2seq;
+pub mod symbols;
 pub mod taog;
 pub mod verb_frame;
 
