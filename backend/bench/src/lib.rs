@@ -10,7 +10,9 @@
 //! - [`openbottle`]: T-AOG induction on OpenBottle beside jAOG's grammar;
 //! - [`flag`]: the logic-words paper's flag task (Fig. 4, the OR choice);
 //! - [`bell`]: its bell task (Fig. 13, Table 2); [`pca`]: the PCA plots of
-//!   its memory cells (Figs. 6–9).
+//!   its memory cells (Figs. 6–9);
+//! - [`symbols`]: the learned-symbols paper's skills, symbols and change
+//!   points on the corridor simulator (in progress).
 //!
 //! `benches/` holds the speed benches that compare the parsers and ACA/DTAK
 //! with their Python peers (`make bench`).
@@ -23,3 +25,4 @@ pub mod flag;
 pub mod glove;
 pub mod openbottle;
 pub mod pca;
+pub mod symbols;

@@ -96,7 +96,7 @@ fn forward_gives_the_models_open_loop_outputs() {
         input.to_str().unwrap(),
     ]);
     assert!(
-        !ok && err.contains("x.csv:2: 2 values; the model reads 3"),
+        !ok && err.contains("x.csv:2: 2 values where 3 are expected"),
         "{err}"
     );
     std::fs::write(&input, "0.1,oops,0.3\n").unwrap();

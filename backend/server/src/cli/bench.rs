@@ -1,4 +1,4 @@
-//! `taskstudio bench aog | boxes | glove | openbottle | correct | flag | bell`: the
+//! `taskstudio bench aog | boxes | glove | openbottle | correct | flag | bell | symbols`: the
 //! papers' tables, computed by the `taskstudio-bench` crate; and
 //! `taskstudio bench speech`, the recogniser's speed and word accuracy
 //! (`bench_speech`, here because the recogniser is the server's).
@@ -121,6 +121,22 @@ pub(super) enum BenchCommand {
         #[arg(long, default_value_t = 2017)]
         seed: u64,
     },
+    /// The learned-symbols paper on the corridor simulator: skills and
+    /// symbols found, change-point F1, the random baselines (translation and
+    /// planning are still to come).
+    Symbols {
+        /// 30 demonstrations and 60 Gibbs sweeps instead of 75 and 150.
+        #[arg(long)]
+        quick: bool,
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write the scans and actions `scripts/bench_symbols_peers.py` compares on to this folder.
+        #[arg(long)]
+        peers: Option<PathBuf>,
+        #[arg(long, default_value_t = 2020)]
+        seed: u64,
+    },
     /// Speech recognition's seconds per second of audio and word accuracy,
     /// on the sample's espeak-ng speech and on a long recording made from it.
     Speech {
@@ -232,6 +248,24 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
                     taskstudio_bench::flag::generalisation(&options, r, json.as_deref()).map(|_| ())
                 }
                 None => taskstudio_bench::flag::run(&options, json.as_deref()).map(|_| ()),
+            })
+            .await?
+        }
+        BenchCommand::Symbols {
+            quick,
+            json,
+            peers,
+            seed,
+        } => {
+            let mut options = if quick {
+                taskstudio_bench::symbols::SymbolsOptions::quick()
+            } else {
+                taskstudio_bench::symbols::SymbolsOptions::full()
+            };
+            options.seed = seed;
+            options.peers = peers;
+            tokio::task::spawn_blocking(move || {
+                taskstudio_bench::symbols::run(&options, json.as_deref()).map(|_| ())
             })
             .await?
         }

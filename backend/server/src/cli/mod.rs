@@ -10,6 +10,7 @@ mod export;
 pub mod grammar;
 mod import;
 pub mod job;
+pub(crate) mod numbers;
 mod serve;
 mod simulate;
 mod stream;
@@ -93,6 +94,16 @@ enum Command {
     Rnn {
         #[command(subcommand)]
         what: crate::methods::rnn::cli::RnnCommand,
+    },
+    /// Cluster points in a CSV file (the learned-symbols method's DBSCAN).
+    Cluster {
+        #[command(subcommand)]
+        what: crate::methods::symbols::cli::ClusterCommand,
+    },
+    /// Classify points in a CSV file (the learned-symbols method's one-class SVM).
+    Classify {
+        #[command(subcommand)]
+        what: crate::methods::symbols::cli::ClassifyCommand,
     },
     /// Grammars as files: score one on a corpus, check an action grammar.
     Grammar {
@@ -250,6 +261,8 @@ async fn run(command: Command) -> anyhow::Result<()> {
         Command::Parse { what } => commands::parse(what),
         Command::Grammar { what } => crate::cli::grammar::run(what),
         Command::Rnn { what } => crate::methods::rnn::cli::run(what).await,
+        Command::Cluster { what } => crate::methods::symbols::cli::cluster(what),
+        Command::Classify { what } => crate::methods::symbols::cli::classify(what),
         Command::Job {
             what,
             server,

@@ -10,7 +10,9 @@
 //! - [`taog`]: temporal And-Or graphs from tactile-glove data (segmenting,
 //!   induction, annealing), and jAOG grammars;
 //! - [`rnn`]: the logic-words paper's LSTM for the flag and bell tasks, its
-//!   training job and the robot page's routes.
+//!   training job and the robot page's routes;
+//! - [`symbols`]: learned symbols and language grounding (in progress: the
+//!   clustering and classifier commands).
 
 use utoipa::openapi::{RefOr, Schema};
 
@@ -18,6 +20,7 @@ pub mod aog;
 pub mod grammar_graph;
 pub mod rnn;
 pub mod scfg;
+pub mod symbols;
 pub mod taog;
 
 /// Every method's job kinds, in the order the API document lists them

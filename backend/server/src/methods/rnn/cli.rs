@@ -7,7 +7,7 @@ use anyhow::Context;
 use clap::{Subcommand, ValueEnum};
 use serde_json::json;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use taskstudio_datasets::logic_words::{self, bell, flag};
 use taskstudio_learn::rnn::{Lstm, ModelFile};
 
@@ -92,7 +92,11 @@ pub async fn run(what: RnnCommand) -> anyhow::Result<()> {
                 .with_context(|| format!("{} is not a model file", model.display()))?;
             let lstm =
                 Lstm::try_from(&file).map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
-            let rows = read_rows(&input, lstm.input_size)?;
+            let rows: Vec<Vec<f32>> =
+                crate::cli::numbers::read_rows(&input, Some(lstm.input_size))?
+                    .into_iter()
+                    .map(|r| r.into_iter().map(|v| v as f32).collect())
+                    .collect();
             let xs: Vec<f32> = rows.concat();
             let y = lstm.forward(&xs, rows.len(), 1).y;
             let outputs: Vec<&[f32]> = y.chunks(lstm.output_size).collect();
@@ -126,45 +130,4 @@ pub async fn run(what: RnnCommand) -> anyhow::Result<()> {
             Ok(())
         }
     }
-}
-
-/// The CSV's rows of `width` numbers; errors name the line and column.
-fn read_rows(path: &Path, width: usize) -> anyhow::Result<Vec<Vec<f32>>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut rows = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = line.split(',').collect();
-        anyhow::ensure!(
-            cells.len() == width,
-            "{}:{}: {} values; the model reads {width}",
-            path.display(),
-            i + 1,
-            cells.len()
-        );
-        let row = cells
-            .iter()
-            .enumerate()
-            .map(|(j, c)| {
-                c.trim()
-                    .parse::<f32>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .with_context(|| {
-                        format!(
-                            "{}:{}: column {}: {:?} is not a number",
-                            path.display(),
-                            i + 1,
-                            j + 1,
-                            c.trim()
-                        )
-                    })
-            })
-            .collect::<anyhow::Result<Vec<f32>>>()?;
-        rows.push(row);
-    }
-    Ok(rows)
 }
