@@ -213,7 +213,13 @@ $(BENCH_VENV)/.torch: $(BENCH_VENV)/.numpy
 	$(BENCH_VENV)/bin/pip install --quiet --disable-pip-version-check torch==2.15.0
 	@touch $@
 
-bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(BENCH_VENV)/.torch $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
+# scikit-learn (DBSCAN, one-class SVM) and ruptures (change points), the learned-symbols
+# pipeline's peers (scripts/bench_symbols_peers.py).
+$(BENCH_VENV)/.sklearn: $(BENCH_VENV)/.numpy
+	$(BENCH_VENV)/bin/pip install --quiet --disable-pip-version-check scikit-learn==1.9.1 ruptures==1.1.10
+	@touch $@
+
+bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(BENCH_VENV)/.torch $(BENCH_VENV)/.sklearn $(SPEECH_VENV)/.pyarrow test-deps web-deps e2e-deps
 	cargo bench -p taskstudio --bench api_load
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench parse_speed
 	NLTK_PYTHON=$(BENCH_VENV)/bin/python cargo bench -p taskstudio-bench --bench scfg_speed
@@ -231,6 +237,8 @@ bench: $(BENCH_VENV)/.installed $(BENCH_VENV)/.numpy $(BENCH_VENV)/.torch $(SPEE
 	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --removed 25 --json $(CARGO_TARGET_DIR)/bench/flag-25.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench flag --quick --removed 50 --json $(CARGO_TARGET_DIR)/bench/flag-50.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench bell --quick --json $(CARGO_TARGET_DIR)/bench/bell.json
+	$(CARGO_TARGET_DIR)/release/taskstudio bench symbols --json $(CARGO_TARGET_DIR)/bench/symbols.json --peers $(CARGO_TARGET_DIR)/bench/symbols-peers
+	$(BENCH_VENV)/bin/python scripts/bench_symbols_peers.py --bin $(CARGO_TARGET_DIR)/release/taskstudio --dir $(CARGO_TARGET_DIR)/bench/symbols-peers --json $(CARGO_TARGET_DIR)/bench/symbols-peers.json
 	$(CARGO_TARGET_DIR)/release/taskstudio bench speech --python $(TASKSTUDIO_SPEECH_PYTHON) --json $(CARGO_TARGET_DIR)/bench/speech.json
 	$(TASKSTUDIO_SPEECH_PYTHON) scripts/bench_export.py --bin $(CARGO_TARGET_DIR)/release/taskstudio --sizes 100,1000 --json $(CARGO_TARGET_DIR)/bench/export.json
 	$(MAKE) web

@@ -12,7 +12,8 @@
 //! - [`bell`]: its bell task (Fig. 13, Table 2); [`pca`]: the PCA plots of
 //!   its memory cells (Figs. 6–9);
 //! - [`symbols`]: the learned-symbols paper's skills, symbols and change
-//!   points on the corridor simulator (in progress).
+//!   points on the corridor simulator; [`grounding`]: its translation to
+//!   symbols and planning in unseen maps.
 //!
 //! `benches/` holds the speed benches that compare the parsers and ACA/DTAK
 //! with their Python peers (`make bench`).
@@ -23,6 +24,7 @@ pub mod boxes;
 pub mod correct;
 pub mod flag;
 pub mod glove;
+pub mod grounding;
 pub mod openbottle;
 pub mod pca;
 pub mod symbols;

@@ -4,20 +4,25 @@
 //! against the simulator's truth (±0.5 s), what each symbol's scans were in
 //! truth, and the random baselines of exact-match translation.
 //!
-//! In progress (issue 19): the translation model's exact-match accuracy and
-//! planning in the test maps are still to come, and are reported as absent.
+//! Then [`crate::grounding`]: the instructions translated to symbols
+//! (exact match, cross-validated) and planned in the test maps, with the
+//! paper's sigmoid classifiers and with Gaussian ones.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use std::time::Instant;
 use taskstudio_datasets::corridor::{self, CorpusSize, Demonstration, Scanner, Skill, lidar};
+use taskstudio_learn::seq2seq::TrainSettings;
 use taskstudio_learn::symbols::pipeline::{
     Learned, PipelineSettings, Trajectory, learn, terminal_scans,
 };
 use taskstudio_learn::symbols::segments::{change_point_matches, scores};
+use taskstudio_learn::symbols::{KernelKind, OneClassSvm, SvmSettings};
+
+use crate::grounding::{self, GroundingOptions};
 
 #[derive(Debug, Clone)]
 pub struct SymbolsOptions {
@@ -27,6 +32,7 @@ pub struct SymbolsOptions {
     /// Where to write the scans and actions the peers' script reads
     /// (`scripts/bench_symbols_peers.py`).
     pub peers: Option<std::path::PathBuf>,
+    pub grounding: GroundingOptions,
 }
 
 impl SymbolsOptions {
@@ -37,6 +43,12 @@ impl SymbolsOptions {
             size: CorpusSize::default(),
             sweeps: 150,
             peers: None,
+            grounding: GroundingOptions {
+                repeats: 5,
+                folds: 5,
+                train: TrainSettings::default(),
+                instructions: 5,
+            },
         }
     }
 
@@ -50,6 +62,15 @@ impl SymbolsOptions {
             },
             sweeps: 60,
             peers: None,
+            grounding: GroundingOptions {
+                repeats: 1,
+                folds: 5,
+                train: TrainSettings {
+                    updates: 2000,
+                    ..TrainSettings::default()
+                },
+                instructions: 3,
+            },
         }
     }
 }
@@ -170,6 +191,32 @@ pub fn run(options: &SymbolsOptions, json: Option<&Path>) -> anyhow::Result<serd
     let longest = learned.sequences.iter().map(Vec::len).max().unwrap_or(0);
     let (paper_baseline, chance) = random_baselines(learned.symbols.len(), longest);
     let truth = symbol_truth(&demos, &learned);
+    let (pairs, dropped, off_kept) = grounding::pairs(&demos, &learned);
+    let accuracies = grounding::exact_match(&pairs, &options.grounding, options.seed);
+    let exact = grounding::mean_sd(&accuracies);
+    let translator = grounding::final_translator(&pairs, &options.grounding, options.seed);
+    let sigmoid: HashMap<u32, OneClassSvm> = learned
+        .symbols
+        .iter()
+        .map(|s| (s.id, s.classifier.clone()))
+        .collect();
+    let gaussian = SvmSettings {
+        kernel: KernelKind::Rbf,
+        ..settings.svm
+    };
+    let rbf: HashMap<u32, OneClassSvm> = learned
+        .symbols
+        .iter()
+        .map(|s| Ok((s.id, gaussian.fit(&s.points)?)))
+        .collect::<Result<_, taskstudio_learn::symbols::SvmError>>()?;
+    let planned_sigmoid =
+        grounding::planning(&translator, &sigmoid, &options.grounding, options.seed);
+    let planned_rbf = grounding::planning(&translator, &rbf, &options.grounding, options.seed);
+    let success = |t: &BTreeMap<&str, grounding::Outcome>| -> BTreeMap<String, f64> {
+        t.iter()
+            .map(|(k, o)| (k.to_string(), o.successes as f64 / o.tries.max(1) as f64))
+            .collect()
+    };
     println!(
         "\n## Learned symbols on the corridor simulator ({} demonstrations at {} locations, seed {}; {} Gibbs sweeps, L = {})\n",
         demos.len(),
@@ -200,8 +247,47 @@ pub fn run(options: &SymbolsOptions, json: Option<&Path>) -> anyhow::Result<serd
         "| random baseline, one string of length L, (1/n)^L | {:.3} % | – |",
         chance * 100.0
     );
-    println!("| exact-match translation, 5 × 5-fold | to come | 75.71 ± 0.37 % |");
-    println!("| planning success in unseen maps | to come | 3 of 3 commands |");
+    let g = &options.grounding;
+    println!(
+        "| instructions kept by the cleaning | {} of {} ({} off-task kept) | 270 of 300 (NPS) |",
+        pairs.len(),
+        pairs.len() + dropped,
+        off_kept
+    );
+    println!(
+        "| exact-match translation, {} × {}-fold ({} updates, hidden {}, learned embeddings: no GloVe here) | {:.2} ± {:.2} % | 75.71 ± 0.37 % |",
+        g.repeats, g.folds, g.train.updates, g.train.hidden, exact.0, exact.1
+    );
+    let kernels = [
+        ("sigmoid (the paper's)", &planned_sigmoid),
+        ("Gaussian", &planned_rbf),
+    ];
+    for (kernel, table) in kernels {
+        let (ok, tries) = table
+            .values()
+            .fold((0, 0), |(a, b), o| (a + o.successes, b + o.tries));
+        println!(
+            "| planning success in unseen maps, {kernel} classifiers | {ok} of {tries} | 3 of 3 commands |"
+        );
+    }
+    for (kernel, table) in kernels {
+        println!("\nPlanning in the test maps per instruction type, {kernel} classifiers:\n");
+        println!(
+            "| instruction type | tries | reached the goal | translated to no known symbol | a symbol no pose satisfies | ended elsewhere (mean metres off) |"
+        );
+        println!("|---|---|---|---|---|---|");
+        for (behaviour, o) in table {
+            println!(
+                "| {behaviour} | {} | {} | {} | {} | {} ({:.1}) |",
+                o.tries,
+                o.successes,
+                o.no_symbols,
+                o.unsatisfiable,
+                o.elsewhere,
+                o.elsewhere_metres
+            );
+        }
+    }
     println!("\nRows of each learned skill (after the 0.5 s rule) by the simulator's truth:\n");
     let confusion = skill_confusion(&demos, &learned);
     println!(
@@ -270,8 +356,10 @@ pub fn run(options: &SymbolsOptions, json: Option<&Path>) -> anyhow::Result<serd
         "changepoint": {"precision": precision, "recall": recall, "f1": f1, "tolerance_rows": tolerance},
         "random_baseline": paper_baseline,
         "random_baseline_chance": chance,
-        "exact_match": null,
-        "planning_success": null,
+        "exact_match": {"mean": exact.0, "sd": exact.1, "repeats": accuracies},
+        "planning_success": success(&planned_sigmoid),
+        "planning_success_gaussian": success(&planned_rbf),
+        "instructions": {"kept": pairs.len(), "dropped": dropped, "off_task_kept": off_kept},
         "paper": {"skills": PAPER_SKILLS, "symbols": PAPER_SYMBOLS, "exact_match": {"mean": 75.71, "sd": 0.37}, "random_baseline": 0.0041},
     });
     if let Some(path) = json {

@@ -72,6 +72,21 @@ impl Scanner {
             .collect()
     }
 
+    /// The front 90° of a noise-free scan (what a symbol's classifier reads).
+    pub fn exact_front(&self, grid: &Grid, pose: Pose) -> Vec<f32> {
+        (FRONT_START..FRONT_START + FRONT_BEAMS)
+            .map(|b| {
+                cast(
+                    grid,
+                    pose.x,
+                    pose.y,
+                    pose.theta + FIRST + b as f64 * STEP,
+                    self.max_range,
+                ) as f32
+            })
+            .collect()
+    }
+
     /// A scan with the scanner's noise and dropouts.
     pub fn scan(&self, grid: &Grid, pose: Pose, rng: &mut impl Rng) -> Vec<f32> {
         (0..BEAMS)
@@ -188,6 +203,7 @@ mod tests {
         // A diagonal at 45° meets the side wall at √2 m.
         assert!((exact[middle + 135] - std::f32::consts::SQRT_2).abs() < 0.01);
         assert_eq!(front(&exact).len(), FRONT_BEAMS);
+        assert_eq!(front(&exact), scanner.exact_front(&map.grid, p).as_slice());
         assert!((front(&exact)[135] - 8.5).abs() < 0.01);
     }
 

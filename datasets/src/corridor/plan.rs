@@ -15,7 +15,7 @@
 use pathfinding::prelude::{astar, bfs_reach};
 use std::collections::HashSet;
 
-use super::lidar::{Scanner, front};
+use super::lidar::Scanner;
 use super::map::{Grid, Pose};
 
 /// A lattice pose: cell (i, j), heading h · 45°.
@@ -80,6 +80,12 @@ impl Lattice {
             (0, -1),
             (1, -1),
         ][usize::from(h % HEADINGS)]
+    }
+
+    /// The noise-free front 90° a robot at the node sees: what a symbol's
+    /// classifier is asked about.
+    pub fn scan(&self, grid: &Grid, scanner: &Scanner, n: Node) -> Vec<f32> {
+        scanner.exact_front(grid, self.pose(n))
     }
 
     /// Whether the robot fits at the node's cell.
@@ -168,7 +174,7 @@ pub fn plan_to(
     grid: &Grid,
     lattice: &Lattice,
     start: Node,
-    accept: &mut dyn FnMut(Pose) -> bool,
+    accept: &mut dyn FnMut(Node) -> bool,
 ) -> Option<Leg> {
     let reachable: Vec<Node> = bfs_reach(start, |n| {
         lattice.successors(grid, *n).into_iter().map(|(m, _)| m)
@@ -176,7 +182,7 @@ pub fn plan_to(
     .collect();
     let goals: HashSet<Node> = reachable
         .into_iter()
-        .filter(|n| *n != start && accept(lattice.pose(*n)))
+        .filter(|n| *n != start && accept(*n))
         .collect();
     if goals.is_empty() {
         return None;
@@ -203,15 +209,15 @@ pub fn plan_to(
     .map(|(path, cost)| Leg { path, cost })
 }
 
-/// Plans each symbol in turn from where the last leg ended. `accepts(k, scan)`
-/// says whether symbol k of the sequence accepts a scan's front 90°.
+/// Plans each symbol in turn from where the last leg ended.
+/// `accepts(k, node)` says whether symbol k of the sequence accepts the
+/// scan at a lattice pose (see [`Lattice::scan`]; callers cache it).
 pub fn plan_symbols(
     grid: &Grid,
     lattice: &Lattice,
-    scanner: &Scanner,
     start: Pose,
     symbols: usize,
-    accepts: &mut dyn FnMut(usize, &[f32]) -> bool,
+    accepts: &mut dyn FnMut(usize, Node) -> bool,
 ) -> Result<Vec<Leg>, PlanError> {
     let mut at = lattice.node(start);
     if !lattice.free(grid, at) {
@@ -219,9 +225,8 @@ pub fn plan_symbols(
     }
     let mut legs = Vec::with_capacity(symbols);
     for k in 0..symbols {
-        let mut accept = |p: Pose| accepts(k, front(&scanner.exact(grid, p)));
-        let leg =
-            plan_to(grid, lattice, at, &mut accept).ok_or(PlanError::Unsatisfiable { index: k })?;
+        let leg = plan_to(grid, lattice, at, &mut |n| accepts(k, n))
+            .ok_or(PlanError::Unsatisfiable { index: k })?;
         at = *leg.path.last().unwrap_or(&at);
         legs.push(leg);
     }
@@ -291,7 +296,7 @@ mod tests {
             if !lattice.free(&grid, target) {
                 continue;
             }
-            let mut accept = |p: Pose| lattice.node(p) == target;
+            let mut accept = |n: Node| n == target;
             let leg = plan_to(&grid, &lattice, start, &mut accept).expect("reachable");
             assert_eq!(
                 Some(leg.cost),
@@ -310,7 +315,7 @@ mod tests {
             }
         }
         // Through the wall there is no way: the gap is the only one.
-        let mut accept = |p: Pose| p.y > 1.5 && p.x < 1.0;
+        let mut accept = |n: Node| lattice.pose(n).y > 1.5 && lattice.pose(n).x < 1.0;
         let leg = plan_to(&grid, &lattice, start, &mut accept).unwrap();
         assert!(leg.path.iter().any(|n| lattice.pose(*n).x > 1.75));
     }
@@ -320,15 +325,7 @@ mod tests {
         let grid = room();
         let lattice = Lattice::default();
         let start = lattice.pose(Node { i: 1, j: 1, h: 0 });
-        let err = plan_symbols(
-            &grid,
-            &lattice,
-            &Scanner::default(),
-            start,
-            2,
-            &mut |k, _| k == 0,
-        )
-        .unwrap_err();
+        let err = plan_symbols(&grid, &lattice, start, 2, &mut |k, _| k == 0).unwrap_err();
         assert_eq!(err, PlanError::Unsatisfiable { index: 1 });
         assert_eq!(
             err.to_string(),
@@ -340,15 +337,7 @@ mod tests {
             theta: 0.0,
         };
         assert_eq!(
-            plan_symbols(
-                &grid,
-                &lattice,
-                &Scanner::default(),
-                blocked,
-                1,
-                &mut |_, _| true
-            )
-            .unwrap_err(),
+            plan_symbols(&grid, &lattice, blocked, 1, &mut |_, _| true).unwrap_err(),
             PlanError::StartBlocked
         );
     }

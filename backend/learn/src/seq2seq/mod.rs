@@ -8,5 +8,7 @@ pub mod model;
 pub mod train;
 pub mod vocab;
 
-pub use train::{Pair, Pretrained, TrainSettings, Translator, cross_validate, exact, train, vocabularies};
+pub use train::{
+    Pair, Pretrained, TrainSettings, Translator, cross_validate, exact, train, vocabularies,
+};
 pub use vocab::{Vocab, tokens};

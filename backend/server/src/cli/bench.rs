@@ -134,6 +134,15 @@ pub(super) enum BenchCommand {
         /// Write the scans and actions `scripts/bench_symbols_peers.py` compares on to this folder.
         #[arg(long)]
         peers: Option<PathBuf>,
+        /// Translation updates per model (default: 10,000; 2,000 with --quick).
+        #[arg(long)]
+        updates: Option<usize>,
+        /// Repeats of the 5-fold cross-validation (default: 5; 1 with --quick).
+        #[arg(long)]
+        repeats: Option<usize>,
+        /// The translation model's hidden size (default: the paper's 256).
+        #[arg(long)]
+        hidden: Option<usize>,
         #[arg(long, default_value_t = 2020)]
         seed: u64,
     },
@@ -256,6 +265,9 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             json,
             peers,
             seed,
+            updates,
+            repeats,
+            hidden,
         } => {
             let mut options = if quick {
                 taskstudio_bench::symbols::SymbolsOptions::quick()
@@ -264,6 +276,10 @@ pub(super) async fn run(what: BenchCommand) -> anyhow::Result<()> {
             };
             options.seed = seed;
             options.peers = peers;
+            let g = &mut options.grounding;
+            g.train.updates = updates.unwrap_or(g.train.updates);
+            g.repeats = repeats.unwrap_or(g.repeats).max(1);
+            g.train.hidden = hidden.unwrap_or(g.train.hidden).max(1);
             tokio::task::spawn_blocking(move || {
                 taskstudio_bench::symbols::run(&options, json.as_deref()).map(|_| ())
             })
