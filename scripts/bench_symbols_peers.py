@@ -13,8 +13,8 @@ simulator's terminal scans and actions):
   the skill: inlier decisions that agree (%), the largest difference of the
   decision values, and seconds.
 - Change points: ruptures' PELT (least-squares cost, minimum segment 0.5 s)
-  on the same moving rows of (v, ω), with the penalty log(n) · d · sigma^2
-  (sigma from the median absolute first difference), scored (where each skill
+  on the same moving rows of (v, ω), each dimension divided by its noise
+  (from its first differences), with BIC's penalty d · log(n), scored (where each skill
   but the last ends) against the simulator's truth with the same one-to-one matching within 0.5 s as ours.
 
 Our seconds include starting the binary and reading the CSV; scikit-learn's
@@ -118,9 +118,15 @@ def main():
         if len(signal) < 2 * tolerance:
             predicted = []
         else:
+            # Each dimension scaled by its own noise (the median absolute first
+            # difference, or their spread where most differences are 0), so the
+            # penalty of a unit-variance signal applies: BIC's d log(n).
             diffs = np.diff(signal, axis=0)
-            sigma = float(np.median(np.abs(diffs - np.median(diffs, axis=0)))) * 1.4826 / math.sqrt(2) + 1e-9
-            pen = math.log(len(signal)) * signal.shape[1] * sigma ** 2
+            mad = np.median(np.abs(diffs - np.median(diffs, axis=0)), axis=0) * 1.4826 / math.sqrt(2)
+            spread = np.std(diffs, axis=0) / math.sqrt(2)
+            sigma = np.where(mad > 0, mad, spread) + 1e-9
+            signal = signal / sigma
+            pen = math.log(len(signal)) * signal.shape[1]
             bkps = ruptures.Pelt(model="l2", min_size=tolerance).fit(signal).predict(pen=pen)
             # A breakpoint b ends a segment before moving row b: where that skill ends.
             predicted = [int(moving[b - 1]) + 1 for b in bkps[:-1]]
@@ -134,7 +140,7 @@ def main():
     print(f"| ours (sticky HDP-HMM, Viterbi, 0.5 s filter) | {demos['ours']['f1']:.3f} | {demos['ours']['precision']:.3f} | {demos['ours']['recall']:.3f} | {demos['ours']['seconds']:.1f} |")
     precision = m / p if p else 0.0
     recall = m / t if t else 1.0
-    print(f"| ruptures PELT (l2, pen log(n) d sigma^2) | {ruptures_f1:.3f} | {precision:.3f} | {recall:.3f} | {elapsed:.1f} |")
+    print(f"| ruptures PELT (l2 on noise-scaled (v, ω), pen d log(n)) | {ruptures_f1:.3f} | {precision:.3f} | {recall:.3f} | {elapsed:.1f} |")
     report["changepoints"] = {"ours": demos["ours"], "ruptures": {"f1": ruptures_f1, "precision": precision, "recall": recall, "seconds": elapsed}}
     if args.json:
         json.dump(report, open(args.json, "w"), indent=2)
