@@ -87,7 +87,7 @@ def main():
         for c in range(clusters):
             members = points[labels == c]
             with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
-                np.savetxt(f, members, delimiter=",", fmt="%.9g")
+                np.savetxt(f, members, delimiter=",", fmt="%.17g")
                 train = f.name
             try:
                 start = time.perf_counter()
@@ -138,7 +138,7 @@ def main():
     print(f"\n| change points (±{tolerance} rows) | F1 | precision | recall | seconds |")
     print("|---|---|---|---|---|")
     print(f"| ours (sticky HDP-HMM, Viterbi, 0.5 s filter) | {demos['ours']['f1']:.3f} | {demos['ours']['precision']:.3f} | {demos['ours']['recall']:.3f} | {demos['ours']['seconds']:.1f} |")
-    precision = m / p if p else 0.0
+    precision = m / p if p else (1.0 if t == 0 else 0.0)
     recall = m / t if t else 1.0
     print(f"| ruptures PELT (l2 on noise-scaled (v, ω), pen d log(n)) | {ruptures_f1:.3f} | {precision:.3f} | {recall:.3f} | {elapsed:.1f} |")
     report["changepoints"] = {"ours": demos["ours"], "ruptures": {"f1": ruptures_f1, "precision": precision, "recall": recall, "seconds": elapsed}}

@@ -8,7 +8,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::{BTreeMap, HashMap};
-use taskstudio_datasets::corridor::plan::{Lattice, Node, plan_symbols};
+use taskstudio_datasets::corridor::plan::{Lattice, Node, PlanError, plan_symbols};
 use taskstudio_datasets::corridor::{
     self, Behaviour, Demonstration, Driver, Scanner, drive, instructions, keep,
 };
@@ -150,12 +150,14 @@ pub fn planning(
             for text in sentences {
                 let entry = out.entry(behaviour.key()).or_default();
                 entry.tries += 1;
+                // A token that is no symbol (an unknown-word or start token) spoils the translation.
                 let ids: Vec<u32> = translator
                     .translate(&text)
                     .0
                     .iter()
-                    .filter_map(|s| s.parse().ok())
-                    .collect();
+                    .map(|s| s.parse().ok())
+                    .collect::<Option<Vec<u32>>>()
+                    .unwrap_or_default();
                 if ids.is_empty() || ids.iter().any(|id| !classifiers.contains_key(id)) {
                     entry.no_symbols += 1;
                     continue;
@@ -173,12 +175,17 @@ pub fn planning(
                         classifiers[&id].accepts(scan)
                     })
                 };
-                let Ok(legs) =
-                    plan_symbols(&map.grid, &lattice, map.start, ids.len(), &mut accepts)
-                else {
-                    entry.unsatisfiable += 1;
-                    continue;
-                };
+                let legs =
+                    match plan_symbols(&map.grid, &lattice, map.start, ids.len(), &mut accepts) {
+                        Ok(legs) => legs,
+                        Err(PlanError::Unsatisfiable { .. }) => {
+                            entry.unsatisfiable += 1;
+                            continue;
+                        }
+                        Err(PlanError::StartBlocked) => {
+                            panic!("the start of test map {} is not free", map.layout.name)
+                        }
+                    };
                 let end = legs
                     .last()
                     .and_then(|l| l.path.last().copied())

@@ -177,7 +177,7 @@ fn bad_input_names_the_line_or_the_flag() {
                 "--input",
                 &good,
             ],
-            "--eps must be a number above 0, not 0".into(),
+            "--eps must be a finite number above 0, not 0".into(),
         ),
         (
             vec![
@@ -190,7 +190,7 @@ fn bad_input_names_the_line_or_the_flag() {
                 "--input",
                 &good,
             ],
-            "--eps must be a number above 0".into(),
+            "--eps must be a finite number above 0".into(),
         ),
         (
             vec![
@@ -237,7 +237,7 @@ fn bad_input_names_the_line_or_the_flag() {
                 "--test",
                 &good,
             ],
-            "--gamma must be a number above 0, not -2".into(),
+            "--gamma must be a finite number above 0, not -2".into(),
         ),
         (
             vec![
@@ -274,6 +274,25 @@ fn bad_input_names_the_line_or_the_flag() {
             "ragged.csv:2: 1 value where 2 are expected".into(),
         ),
     ];
+    // A flag's error comes first, whatever the files are.
+    let (ok, _, err) = run(&[
+        "classify",
+        "one-class-svm",
+        "--kernel",
+        "rbf",
+        "--nu",
+        "1.5",
+        "--gamma",
+        "1",
+        "--train",
+        "missing.csv",
+        "--test",
+        "missing.csv",
+    ]);
+    assert!(
+        !ok && err.contains("error: --nu must be above 0 and at most 1, not 1.5"),
+        "{err}"
+    );
     for (args, message) in cases {
         let (ok, _, err) = run(&args);
         assert!(!ok && err.contains(&message), "{args:?}: {err}");

@@ -515,6 +515,12 @@ mod tests {
             .filter(|w| w[0][1] == 0.0 && w[1][1] != 0.0)
             .count();
         assert!(bursts >= 3, "{bursts}");
+        let driver = Driver::default();
+        assert!(
+            d.actions
+                .iter()
+                .all(|a| a[1].abs() <= driver.max_correction + 1e-12)
+        );
         assert!(
             d.segments.len() == 1,
             "corrections are part of the straight skill"

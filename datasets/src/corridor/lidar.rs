@@ -1,5 +1,6 @@
 //! The robot's laser scanner: rays cast through the occupancy grid from the
-//! robot's pose, 270° in front of it (as the Movo's, §IV-B), with range
+//! robot's pose, 270° in front of it (ours: the paper gives no field of
+//! view; the design note reads the authors' 1091 beams as 360°), with range
 //! limits, Gaussian range noise, noisier side beams and dropouts.
 //!
 //! A scan lists its beams from the robot's right (−135°) to its left

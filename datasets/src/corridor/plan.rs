@@ -130,7 +130,8 @@ impl Lattice {
             } else {
                 self.step
             };
-            out.push((next, (length * 1000.0).round() as u32));
+            // Rounded up, so no move costs less than the distance the heuristic counts.
+            out.push((next, (length * 1000.0).ceil() as u32));
         }
         out
     }

@@ -123,11 +123,19 @@ impl Layout {
         }
     }
 
-    /// PyTorch's defaults: weights and biases uniform in ±1/√hidden,
-    /// embeddings standard normal.
+    /// PyTorch's defaults: each layer's weights and biases uniform in
+    /// ±1/√(its input width) (the hidden size but for the output layer's
+    /// 2 × hidden), embeddings standard normal.
     pub fn init(&self, rng: &mut impl Rng) -> Vec<f64> {
         let k = 1.0 / (self.sizes.hidden as f64).sqrt();
         let mut p: Vec<f64> = (0..self.total).map(|_| rng.random_range(-k..k)).collect();
+        // The output layer reads [s; c], 2 × hidden wide: nn.Linear's bound is 1/√(fan in).
+        let k_out = 1.0 / (2.0 * self.sizes.hidden as f64).sqrt();
+        for s in [self.w_o, self.b_o] {
+            for v in s.of_mut(&mut p) {
+                *v = rng.random_range(-k_out..k_out);
+            }
+        }
         for s in [self.source_embedding, self.target_embedding] {
             for v in s.of_mut(&mut p) {
                 *v = rand_distr::Distribution::sample(&rand_distr::StandardNormal, rng);

@@ -220,7 +220,7 @@ pub fn cross_validate(
     let mut shuffled = pairs.to_vec();
     shuffled.shuffle(rng);
     let folds = folds.clamp(2, shuffled.len().max(2));
-    let mut correct = 0;
+    let (mut correct, mut scored) = (0, 0);
     for f in 0..folds {
         let (lo, hi) = (f * shuffled.len() / folds, (f + 1) * shuffled.len() / folds);
         let training: Vec<Pair> = shuffled[..lo]
@@ -230,12 +230,14 @@ pub fn cross_validate(
             .collect();
         let model = train(&training, &vocab, settings, pretrained, rng, &mut |_, _| {});
         correct += shuffled[lo..hi].iter().filter(|p| exact(&model, p)).count();
+        scored += hi - lo;
         progress(f + 1, folds);
         if settings.interrupt.stop() {
             break;
         }
     }
-    correct as f64 / shuffled.len().max(1) as f64
+    // An interrupted run scores the folds it finished.
+    correct as f64 / scored.max(1) as f64
 }
 
 #[cfg(test)]

@@ -34,7 +34,7 @@ pub enum DbscanError {
 impl fmt::Display for DbscanError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Eps(e) => write!(f, "--eps must be a number above 0, not {e}"),
+            Self::Eps(e) => write!(f, "--eps must be a finite number above 0, not {e}"),
             Self::MinSamples => write!(f, "--min-samples must be at least 1"),
             Self::Ragged {
                 index,
@@ -114,12 +114,12 @@ pub fn check_points(points: &[Vec<f64>]) -> Result<(), DbscanError> {
 
 /// For each point, the indices (itself included, ascending) within `eps`.
 fn neighbourhoods(points: &[Vec<f64>], eps: f64) -> Vec<Vec<usize>> {
-    let eps2 = eps * eps;
     let mut near: Vec<Vec<usize>> = vec![Vec::new(); points.len()];
     for i in 0..points.len() {
         near[i].push(i);
         for j in i + 1..points.len() {
-            if squared_distance(&points[i], &points[j]) <= eps2 {
+            // The distance itself, not its square: ε² overflows for huge ε.
+            if squared_distance(&points[i], &points[j]).sqrt() <= eps {
                 near[i].push(j);
                 near[j].push(i);
             }
@@ -264,7 +264,7 @@ mod tests {
         );
         assert_eq!(
             DbscanError::Eps(-1.0).to_string(),
-            "--eps must be a number above 0, not -1"
+            "--eps must be a finite number above 0, not -1"
         );
         assert_eq!(dbscan(&[], 1.0, 2).unwrap(), Vec::<i64>::new());
     }

@@ -166,10 +166,7 @@ struct Density {
 
 impl Density {
     fn new(e: &Emission) -> Self {
-        let chol = e
-            .sigma
-            .cholesky()
-            .unwrap_or_else(|| Mat::identity(e.sigma.rows).scaled(1e-3));
+        let chol = cholesky_jittered(&e.sigma);
         let d = e.sigma.rows as f64;
         let constant = -0.5 * d * (2.0 * PI).ln() - 0.5 * log_det_from_cholesky(&chol);
         Self {
@@ -252,16 +249,36 @@ fn normal(rng: &mut impl Rng) -> f64 {
     StandardNormal.sample(rng)
 }
 
+/// The Cholesky factor of a matrix that should be positive definite but
+/// may have lost it to rounding: with a small ridge added, grown until it
+/// factors (relative to the diagonal's scale), so a near-singular scale
+/// never becomes an arbitrary tiny one.
+fn cholesky_jittered(m: &Mat) -> Mat {
+    if let Some(l) = m.cholesky() {
+        return l;
+    }
+    let n = m.rows;
+    let scale = (0..n)
+        .map(|i| m[(i, i)].abs())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let mut ridge = 1e-10 * scale;
+    for _ in 0..20 {
+        if let Some(l) = m.add(&Mat::identity(n).scaled(ridge)).cholesky() {
+            return l;
+        }
+        ridge *= 10.0;
+    }
+    Mat::identity(n).scaled(scale.sqrt())
+}
+
 /// (A, Σ) from the MNIW with these parameters: Σ ~ IW(ν, S), then
 /// A ~ MN(M, Σ, V) with V the inverse of `precision`.
 fn sample_mniw(mean: &Mat, precision: &Mat, dof: f64, scale: &Mat, rng: &mut impl Rng) -> Emission {
     let d = scale.rows;
     // W ~ Wishart(ν, S⁻¹) by Bartlett's decomposition; Σ = W⁻¹.
-    let scale_chol = scale
-        .cholesky()
-        .unwrap_or_else(|| Mat::identity(d).scaled(1e-6));
-    let s_inv = inverse_from_cholesky(&scale_chol);
-    let l = s_inv.cholesky().unwrap_or_else(|| Mat::identity(d));
+    let s_inv = inverse_from_cholesky(&cholesky_jittered(scale));
+    let l = cholesky_jittered(&s_inv);
     let mut bartlett = Mat::zeros(d, d);
     for i in 0..d {
         bartlett[(i, i)] = (2.0 * gamma_draw((dof - i as f64) / 2.0, rng)).sqrt();
@@ -271,17 +288,10 @@ fn sample_mniw(mean: &Mat, precision: &Mat, dof: f64, scale: &Mat, rng: &mut imp
     }
     let la = l.mul(&bartlett);
     let w = la.mul(&la.transpose()).symmetrised();
-    let sigma = w
-        .cholesky()
-        .map_or_else(|| scale.clone(), |c| inverse_from_cholesky(&c));
-    let sigma_chol = sigma
-        .cholesky()
-        .unwrap_or_else(|| Mat::identity(d).scaled(1e-3));
-    let v = precision.cholesky().map_or_else(
-        || Mat::identity(precision.rows),
-        |c| inverse_from_cholesky(&c),
-    );
-    let v_chol = v.cholesky().unwrap_or_else(|| Mat::identity(v.rows));
+    let sigma = inverse_from_cholesky(&cholesky_jittered(&w));
+    let sigma_chol = cholesky_jittered(&sigma);
+    let v = inverse_from_cholesky(&cholesky_jittered(precision));
+    let v_chol = cholesky_jittered(&v);
     let mut z = Mat::zeros(d, mean.cols);
     z.data.iter_mut().for_each(|x| *x = normal(rng));
     let a = mean.add(&sigma_chol.mul(&z).mul(&v_chol.transpose()));
@@ -322,9 +332,7 @@ impl Stats {
                 .mul(&prior.precision)
                 .mul(&prior.mean.transpose()),
         );
-        let sxx_inv = sxx
-            .cholesky()
-            .map_or_else(|| Mat::identity(sxx.rows), |c| inverse_from_cholesky(&c));
+        let sxx_inv = inverse_from_cholesky(&cholesky_jittered(&sxx));
         let mean = syx.mul(&sxx_inv);
         let s = prior
             .scale

@@ -132,10 +132,25 @@ mod tests {
         let merged = merge_symbols(clusters, &RBF, MERGE_ACCEPTANCE).unwrap();
         assert_eq!(merged.len(), 1);
         assert_eq!(merged[0].clusters, vec![0, 1, 2]);
-        // A threshold no pair can pass keeps them apart.
-        let clusters: Vec<_> = (0..3)
+        // Just above the best pair's overlap, nothing merges; just below, that pair does.
+        let clusters: Vec<_> = (0..2)
             .map(|_| blob(&mut rng, 200, [5.0, 5.0], 3.0))
             .collect();
-        assert_eq!(merge_symbols(clusters, &RBF, 1.0).unwrap().len(), 3);
+        let (a, b) = (
+            RBF.fit(&clusters[0]).unwrap(),
+            RBF.fit(&clusters[1]).unwrap(),
+        );
+        let overlap = a.acceptance(&clusters[1]).min(b.acceptance(&clusters[0]));
+        assert!(overlap < 1.0);
+        assert_eq!(
+            merge_symbols(clusters.clone(), &RBF, overlap + 1e-9)
+                .unwrap()
+                .len(),
+            2
+        );
+        assert_eq!(
+            merge_symbols(clusters, &RBF, overlap - 1e-9).unwrap().len(),
+            1
+        );
     }
 }

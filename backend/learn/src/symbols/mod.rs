@@ -14,8 +14,11 @@
 //! - [`linalg`]: the small dense matrices the emissions need.
 //!
 //! The design note `../shared/design/symbols.md` reads the paper against the
-//! authors' code; where they differ the code's choice is the default and
-//! the paper's is said beside it.
+//! authors' code. Where they differ, each module says which it follows and
+//! why: the paper's sticky, sampled HDP-HMM and 0.5 s rule; the code's
+//! SVM settings (sigmoid, ν = 0.1, γ = 1/(d·Var)) and scan window; ours
+//! where neither says (DBSCAN's noise makes no symbol; a segment's symbol is
+//! its scans' majority).
 
 pub mod dbscan;
 pub mod hdp_hmm;

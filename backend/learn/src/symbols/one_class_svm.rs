@@ -72,6 +72,15 @@ pub enum SvmError {
     NoPoints,
     TooManyPoints(usize),
     Points(DbscanError),
+    /// `scale` gave no usable γ (the values' variance overflowed).
+    ScaleGamma,
+    /// A kernel value is not a number (the values are too large for it).
+    Kernel,
+    /// No multiplier ended strictly between its bounds and the bounds leave
+    /// ρ open (ν too close to 1 for these points).
+    Degenerate,
+    /// A test point's decision is not a number.
+    Decision(usize),
     /// A test point's length differs from the training points'.
     Dimension {
         index: usize,
@@ -84,13 +93,29 @@ impl fmt::Display for SvmError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Nu(nu) => write!(f, "--nu must be above 0 and at most 1, not {nu}"),
-            Self::Gamma(g) => write!(f, "--gamma must be a number above 0, not {g}"),
+            Self::Gamma(g) => write!(f, "--gamma must be a finite number above 0, not {g}"),
             Self::Coef0(c) => write!(f, "--coef0 must be a finite number, not {c}"),
             Self::NoPoints => write!(f, "there are no training points"),
             Self::TooManyPoints(n) => {
                 write!(f, "{n} training points: at most {MAX_TRAINING_POINTS}")
             }
             Self::Points(e) => e.fmt(f),
+            Self::ScaleGamma => write!(
+                f,
+                "--gamma scale: the values' variance is too large to give a γ; scale the points or give --gamma"
+            ),
+            Self::Kernel => write!(
+                f,
+                "a kernel value is not a number: the values are too large for this kernel and γ"
+            ),
+            Self::Degenerate => write!(
+                f,
+                "every training point is a bounded support vector, which leaves ρ undetermined: use a smaller --nu"
+            ),
+            Self::Decision(i) => write!(
+                f,
+                "test point {i}: the decision is not a number (its values are too large)"
+            ),
             Self::Dimension {
                 index,
                 len,
@@ -151,8 +176,14 @@ impl OneClassSvm {
                     .collect()
             })
             .collect();
+        if q.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(SvmError::Kernel);
+        }
         let (alpha, gradient, iterations) = solve(&q, nu);
         let rho = rho(&alpha, &gradient);
+        if !rho.is_finite() {
+            return Err(SvmError::Degenerate);
+        }
         let keep: Vec<usize> = (0..l).filter(|&i| alpha[i] > 0.0).collect();
         Ok(Self {
             kernel,
@@ -193,7 +224,15 @@ impl OneClassSvm {
                 return Err(SvmError::Points(DbscanError::NotFinite { index, column }));
             }
         }
-        Ok(points.iter().map(|p| self.decision(p)).collect())
+        points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                Some(self.decision(p))
+                    .filter(|d| d.is_finite())
+                    .ok_or(SvmError::Decision(i))
+            })
+            .collect()
     }
 
     /// The share of `points` inside.
@@ -383,8 +422,30 @@ impl SvmSettings {
         }
     }
 
+    /// The settings' own errors, before any point is read.
+    pub fn check(&self) -> Result<(), SvmError> {
+        if !(self.nu > 0.0 && self.nu <= 1.0) {
+            return Err(SvmError::Nu(self.nu));
+        }
+        if let Gamma::Value(g) = self.gamma
+            && !(g.is_finite() && g > 0.0)
+        {
+            return Err(SvmError::Gamma(g));
+        }
+        if !self.coef0.is_finite() {
+            return Err(SvmError::Coef0(self.coef0));
+        }
+        Ok(())
+    }
+
     pub fn fit(&self, points: &[Vec<f64>]) -> Result<OneClassSvm, SvmError> {
-        OneClassSvm::fit(points, self.kernel_for(points), self.nu)
+        self.check()?;
+        let kernel = self.kernel_for(points);
+        let (Kernel::Rbf { gamma } | Kernel::Sigmoid { gamma, .. }) = kernel;
+        if self.gamma == Gamma::Scale && !(gamma.is_finite() && gamma > 0.0) {
+            return Err(SvmError::ScaleGamma);
+        }
+        OneClassSvm::fit(points, kernel, self.nu)
     }
 }
 
@@ -542,6 +603,50 @@ mod tests {
         assert_eq!(
             SvmError::Nu(2.0).to_string(),
             "--nu must be above 0 and at most 1, not 2"
+        );
+        // ν = 1 leaves every multiplier at its bound and ρ open, as in libsvm (scikit-learn refuses that fit too).
+        let two = vec![vec![0.0, 1.0], vec![1.0, 0.0]];
+        assert_eq!(
+            OneClassSvm::fit(&two, Kernel::Rbf { gamma: 1.0 }, 1.0),
+            Err(SvmError::Degenerate)
+        );
+        // Values too large for the kernel (∞ − ∞ in a product), or for γ from their variance.
+        let huge = vec![vec![1e200, 1e200], vec![1e200, -1e200]];
+        assert_eq!(
+            OneClassSvm::fit(
+                &huge,
+                Kernel::Sigmoid {
+                    gamma: 1.0,
+                    coef0: 0.0
+                },
+                0.5
+            ),
+            Err(SvmError::Kernel)
+        );
+        let scale = SvmSettings {
+            kernel: KernelKind::Rbf,
+            nu: 0.5,
+            gamma: Gamma::Scale,
+            coef0: 0.0,
+        };
+        assert_eq!(
+            scale
+                .fit(&[vec![1e160, 0.0], vec![-1e160, 1.0]])
+                .unwrap_err(),
+            SvmError::ScaleGamma
+        );
+        let sigmoid = OneClassSvm::fit(
+            &[vec![2.0, 2.0]],
+            Kernel::Sigmoid {
+                gamma: 0.5,
+                coef0: 0.0,
+            },
+            0.5,
+        )
+        .unwrap();
+        assert_eq!(
+            sigmoid.decisions(&[vec![0.0, 0.0], vec![1e308, -1e308]]),
+            Err(SvmError::Decision(1))
         );
     }
 }

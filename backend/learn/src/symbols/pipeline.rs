@@ -155,6 +155,10 @@ pub fn learn(
         .iter()
         .zip(&kept)
         .map(|(labels, rows)| {
+            // A demonstration that hardly moved has no skill to show (the model saw no row of it).
+            if rows.len() < 2 {
+                return Vec::new();
+            }
             segments(labels, min_rows)
                 .into_iter()
                 .map(|s| Span {

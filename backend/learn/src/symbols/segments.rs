@@ -39,15 +39,23 @@ pub fn runs(labels: &[usize]) -> Vec<Span> {
 }
 
 /// The runs after every run shorter than `min_rows` has joined its
-/// neighbour (the following one; the last, the one before).
+/// neighbour: the following one, or for the short runs at the end, the
+/// last long run before them. No segment but a lone one is shorter.
 pub fn segments(labels: &[usize], min_rows: usize) -> Vec<Span> {
     let mut spans = runs(labels);
-    if spans.len() > 1 && spans[spans.len() - 1].len() < min_rows {
-        let n = spans.len();
-        spans[n - 1].label = spans[n - 2].label;
+    // The short runs after the last long one join it (there is no segment after them);
+    // with no long run at all, everything joins the last run.
+    let last_long = spans
+        .iter()
+        .rposition(|s| s.len() >= min_rows)
+        .unwrap_or(spans.len().saturating_sub(1));
+    if let Some(label) = spans.get(last_long).map(|s| s.label) {
+        for s in &mut spans[last_long..] {
+            s.label = label;
+        }
     }
     // Right to left, so a short run takes the label its follower ends up with.
-    for i in (0..spans.len().saturating_sub(1)).rev() {
+    for i in (0..last_long).rev() {
         if spans[i].len() < min_rows {
             spans[i].label = spans[i + 1].label;
         }
@@ -163,6 +171,43 @@ mod tests {
         );
         assert_eq!(change_points(&segments(&labels, 5)), vec![10]);
         assert_eq!(segments(&[], 5), vec![]);
+        // Two short runs at the end both join the long run before them.
+        let labels: Vec<usize> = [vec![0; 30], vec![1; 5], vec![2; 5]].concat();
+        assert_eq!(
+            segments(&labels, 23),
+            vec![Span {
+                start: 0,
+                end: 40,
+                label: 0
+            }]
+        );
+        // Nothing long: one segment, the last run's label.
+        assert_eq!(
+            segments(&[3, 3, 4, 5], 23),
+            vec![Span {
+                start: 0,
+                end: 4,
+                label: 5
+            }]
+        );
+        // Every segment of random labels but a lone one is at least min_rows long.
+        let mut x: u64 = 7;
+        for _ in 0..200 {
+            let labels: Vec<usize> = (0..120)
+                .map(|_| {
+                    x = x
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    // Runs: keep the label most of the time.
+                    (x >> 60) as usize % 3
+                })
+                .collect();
+            let spans = segments(&labels, 10);
+            assert_eq!(spans.iter().map(Span::len).sum::<usize>(), 120);
+            if spans.len() > 1 {
+                assert!(spans.iter().all(|s| s.len() >= 10), "{spans:?}");
+            }
+        }
     }
 
     #[test]

@@ -122,8 +122,8 @@ pub(super) enum BenchCommand {
         seed: u64,
     },
     /// The learned-symbols paper on the corridor simulator: skills and
-    /// symbols found, change-point F1, the random baselines (translation and
-    /// planning are still to come).
+    /// symbols found, change-point F1, the random baselines, exact-match
+    /// translation (cross-validated) and planning in the test maps.
     Symbols {
         /// 30 demonstrations and 60 Gibbs sweeps instead of 75 and 150.
         #[arg(long)]

@@ -59,6 +59,30 @@ pub fn read_rows(path: &Path, width: Option<usize>) -> anyhow::Result<Vec<Vec<f6
     Ok(rows)
 }
 
+/// The rows as f32, refusing (with the row and column) a value f32 cannot hold.
+/// Rows are numbered as `read_rows` returns them, blank lines skipped.
+pub fn as_f32(path: &Path, rows: Vec<Vec<f64>>) -> anyhow::Result<Vec<Vec<f32>>> {
+    rows.into_iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.into_iter()
+                .enumerate()
+                .map(|(j, v)| {
+                    let x = v as f32;
+                    anyhow::ensure!(
+                        x.is_finite(),
+                        "{}: row {}: column {}: {v} is beyond single precision",
+                        path.display(),
+                        i + 1,
+                        j + 1
+                    );
+                    Ok(x)
+                })
+                .collect()
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,6 +120,14 @@ mod tests {
         assert_eq!(
             read("1,x\n", None).unwrap_err().to_string(),
             "points.csv:1: column 2: \"x\" is not a finite number"
+        );
+        let path = std::path::Path::new("x.csv");
+        assert_eq!(as_f32(path, vec![vec![1.5]]).unwrap(), vec![vec![1.5f32]]);
+        assert_eq!(
+            as_f32(path, vec![vec![0.0], vec![1.0, 1e39]])
+                .unwrap_err()
+                .to_string(),
+            "x.csv: row 2: column 2: 1000000000000000000000000000000000000000 is beyond single precision"
         );
     }
 }

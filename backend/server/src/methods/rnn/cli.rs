@@ -92,11 +92,9 @@ pub async fn run(what: RnnCommand) -> anyhow::Result<()> {
                 .with_context(|| format!("{} is not a model file", model.display()))?;
             let lstm =
                 Lstm::try_from(&file).map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
-            let rows: Vec<Vec<f32>> =
-                crate::cli::numbers::read_rows(&input, Some(lstm.input_size))?
-                    .into_iter()
-                    .map(|r| r.into_iter().map(|v| v as f32).collect())
-                    .collect();
+            let rows = crate::cli::numbers::read_rows(&input, Some(lstm.input_size))?;
+            // The model computes in f32: a value beyond its range is refused like a non-number.
+            let rows = crate::cli::numbers::as_f32(&input, rows)?;
             let xs: Vec<f32> = rows.concat();
             let y = lstm.forward(&xs, rows.len(), 1).y;
             let outputs: Vec<&[f32]> = y.chunks(lstm.output_size).collect();

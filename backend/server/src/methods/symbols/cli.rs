@@ -59,7 +59,8 @@ pub enum ClassifyCommand {
         train: PathBuf,
         #[arg(long)]
         test: PathBuf,
-        /// Print `{"inlier": [...], "decision": [...]}` instead of CSV rows.
+        /// Print `{"inlier": [...], "decision": [...]}` instead of CSV rows
+        /// (`point,inlier,decision`, points numbered from 1 as read).
         #[arg(long)]
         json: bool,
     },
@@ -119,18 +120,23 @@ pub fn classify(what: ClassifyCommand) -> anyhow::Result<()> {
         gamma: gamma(&gamma_text)?,
         coef0,
     };
+    // The flags first, so their errors come before any file's.
+    settings.check()?;
     let training = read_rows(&train, None)?;
     let model = settings
         .fit(&training)
         .map_err(|e| anyhow::anyhow!("{}: {e}", train.display()))?;
     let width = training.first().map(Vec::len);
     let points = read_rows(&test, width)?;
-    let decision = model.decisions(&points)?;
+    let decision = model
+        .decisions(&points)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", test.display()))?;
     let inlier: Vec<bool> = decision.iter().map(|d| *d > 0.0).collect();
     if json {
         println!("{}", json!({ "inlier": inlier, "decision": decision }));
     } else {
-        println!("row,inlier,decision");
+        // Points are numbered as read, blank lines skipped.
+        println!("point,inlier,decision");
         for (i, (a, d)) in inlier.iter().zip(&decision).enumerate() {
             println!("{},{a},{d}", i + 1);
         }
