@@ -60,22 +60,16 @@ impl Default for Scanner {
 impl Scanner {
     /// A noise-free scan: each beam's distance to the first solid cell.
     pub fn exact(&self, grid: &Grid, pose: Pose) -> Vec<f32> {
-        (0..BEAMS)
-            .map(|b| {
-                cast(
-                    grid,
-                    pose.x,
-                    pose.y,
-                    pose.theta + FIRST + b as f64 * STEP,
-                    self.max_range,
-                ) as f32
-            })
-            .collect()
+        self.exact_beams(grid, pose, 0..BEAMS)
     }
 
     /// The front 90° of a noise-free scan (what a symbol's classifier reads).
     pub fn exact_front(&self, grid: &Grid, pose: Pose) -> Vec<f32> {
-        (FRONT_START..FRONT_START + FRONT_BEAMS)
+        self.exact_beams(grid, pose, FRONT_START..FRONT_START + FRONT_BEAMS)
+    }
+
+    fn exact_beams(&self, grid: &Grid, pose: Pose, beams: std::ops::Range<usize>) -> Vec<f32> {
+        beams
             .map(|b| {
                 cast(
                     grid,

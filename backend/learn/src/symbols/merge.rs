@@ -66,18 +66,11 @@ pub fn merge_symbols(
 mod tests {
     use super::*;
     use crate::symbols::one_class_svm::{Gamma, KernelKind};
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
     fn blob(rng: &mut ChaCha8Rng, n: usize, centre: [f64; 2], spread: f64) -> Vec<Vec<f64>> {
-        (0..n)
-            .map(|_| {
-                centre
-                    .iter()
-                    .map(|c| c + spread * (rng.random::<f64>() - 0.5))
-                    .collect()
-            })
-            .collect()
+        crate::symbols::one_class_svm::tests::blob(rng, n, &centre, spread)
     }
 
     // A wide kernel for these blobs, so a classifier's region is smooth and two samples of a blob overlap well.

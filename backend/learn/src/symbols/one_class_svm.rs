@@ -450,12 +450,18 @@ impl SvmSettings {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    fn blob(rng: &mut ChaCha8Rng, n: usize, centre: &[f64], spread: f64) -> Vec<Vec<f64>> {
+    /// Points uniform in a square of side `spread` around `centre` (the merge tests' too).
+    pub(crate) fn blob(
+        rng: &mut ChaCha8Rng,
+        n: usize,
+        centre: &[f64],
+        spread: f64,
+    ) -> Vec<Vec<f64>> {
         (0..n)
             .map(|_| {
                 centre
